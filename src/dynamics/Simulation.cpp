@@ -4,14 +4,12 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
+#include "MuscleForces.h"
 #include "sinew/io/Document.h"
-#include "sinew/physiology/MotorNeuron.h"
-#include "sinew/physiology/ZajacMuscle.h"
 
 namespace sinew::dynamics {
 
@@ -21,124 +19,11 @@ using SimTK::MobilizedBody;
 using SimTK::MobilizedBodyIndex;
 using SimTK::Real;
 using SimTK::State;
+using SimTK::Transform;
 using SimTK::Vec3;
 
 Vec3 toVec3(const Eigen::Vector3d& v) { return Vec3(v.x(), v.y(), v.z()); }
 Eigen::Vector3d toEigen(const Vec3& v) { return {v[0], v[1], v[2]}; }
-
-// The constant synapse of every neuron, kept as discrete State variables (Stage::Dynamics),
-// so changing one invalidates exactly the cached forces and accelerations. A force element
-// only so it gets a realizeTopology hook; it applies no force.
-class NeuronPool : public SimTK::Force::Custom::Implementation {
-public:
-    NeuronPool(const SimTK::GeneralForceSubsystem& forces, std::vector<double> initial)
-        : forces_(forces), initial_(std::move(initial)) {}
-
-    void realizeTopology(State& state) const override {
-        indices_.clear();
-        for (double v : initial_)
-            indices_.push_back(forces_.allocateDiscreteVariable(state, SimTK::Stage::Dynamics,
-                                                                new SimTK::Value<Real>(v)));
-    }
-    double synapse(const State& s, int neuron) const {
-        return SimTK::Value<Real>::downcast(forces_.getDiscreteVariable(s, indices_[neuron]));
-    }
-    void setSynapse(State& s, int neuron, double v) const {
-        SimTK::Value<Real>::updDowncast(forces_.updDiscreteVariable(s, indices_[neuron])) = v;
-    }
-    int size() const { return static_cast<int>(initial_.size()); }
-
-    void calcForce(const State&, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<Vec3>&,
-                   SimTK::Vector&) const override {}
-    Real calcPotentialEnergy(const State&) const override { return 0; }
-    bool dependsOnlyOnPositions() const override { return true; }
-
-private:
-    const SimTK::GeneralForceSubsystem& forces_;
-    std::vector<double> initial_;
-    mutable std::vector<SimTK::DiscreteVariableIndex> indices_;
-};
-
-struct Station {
-    MobilizedBodyIndex mobod;  // Ground (0) for points fixed in ground
-    Vec3 point;                // in that mobilized body's frame
-};
-
-// One muscle's geometry and force law; shared by the force element and the queries.
-struct MuscleModel {
-    std::vector<Station> path;
-    physiology::ZajacMuscle law;
-    int neuron = -1;
-    double outputLower = 0, outputUpper = 1;
-    const NeuronPool* pool = nullptr;
-
-    struct Kinematics {
-        std::vector<Vec3> points;       // global positions
-        std::vector<SimTK::UnitVec3> directions;  // segment k: from point k toward k+1
-        std::vector<bool> degenerate;   // segment of zero length: no direction, no force
-        double length = 0, velocity = 0;
-    };
-
-    // Needs Stage::Position (and Velocity when withVelocity).
-    Kinematics kinematics(const SimTK::SimbodyMatterSubsystem& matter, const State& s,
-                          bool withVelocity) const {
-        Kinematics k;
-        const size_t n = path.size();
-        k.points.resize(n);
-        std::vector<Vec3> vel(n, Vec3(0));
-        for (size_t i = 0; i < n; ++i) {
-            const MobilizedBody& b = matter.getMobilizedBody(path[i].mobod);
-            k.points[i] = b.findStationLocationInGround(s, path[i].point);
-            if (withVelocity) vel[i] = b.findStationVelocityInGround(s, path[i].point);
-        }
-        for (size_t i = 0; i + 1 < n; ++i) {
-            const Vec3 d = k.points[i + 1] - k.points[i];
-            const double len = d.norm();
-            k.length += len;
-            const bool zero = !(len > 0);
-            k.degenerate.push_back(zero);
-            k.directions.push_back(zero ? SimTK::UnitVec3(1, 0, 0) : SimTK::UnitVec3(d / len, true));
-            if (withVelocity && !zero) k.velocity += ~k.directions.back() * (vel[i + 1] - vel[i]);
-        }
-        return k;
-    }
-
-    double activation(const State& s) const {
-        if (neuron < 0) return 0;
-        return physiology::motorNeuronOutput(pool->synapse(s, neuron), outputLower, outputUpper);
-    }
-
-    // Equal and opposite point forces of the given tension along every segment.
-    void applyTension(const SimTK::SimbodyMatterSubsystem& matter, const State& s,
-                      const Kinematics& k, double tension,
-                      SimTK::Vector_<SimTK::SpatialVec>& bodyForces) const {
-        for (size_t i = 0; i + 1 < path.size(); ++i) {
-            if (k.degenerate[i]) continue;
-            const Vec3 f = tension * Vec3(k.directions[i]);
-            matter.getMobilizedBody(path[i].mobod)
-                .applyForceToBodyPoint(s, path[i].point, f, bodyForces);
-            matter.getMobilizedBody(path[i + 1].mobod)
-                .applyForceToBodyPoint(s, path[i + 1].point, -f, bodyForces);
-        }
-    }
-};
-
-class MuscleForce : public SimTK::Force::Custom::Implementation {
-public:
-    MuscleForce(const SimTK::SimbodyMatterSubsystem& matter, const MuscleModel& muscle)
-        : matter_(matter), muscle_(muscle) {}
-    void calcForce(const State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                   SimTK::Vector_<Vec3>&, SimTK::Vector&) const override {
-        const auto k = muscle_.kinematics(matter_, s, true);
-        const double tension = muscle_.law.force(k.length, k.velocity, muscle_.activation(s));
-        muscle_.applyTension(matter_, s, k, tension, bodyForces);
-    }
-    Real calcPotentialEnergy(const State&) const override { return 0; }
-
-private:
-    const SimTK::SimbodyMatterSubsystem& matter_;
-    const MuscleModel& muscle_;
-};
 
 SimTK::Inertia inertiaAboutOrigin(const model::RigidBody& b) {
     const auto& I = b.inertia;  // Ixx Iyy Izz Ixy Iyz Ixz about the COM
@@ -147,37 +32,58 @@ SimTK::Inertia inertiaAboutOrigin(const model::RigidBody& b) {
     return central.shiftFromMassCenter(-toVec3(b.centerOfMass), b.mass);
 }
 
+SimTK::UnitVec3 unitAxis(const model::DegreeOfFreedom& d) {
+    const double norm = d.axis.norm();
+    if (!(norm > 0)) throw std::invalid_argument("degree of freedom '" + d.name + "': zero axis");
+    return SimTK::UnitVec3(toVec3(d.axis / norm));
+}
+
+// The motion of one DOF at coordinate q: a turn about its axis or a slide along it.
+Transform dofTransform(const model::DegreeOfFreedom& d, double q) {
+    const SimTK::UnitVec3 axis = unitAxis(d);
+    if (d.type == model::DofType::Rotation) return Transform(SimTK::Rotation(q, axis));
+    return Transform(Vec3(axis * q));
+}
+
 }  // namespace
+
+struct Simulation::Setup {
+    std::vector<double> positions, velocities;  // DOFs, state order
+    std::vector<bool> locked;
+    std::vector<double> synapses;  // neurons, Model order
+    double time = 0;
+};
 
 struct Simulation::Impl {
     struct Dof {
         int body = 0;
-        MobilizedBodyIndex mobod;
-        SimTK::UIndex u;
-        SimTK::QIndex q;
         std::string name;
         bool rotation = true;
+        bool locked = false;
+        double lockedPosition = 0;  // a locked DOF is part of a fixed frame, not the State
+        MobilizedBodyIndex mobod;   // unlocked DOFs only
+        SimTK::UIndex u;
+        SimTK::QIndex q;
     };
 
     SimTK::MultibodySystem system;
     SimTK::SimbodyMatterSubsystem matter{system};
     SimTK::GeneralForceSubsystem forces{system};
     SimTK::Force::Gravity gravity;
-    NeuronPool* pool = nullptr;             // owned by its Force::Custom
-    std::vector<MuscleModel> muscles;       // stable addresses after construction
-    std::vector<Dof> dofs;                  // state order
-    std::vector<MobilizedBodyIndex> bodyMobod;   // the mobod carrying the body's mass
+    MuscleForces* muscles = nullptr;  // owned by its Force::Custom
+    std::vector<Dof> dofs;            // state order
+    std::vector<MobilizedBodyIndex> bodyMobod;        // the mobod carrying the body's mass
     std::vector<MobilizedBodyIndex> bodyParentMobod;  // where its chain starts
-    State state, initial;
+    State state;
 
-    explicit Impl(const model::Model& m);
+    Impl(const model::Model& m, const Setup& setup);
 
     const MobilizedBody& mobod(MobilizedBodyIndex i) const { return matter.getMobilizedBody(i); }
     void realize(SimTK::Stage g) const { system.realize(state, g); }
     std::vector<int> unlocked() const {
         std::vector<int> out;
         for (int i = 0; i < static_cast<int>(dofs.size()); ++i)
-            if (!mobod(dofs[i].mobod).isLocked(state)) out.push_back(i);
+            if (!dofs[i].locked) out.push_back(i);
         return out;
     }
     // Generalised forces (one per u) of the given body forces.
@@ -186,9 +92,16 @@ struct Simulation::Impl {
         matter.multiplyBySystemJacobianTranspose(state, F, f);
         return f;
     }
+    // Every muscle body's motion; realises Stage::Velocity.
+    std::vector<BodyMotion> motions() const {
+        realize(SimTK::Stage::Velocity);
+        std::vector<BodyMotion> out;
+        muscles->readMotions(state, out);
+        return out;
+    }
 };
 
-Simulation::Impl::Impl(const model::Model& m) {
+Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
     const int nb = static_cast<int>(m.bodies.size());
     bodyMobod.assign(nb, MobilizedBodyIndex());
     bodyParentMobod.assign(nb, MobilizedBodyIndex());
@@ -217,50 +130,68 @@ Simulation::Impl::Impl(const model::Model& m) {
             throw std::invalid_argument("body '" + body.name +
                                         "': invalid mass properties: " + e.what());
         }
-        const SimTK::Transform atFrameLocation(toVec3(body.frameLocation));
-        if (body.dofs.empty()) {
-            MobilizedBody::Weld weld(parent, atFrameLocation, massive, SimTK::Transform());
-            bodyMobod[b] = weld.getMobilizedBodyIndex();
-            continue;
+        const int n = static_cast<int>(body.dofs.size());
+        int lastFree = -1;
+        for (int k = 0; k < n; ++k) {
+            Dof& dof = dofs[stateIndex[b][k]];
+            dof.body = b;
+            dof.name = body.dofs[k].name;
+            dof.rotation = body.dofs[k].type == model::DofType::Rotation;
+            dof.locked = setup.locked[stateIndex[b][k]];
+            dof.lockedPosition = setup.positions[stateIndex[b][k]];
+            unitAxis(body.dofs[k]);  // every axis is checked, locked or not
+            if (!dof.locked) lastFree = k;
         }
-        for (size_t k = 0; k < body.dofs.size(); ++k) {
+        // X_PB = T(FrameLocation) J_1(q_1) ... J_n(q_n). Each unlocked DOF is a mobilizer;
+        // the J of locked ones are constant and go into the frames beside them.
+        Transform fixed(toVec3(body.frameLocation));  // since the last mobilizer
+        for (int k = 0; k < n; ++k) {
             const model::DegreeOfFreedom& d = body.dofs[k];
-            const bool last = k + 1 == body.dofs.size();
-            const double norm = d.axis.norm();
-            if (!(norm > 0))
-                throw std::invalid_argument("degree of freedom '" + d.name + "': zero axis");
-            const SimTK::UnitVec3 axis(toVec3(d.axis / norm));
-            const bool rotation = d.type == model::DofType::Rotation;
+            Dof& dof = dofs[stateIndex[b][k]];
+            if (dof.locked) {
+                fixed = fixed * dofTransform(d, dof.lockedPosition);
+                continue;
+            }
             // Pin turns about its frames' Z axis, Slider moves along X: rotate both frames
-            // so that axis is the DOF axis, expressed in the frame made by the DOFs before.
-            const SimTK::Rotation R(axis, rotation ? SimTK::CoordinateAxis(SimTK::ZAxis)
-                                                   : SimTK::CoordinateAxis(SimTK::XAxis));
-            const SimTK::Transform inboard(R, k == 0 ? toVec3(body.frameLocation) : Vec3(0));
-            const SimTK::Transform outboard(R, Vec3(0));
+            // so that axis is the DOF axis.
+            const Transform R(SimTK::Rotation(unitAxis(d), dof.rotation
+                                                               ? SimTK::CoordinateAxis(SimTK::ZAxis)
+                                                               : SimTK::CoordinateAxis(SimTK::XAxis)));
+            const bool last = k == lastFree;
+            Transform tail;  // the locked DOFs after the last mobilizer
+            if (last)
+                for (int j = k + 1; j < n; ++j)
+                    tail = tail * dofTransform(body.dofs[j], dofs[stateIndex[b][j]].lockedPosition);
+            // X_PB = X_PF X_FM(q) X_MB with X_PF = fixed R and X_MB = ~R tail.
+            const Transform inboard = fixed * R;
+            const Transform outboard = ~tail * R;  // X_BM
             const SimTK::Body child = last ? SimTK::Body(massive) : SimTK::Body::Massless();
             MobilizedBody next;
-            if (rotation)
+            if (dof.rotation)
                 next = MobilizedBody::Pin(parent, inboard, child, outboard);
             else
                 next = MobilizedBody::Slider(parent, inboard, child, outboard);
-            Dof& dof = dofs[stateIndex[b][k]];
-            dof.body = b;
             dof.mobod = next.getMobilizedBodyIndex();
-            dof.name = d.name;
-            dof.rotation = rotation;
             parent = next;
+            fixed = Transform();
+        }
+        if (lastFree < 0) {
+            MobilizedBody::Weld weld(parent, fixed, massive, Transform());
+            parent = weld;
         }
         bodyMobod[b] = parent.getMobilizedBodyIndex();
     }
 
     gravity = SimTK::Force::Gravity(forces, matter, toVec3(m.gravity));
 
-    std::vector<double> synapses;
-    for (const auto& n : m.neurons) synapses.push_back(n.synapse);
-    pool = new NeuronPool(forces, synapses);
-    SimTK::Force::Custom(forces, pool);
-
-    muscles.reserve(m.muscles.size());
+    std::vector<MobilizedBodyIndex> muscleBodies;  // distinct, so each is read once
+    auto slotOf = [&](MobilizedBodyIndex i) {
+        const auto it = std::find(muscleBodies.begin(), muscleBodies.end(), i);
+        if (it != muscleBodies.end()) return static_cast<int>(it - muscleBodies.begin());
+        muscleBodies.push_back(i);
+        return static_cast<int>(muscleBodies.size()) - 1;
+    };
+    std::vector<MuscleModel> models;
     for (const auto& mu : m.muscles) {
         auto spline = [&](int i) -> const model::NaturalCubicSpline& {
             if (i < 0 || i >= static_cast<int>(m.splines.size()))
@@ -271,7 +202,7 @@ Simulation::Impl::Impl(const model::Model& m) {
                        physiology::ZajacMuscle(mu.params, spline(mu.activeForceLength),
                                                spline(mu.passiveForceLength),
                                                spline(mu.forceVelocity)),
-                       mu.neuron, 0, 1, pool};
+                       mu.neuron, 0, 1};
         if (mu.neuron >= 0) {
             mm.outputLower = m.neurons[mu.neuron].outputLower;
             mm.outputUpper = m.neurons[mu.neuron].outputUpper;
@@ -279,30 +210,56 @@ Simulation::Impl::Impl(const model::Model& m) {
         if (mu.path.size() < 2)
             throw std::invalid_argument("muscle '" + mu.name + "': a path needs two points");
         for (const auto& p : mu.path)
-            mm.path.push_back({p.body == model::kGround ? SimTK::GroundIndex : bodyMobod[p.body],
-                               toVec3(p.location)});
-        muscles.push_back(std::move(mm));
+            mm.path.push_back(
+                {slotOf(p.body == model::kGround ? SimTK::GroundIndex : bodyMobod[p.body]),
+                 toVec3(p.location)});
+        models.push_back(std::move(mm));
     }
-    for (const auto& mm : muscles) SimTK::Force::Custom(forces, new MuscleForce(matter, mm));
+    muscles = new MuscleForces(matter, forces, std::move(muscleBodies), std::move(models),
+                               setup.synapses);
+    SimTK::Force::Custom(forces, muscles);
 
     state = system.realizeTopology();
     system.realizeModel(state);
     for (auto& d : dofs) {
+        if (d.locked) continue;
         d.u = mobod(d.mobod).getFirstUIndex(state);
         d.q = mobod(d.mobod).getFirstQIndex(state);
     }
     for (size_t i = 0; i < dofs.size(); ++i) {
-        const auto& md = m.dof(order[i]);
-        const MobilizedBody& mb = mobod(dofs[i].mobod);
-        mb.setOneQ(state, 0, md.position);
-        mb.setOneU(state, 0, md.velocity);
-        if (md.locked) mb.lockAt(state, md.position);
+        if (dofs[i].locked) continue;
+        state.updQ()[dofs[i].q] = setup.positions[i];
+        state.updU()[dofs[i].u] = setup.velocities[i];
     }
-    initial = state;
+    state.setTime(setup.time);
 }
 
-Simulation::Simulation(model::Model model)
-    : model_(std::move(model)), impl_(std::make_unique<Impl>(model_)) {}
+Simulation::Setup Simulation::setup() const {
+    Setup s;
+    for (int i = 0; i < dofCount(); ++i) {
+        s.positions.push_back(position(i));
+        s.velocities.push_back(velocity(i));
+        s.locked.push_back(isLocked(i));
+    }
+    for (int n = 0; n < impl_->muscles->neuronCount(); ++n) s.synapses.push_back(neuronSynapse(n));
+    s.time = time();
+    return s;
+}
+
+void Simulation::rebuild(const Setup& s) { impl_ = std::make_unique<Impl>(model_, s); }
+
+Simulation::Simulation(model::Model model) : model_(std::move(model)) {
+    Setup s;
+    for (const auto& ref : model_.dofOrder()) {
+        const auto& d = model_.dof(ref);
+        s.positions.push_back(d.position);
+        s.velocities.push_back(d.locked ? 0.0 : d.velocity);
+        s.locked.push_back(d.locked);
+    }
+    for (const auto& n : model_.neurons) s.synapses.push_back(n.synapse);
+    rebuild(s);
+    initial_ = std::make_unique<Setup>(std::move(s));
+}
 
 Simulation::~Simulation() = default;
 
@@ -315,54 +272,60 @@ int Simulation::findDof(const std::string& name) const {
 }
 bool Simulation::isRotation(int dof) const { return impl_->dofs.at(dof).rotation; }
 double Simulation::position(int dof) const {
-    return impl_->state.getQ()[impl_->dofs.at(dof).q];
+    const auto& d = impl_->dofs.at(dof);
+    return d.locked ? d.lockedPosition : impl_->state.getQ()[d.q];
 }
 double Simulation::velocity(int dof) const {
-    return impl_->state.getU()[impl_->dofs.at(dof).u];
+    const auto& d = impl_->dofs.at(dof);
+    return d.locked ? 0.0 : impl_->state.getU()[d.u];
 }
 void Simulation::setPosition(int dof, double q) {
-    const MobilizedBody& b = impl_->mobod(impl_->dofs.at(dof).mobod);
-    if (b.isLocked(impl_->state))
-        b.lockAt(impl_->state, q);  // the lock holds the new position
-    else
-        b.setOneQ(impl_->state, 0, q);
+    const auto& d = impl_->dofs.at(dof);
+    if (!d.locked) {
+        impl_->state.updQ()[d.q] = q;
+    } else if (q != d.lockedPosition) {  // the lock holds the new position
+        Setup s = setup();
+        s.positions[dof] = q;
+        rebuild(s);
+    }
 }
 void Simulation::setVelocity(int dof, double u) {
-    const MobilizedBody& b = impl_->mobod(impl_->dofs.at(dof).mobod);
-    if (!b.isLocked(impl_->state)) b.setOneU(impl_->state, 0, u);
+    const auto& d = impl_->dofs.at(dof);
+    if (!d.locked) impl_->state.updU()[d.u] = u;
 }
-bool Simulation::isLocked(int dof) const {
-    return impl_->mobod(impl_->dofs.at(dof).mobod).isLocked(impl_->state);
-}
+bool Simulation::isLocked(int dof) const { return impl_->dofs.at(dof).locked; }
 void Simulation::setLocked(int dof, bool locked) {
-    const MobilizedBody& b = impl_->mobod(impl_->dofs.at(dof).mobod);
-    if (locked == b.isLocked(impl_->state)) return;
-    if (locked)
-        b.lockAt(impl_->state, b.getOneQ(impl_->state, 0));
-    else
-        b.unlock(impl_->state);
+    if (locked == isLocked(dof)) return;
+    Setup s = setup();
+    s.locked[dof] = locked;
+    s.velocities[dof] = 0;  // locked: held still; unlocked: starts from rest
+    rebuild(s);
 }
 std::vector<int> Simulation::unlockedDofs() const { return impl_->unlocked(); }
 
-int Simulation::muscleCount() const { return static_cast<int>(impl_->muscles.size()); }
+int Simulation::muscleCount() const { return impl_->muscles->muscleCount(); }
 double Simulation::activation(int muscle) const {
-    return impl_->muscles.at(muscle).activation(impl_->state);
+    if (muscle < 0 || muscle >= muscleCount())
+        throw std::out_of_range("activation: no muscle " + std::to_string(muscle));
+    return impl_->muscles->activation(impl_->state, muscle);
 }
 void Simulation::setNeuronSynapse(int neuron, double value) {
-    if (neuron < 0 || neuron >= impl_->pool->size())
+    if (neuron < 0 || neuron >= impl_->muscles->neuronCount())
         throw std::out_of_range("setNeuronSynapse: no neuron " + std::to_string(neuron));
-    impl_->pool->setSynapse(impl_->state, neuron, value);
+    impl_->muscles->setSynapse(impl_->state, neuron, value);
 }
 double Simulation::neuronSynapse(int neuron) const {
-    if (neuron < 0 || neuron >= impl_->pool->size())
+    if (neuron < 0 || neuron >= impl_->muscles->neuronCount())
         throw std::out_of_range("neuronSynapse: no neuron " + std::to_string(neuron));
-    return impl_->pool->synapse(impl_->state, neuron);
+    return impl_->muscles->synapse(impl_->state, neuron);
 }
 
 MuscleState Simulation::muscleState(int muscle) const {
-    const MuscleModel& mm = impl_->muscles.at(muscle);
-    impl_->realize(SimTK::Stage::Velocity);
-    const auto k = mm.kinematics(impl_->matter, impl_->state, true);
+    if (muscle < 0 || muscle >= muscleCount())
+        throw std::out_of_range("muscleState: no muscle " + std::to_string(muscle));
+    const MuscleModel& mm = impl_->muscles->muscle(muscle);
+    const auto motions = impl_->motions();
+    const auto k = impl_->muscles->kinematics(muscle, motions);
     const auto z = mm.law.evaluate(k.length, k.velocity);
     MuscleState out;
     out.length = k.length;
@@ -371,16 +334,30 @@ MuscleState Simulation::muscleState(int muscle) const {
     out.afl = z.afl;
     out.pfl = z.pfl;
     out.fv = z.fv;
-    out.activation = mm.activation(impl_->state);
+    out.activation = activation(muscle);
     out.force = z.force(out.activation);
     // Generalised force of a unit tension = -dL/dq (one u per DOF, qdot = u).
-    SimTK::Vector_<SimTK::SpatialVec> F(impl_->matter.getNumBodies(), SimTK::SpatialVec(Vec3(0), Vec3(0)));
-    mm.applyTension(impl_->matter, impl_->state, k, 1.0, F);
+    SimTK::Vector_<SimTK::SpatialVec> F(impl_->matter.getNumBodies(),
+                                        SimTK::SpatialVec(Vec3(0), Vec3(0)));
+    impl_->muscles->applyTension(muscle, motions, 1.0, F);
     const SimTK::Vector f = impl_->generalized(F);
     const auto free = impl_->unlocked();
     out.momentArms.resize(static_cast<Eigen::Index>(free.size()));
     for (size_t i = 0; i < free.size(); ++i) out.momentArms[i] = f[impl_->dofs[free[i]].u];
     return out;
+}
+
+void Simulation::muscleForces(Eigen::VectorXd& forces, Eigen::VectorXd& activations) const {
+    const int n = muscleCount();
+    forces.resize(n);
+    activations.resize(n);
+    if (n == 0) return;
+    const auto motions = impl_->motions();
+    for (int m = 0; m < n; ++m) {
+        const auto k = impl_->muscles->kinematics(m, motions);
+        activations[m] = activation(m);
+        forces[m] = impl_->muscles->muscle(m).law.force(k.length, k.velocity, activations[m]);
+    }
 }
 
 Eigen::VectorXd Simulation::accelerations() const {
@@ -465,22 +442,40 @@ Snapshot Simulation::snapshot() const {
         const int p = model_.bodies[b].parent;
         if (p != model::kGround) snap.bodies[p].childJointLocations.push_back(joints[b]);
     }
+    const auto motions = impl_->motions();
+    std::vector<Vec3> points;
     for (int m = 0; m < muscleCount(); ++m) {
-        const MuscleModel& mm = impl_->muscles[m];
-        const auto k = mm.kinematics(impl_->matter, s, true);
+        const auto k = impl_->muscles->kinematics(m, motions, &points);
         MuscleSnapshot ms;
         ms.name = model_.muscles[m].name;
-        for (const auto& p : k.points) ms.path.push_back(toEigen(p));
+        for (const auto& p : points) ms.path.push_back(toEigen(p));
         ms.maxForce = model_.muscles[m].params.maxForce;
-        ms.activation = mm.activation(s);
-        ms.force = mm.law.force(k.length, k.velocity, ms.activation);
+        ms.activation = activation(m);
+        ms.force = impl_->muscles->muscle(m).law.force(k.length, k.velocity, ms.activation);
         snap.muscles.push_back(std::move(ms));
     }
     return snap;
 }
 
-void Simulation::saveInitialState() { impl_->initial = impl_->state; }
-void Simulation::resetToInitialState() { impl_->state = impl_->initial; }
+void Simulation::saveInitialState() { *initial_ = setup(); }
+
+void Simulation::resetToInitialState() {
+    const Setup& s = *initial_;
+    bool sameBuild = true;  // the same locks at the same positions: no rebuild needed
+    for (int i = 0; i < dofCount() && sameBuild; ++i)
+        sameBuild = s.locked[i] == isLocked(i) && (!s.locked[i] || s.positions[i] == position(i));
+    if (!sameBuild) {
+        rebuild(s);
+        return;
+    }
+    for (int i = 0; i < dofCount(); ++i) {
+        setPosition(i, s.positions[i]);
+        setVelocity(i, s.velocities[i]);
+    }
+    for (size_t n = 0; n < s.synapses.size(); ++n)
+        setNeuronSynapse(static_cast<int>(n), s.synapses[n]);
+    impl_->state.setTime(s.time);
+}
 
 SimTK::MultibodySystem& Simulation::system() { return impl_->system; }
 const SimTK::MultibodySystem& Simulation::system() const { return impl_->system; }

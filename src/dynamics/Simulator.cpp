@@ -127,16 +127,7 @@ Sample Simulator::sample(const Simulation& sim) {
         s.positions[i] = sim.position(i);
         s.velocities[i] = sim.velocity(i);
     }
-    const int m = sim.muscleCount();
-    s.forces.resize(m);
-    s.activations.resize(m);
-    if (m > 0) {
-        const Snapshot snap = sim.snapshot();
-        for (int i = 0; i < m; ++i) {
-            s.forces[i] = snap.muscles[i].force;
-            s.activations[i] = snap.muscles[i].activation;
-        }
-    }
+    sim.muscleForces(s.forces, s.activations);
     return s;
 }
 

@@ -8,7 +8,7 @@ namespace sinew::physiology {
 
 ZajacState ZajacMuscle::evaluate(double length, double velocity) const {
     ZajacState s;
-    const double cosAlpha = std::cos(p_.pennationAngle);
+    const double cosAlpha = cosAlpha_;
     s.fiberLength = (length - p_.tendonSlackLength) / cosAlpha;
     s.fiberVelocity = velocity;  // inelastic tendon: the seed's L'_F = L'_M
     s.maxShorteningVelocity = p_.optimalFiberLength / p_.timescale;

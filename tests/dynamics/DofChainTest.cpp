@@ -2,6 +2,7 @@
 // DOFs before it; inertia with products and an off-origin COM.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <cmath>
 
@@ -142,5 +143,75 @@ TEST(DofChain, ImpossibleInertiaIsAnError) {
         FAIL() << "expected an error";
     } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("'b'"), std::string::npos) << e.what();
+    }
+}
+
+// A locked DOF is built into the fixed frames beside its neighbours instead of being a
+// mobilizer. Every lock pattern must give the free chain's poses, its mass matrix and
+// gravity forces restricted to the unlocked DOFs, its moment arms, and the accelerations
+// of the free chain's equations with the locked rows and columns struck out.
+TEST(DofChain, LockedDofsFoldIntoTheFixedFramesExactly) {
+    model::Model m;
+    auto parent = body("parent", model::kGround, {0.1, 0.2, -0.1}, 1.3, {0.05, 0.3, -0.02},
+                       inertia6(0.02, 0.03, 0.04, 0.004, -0.003, 0.002));
+    parent.dofs = {trans("ptx", {1, 0, 0}, 0.3), rot("prz", {0, 0, 1}, 0.5),
+                   trans("pty", {0, 1, 0}, -0.2), rot("prx", {1, 0, 0}, 0.4)};
+    auto child = body("child", 0, {0, 0.4, 0}, 0.7, {0.02, 0.15, 0.01},
+                      inertia6(0.01, 0.005, 0.012, 0.001, 0.0005, -0.0008));
+    child.dofs = {rot("cry", {0, 1, 0}, 0.7), trans("cs", {1, 1, 0}, 0.1)};
+    m.bodies = {parent, child};
+    addStandardCurves(m);
+    m.neurons.push_back(neuron("n", 0.4));
+    m.muscles.push_back(zajac("m", 0, 50, 0.3,
+                              {model::PathPoint{model::kGround, {0.3, -0.2, 0.1}, 0},
+                               model::PathPoint{0, {0.05, 0.2, 0.03}, 0},
+                               model::PathPoint{1, {0.02, 0.25, -0.04}, 0}}));
+
+    const Simulation free(m);
+    const int n = free.dofCount();
+    ASSERT_EQ(n, 6);
+    const Eigen::MatrixXd M = free.massMatrix();
+    const Eigen::VectorXd g = free.gravityForces();
+    const Eigen::VectorXd f = M * free.accelerations();  // all generalised forces at rest
+    const Eigen::VectorXd r = free.muscleState(0).momentArms;
+    const Snapshot pose = free.snapshot();
+
+    for (int pattern = 1; pattern < (1 << n); ++pattern) {
+        model::Model locked = m;
+        int k = 0;
+        for (auto& b : locked.bodies)
+            for (auto& d : b.dofs) d.locked = (pattern >> k++) & 1;
+        const Simulation sim(locked);
+        const std::vector<int> u = sim.unlockedDofs();
+        SCOPED_TRACE("lock pattern " + std::to_string(pattern));
+        ASSERT_EQ(static_cast<int>(u.size()), n - __builtin_popcount(pattern));
+
+        const Snapshot s = sim.snapshot();
+        for (size_t b = 0; b < s.bodies.size(); ++b) {
+            EXPECT_LT((s.bodies[b].origin - pose.bodies[b].origin).norm(), 1e-14);
+            EXPECT_LT((s.bodies[b].rotation - pose.bodies[b].rotation).norm(), 1e-14);
+            EXPECT_LT((s.bodies[b].jointLocation - pose.bodies[b].jointLocation).norm(), 1e-14);
+        }
+        EXPECT_NEAR(s.muscles[0].force, pose.muscles[0].force, 1e-12);
+        for (int i = 0; i < n; ++i) EXPECT_EQ(sim.position(i), free.position(i));
+
+        const Eigen::Index nu = static_cast<Eigen::Index>(u.size());
+        Eigen::MatrixXd Muu(nu, nu);
+        Eigen::VectorXd gu(nu), fu(nu), ru(nu);
+        for (Eigen::Index a = 0; a < nu; ++a) {
+            gu[a] = g[u[a]];
+            fu[a] = f[u[a]];
+            ru[a] = r[u[a]];
+            for (Eigen::Index b = 0; b < nu; ++b) Muu(a, b) = M(u[a], u[b]);
+        }
+        if (nu == 0) continue;
+        EXPECT_LT((sim.massMatrix() - Muu).cwiseAbs().maxCoeff(), 1e-13);
+        EXPECT_LT((sim.gravityForces() - gu).cwiseAbs().maxCoeff(), 1e-13);
+        EXPECT_LT((sim.muscleState(0).momentArms - ru).cwiseAbs().maxCoeff(), 1e-13);
+        const Eigen::VectorXd expected = Muu.ldlt().solve(fu);
+        const Eigen::VectorXd a = sim.accelerations();
+        for (Eigen::Index i = 0; i < nu; ++i) EXPECT_NEAR(a[u[i]], expected[i], 1e-11);
+        for (int i = 0; i < n; ++i)
+            if (sim.isLocked(i)) EXPECT_EQ(a[i], 0.0);
     }
 }

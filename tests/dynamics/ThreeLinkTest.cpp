@@ -118,7 +118,7 @@ TEST(ThreeLink, MassMatrixMatchesHandDerivation) {
     EXPECT_LT((M - expected).cwiseAbs().maxCoeff(), 1e-14) << M << "\n\n" << expected;
 }
 
-TEST(ThreeLink, LockAndUnlockWithoutRebuild) {
+TEST(ThreeLink, LockAndUnlockWithoutReloading) {
     Simulation sim(sinew::testing::threeLink(deg(20), deg(20), deg(20)));
     const int l2 = sim.findDof("link2rz");
     sim.setLocked(l2, true);
@@ -153,6 +153,35 @@ TEST(ThreeLink, LockAndUnlockWithoutRebuild) {
     r = Simulator(set).run(sim);
     ASSERT_EQ(r.status, RunStatus::Completed) << r.message;
     EXPECT_LT(sim.position(1), -0.05);
+}
+
+// Locking rebuilds the Simbody system; everything else about the state carries over.
+TEST(ThreeLink, LockingKeepsTheRestOfTheState) {
+    Simulation sim(sinew::testing::threeLinkMuscles(deg(20), deg(-10), deg(30)));
+    sim.setNeuronSynapse(3, 0.6);
+    SimulationSettings set;
+    set.duration = 0.1;
+    ASSERT_EQ(Simulator(set).run(sim).status, RunStatus::Completed);
+    const int l2 = sim.findDof("link2rz");
+    std::vector<double> q, u;
+    for (int i = 0; i < sim.dofCount(); ++i) {
+        q.push_back(sim.position(i));
+        u.push_back(sim.velocity(i));
+    }
+    const double t = sim.time();
+    ASSERT_NE(u[l2], 0.0);
+    sim.setLocked(l2, true);
+    EXPECT_EQ(sim.time(), t);
+    EXPECT_EQ(sim.neuronSynapse(3), 0.6);
+    EXPECT_EQ(sim.activation(3), 0.6);
+    for (int i = 0; i < sim.dofCount(); ++i) {
+        EXPECT_EQ(sim.position(i), q[i]) << sim.dofName(i);
+        EXPECT_EQ(sim.velocity(i), i == l2 ? 0.0 : u[i]) << sim.dofName(i);
+    }
+    sim.setLocked(l2, false);
+    EXPECT_EQ(sim.position(l2), q[l2]);
+    EXPECT_EQ(sim.velocity(l2), 0.0);  // unlocked from rest
+    EXPECT_EQ(sim.velocity(6), u[6]);
 }
 
 TEST(ThreeLink, SetPositionOfLockedDofMovesTheLock) {

@@ -1,8 +1,13 @@
 #pragma once
-// The Simbody system built from a compiled Model: one primitive mobilizer per DOF (Pin for
-// a rotation, Slider for a translation, chained through massless bodies), locked DOFs
-// locked, gravity, one Force::Custom per Zajac muscle whose activation is its motor
+// The Simbody system built from a compiled Model: one primitive mobilizer per unlocked DOF
+// (Pin for a rotation, Slider for a translation, chained through massless bodies), locked
+// DOFs folded into the fixed frames between them (a body with every DOF locked is welded),
+// gravity, and one force element for the Zajac muscles, each activated by its motor
 // neuron's output. Owns the MultibodySystem and the current State.
+//
+// Locked DOFs are built in, not constrained: they cost nothing per step. Locking,
+// unlocking or moving a locked DOF rebuilds the Simbody system (well under a millisecond
+// for the seed's model) and keeps every position, velocity, synapse and the time.
 #include <Eigen/Core>
 #include <memory>
 #include <string>
@@ -49,7 +54,8 @@ public:
     void setPosition(int dof, double q);
     void setVelocity(int dof, double u);
     bool isLocked(int dof) const;
-    void setLocked(int dof, bool locked);  // no rebuild; a locked DOF has zero velocity
+    // A locked DOF has zero velocity. Rebuilds the Simbody system (see above).
+    void setLocked(int dof, bool locked);
     std::vector<int> unlockedDofs() const;  // in state order
 
     // --- Muscles and neurons (indices as in the Model) ---
@@ -59,6 +65,8 @@ public:
     void setNeuronSynapse(int neuron, double value);
     double neuronSynapse(int neuron) const;
     MuscleState muscleState(int muscle) const;
+    // Every muscle's tension (N) and activation at the current state, in Model order.
+    void muscleForces(Eigen::VectorXd& forces, Eigen::VectorXd& activations) const;
 
     // --- Dynamics at the current state ---
     Eigen::VectorXd accelerations() const;          // all DOFs, locked ones 0
@@ -77,8 +85,9 @@ public:
     void saveInitialState();
     void resetToInitialState();
 
-    // For the analyses: the underlying Simbody objects. The State is realised lazily;
-    // call realize() before reading what you need.
+    // For the dynamics layer: the underlying Simbody objects. The State is realised
+    // lazily; realise it before reading what you need. A rebuild (setLocked, moving a
+    // locked DOF, a reset to other locks) replaces them all.
     SimTK::MultibodySystem& system();
     const SimTK::MultibodySystem& system() const;
     const SimTK::SimbodyMatterSubsystem& matter() const;
@@ -88,8 +97,12 @@ public:
 
 private:
     struct Impl;
+    struct Setup;  // what a rebuild carries over: DOF values, locks, synapses, time
+    Setup setup() const;
+    void rebuild(const Setup& s);
     model::Model model_;
     std::unique_ptr<Impl> impl_;
+    std::unique_ptr<Setup> initial_;
 };
 
 }  // namespace sinew::dynamics

@@ -5,6 +5,8 @@
 //   F_M = F_max cos(alpha) (afl(L_F/L_F0) fv(dL_F/V_max) a + pfl(L_F/L_F0) + eta dL_F/V_max)
 // with the curve values afl, pfl, fv clamped at zero (cubic splines ring slightly negative
 // beside their flat stretches; muscle elements only pull).
+#include <cmath>
+
 #include "sinew/model/Model.h"
 #include "sinew/model/NaturalCubicSpline.h"
 
@@ -29,7 +31,7 @@ class ZajacMuscle {
 public:
     ZajacMuscle(const model::ZajacParameters& p, const model::NaturalCubicSpline& afl,
                 const model::NaturalCubicSpline& pfl, const model::NaturalCubicSpline& fv)
-        : p_(p), afl_(&afl), pfl_(&pfl), fv_(&fv) {}
+        : p_(p), cosAlpha_(std::cos(p.pennationAngle)), afl_(&afl), pfl_(&pfl), fv_(&fv) {}
 
     // Everything the force law needs at musculotendon length L_M and rate dL_M.
     ZajacState evaluate(double length, double velocity) const;
@@ -44,6 +46,7 @@ public:
 
 private:
     model::ZajacParameters p_;
+    double cosAlpha_;  // evaluated several times per integrator step
     const model::NaturalCubicSpline* afl_;
     const model::NaturalCubicSpline* pfl_;
     const model::NaturalCubicSpline* fv_;
