@@ -45,6 +45,33 @@ Transform dofTransform(const model::DegreeOfFreedom& d, double q) {
     return Transform(Vec3(axis * q));
 }
 
+// The DOFs a muscle spans: those of the bodies between the bodies of consecutive path
+// points in the tree. Its tension has exactly no moment about any other DOF (such a DOF
+// moves both ends of a segment alike, and the force lies along the segment), so those
+// moment arms are exact zeros instead of rounding noise, which keeps the equilibration's
+// constraint matrix sparse.
+std::vector<bool> spannedDofs(const model::Model& m, const model::Muscle& mu,
+                              const std::vector<int>& dofBody) {
+    auto chain = [&](int b) {  // b and its ancestors, up to ground
+        std::vector<int> out;
+        for (; b != model::kGround; b = m.bodies[b].parent) out.push_back(b);
+        return out;
+    };
+    std::vector<bool> bodySpanned(m.bodies.size(), false);
+    for (size_t k = 1; k < mu.path.size(); ++k) {
+        const std::vector<int> a = chain(mu.path[k - 1].body), b = chain(mu.path[k].body);
+        for (const auto* side : {&a, &b})
+            for (int body : *side) {
+                const auto& other = side == &a ? b : a;
+                if (std::find(other.begin(), other.end(), body) != other.end()) break;  // common
+                bodySpanned[body] = true;
+            }
+    }
+    std::vector<bool> out;
+    for (int body : dofBody) out.push_back(bodySpanned[body]);
+    return out;
+}
+
 }  // namespace
 
 struct Simulation::Setup {
@@ -71,6 +98,7 @@ struct Simulation::Impl {
     SimTK::GeneralForceSubsystem forces{system};
     SimTK::Force::Gravity gravity;
     MuscleForces* muscles = nullptr;  // owned by its Force::Custom
+    std::vector<std::vector<bool>> spans;  // per muscle, per DOF: see spannedDofs
     std::vector<Dof> dofs;            // state order
     std::vector<MobilizedBodyIndex> bodyMobod;        // the mobod carrying the body's mass
     std::vector<MobilizedBodyIndex> bodyParentMobod;  // where its chain starts
@@ -217,6 +245,9 @@ Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
     }
     muscles = new MuscleForces(matter, forces, std::move(muscleBodies), std::move(models),
                                setup.synapses);
+    std::vector<int> dofBody;
+    for (const auto& d : dofs) dofBody.push_back(d.body);
+    for (const auto& mu : m.muscles) spans.push_back(spannedDofs(m, mu, dofBody));
     SimTK::Force::Custom(forces, muscles);
 
     state = system.realizeTopology();
@@ -343,7 +374,9 @@ MuscleState Simulation::muscleState(int muscle) const {
     const SimTK::Vector f = impl_->generalized(F);
     const auto free = impl_->unlocked();
     out.momentArms.resize(static_cast<Eigen::Index>(free.size()));
-    for (size_t i = 0; i < free.size(); ++i) out.momentArms[i] = f[impl_->dofs[free[i]].u];
+    const std::vector<bool>& spans = impl_->spans[muscle];
+    for (size_t i = 0; i < free.size(); ++i)
+        out.momentArms[i] = spans[free[i]] ? f[impl_->dofs[free[i]].u] : 0.0;
     return out;
 }
 

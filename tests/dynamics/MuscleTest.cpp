@@ -106,6 +106,32 @@ TEST(Muscles, MomentArmsMatchFiniteDifferences) {
     EXPECT_EQ(r12[2], 0.0);
 }
 
+// A DOF above both ends of a muscle moves them alike: exactly no moment arm, not the
+// rounding noise of J^T F (which would make the equilibration's constraint matrix dense).
+TEST(Muscles, MomentArmsAboutDofsAMuscleDoesNotSpanAreExactlyZero) {
+    Simulation sim(threeLinkMuscles(deg(23), deg(-41), deg(67)));
+    for (int base = 0; base < 6; ++base) sim.setLocked(base, false);
+    sim.setPosition(3, 0.3);
+    sim.setPosition(5, -0.7);
+    ASSERT_EQ(sim.unlockedDofs().size(), 9u);
+    const auto arms = [&](const char* muscle) {
+        for (int i = 0; i < sim.muscleCount(); ++i)
+            if (sim.model().muscles[i].name == muscle) return sim.muscleState(i).momentArms;
+        ADD_FAILURE() << muscle;
+        return Eigen::VectorXd();
+    };
+    const Eigen::VectorXd r3 = arms("MuscleLink3A"), r23 = arms("MuscleLink23B"),
+                          r1 = arms("MuscleLink1B");
+    for (int d = 0; d < 8; ++d) EXPECT_EQ(r3[d], 0.0) << sim.dofName(d);
+    EXPECT_NE(r3[8], 0.0);
+    for (int d = 0; d < 7; ++d) EXPECT_EQ(r23[d], 0.0) << sim.dofName(d);
+    EXPECT_NE(r23[7], 0.0);
+    EXPECT_NE(r23[8], 0.0);
+    for (int d = 0; d < 6; ++d) EXPECT_EQ(r1[d], 0.0) << sim.dofName(d);
+    EXPECT_NE(r1[6], 0.0);
+    EXPECT_EQ(r1[7], 0.0);
+}
+
 TEST(Muscles, MomentArmsOnlyForUnlockedDofs) {
     Simulation sim(threeLinkMuscles(deg(20), deg(20), deg(20)));
     sim.setLocked(7, true);
