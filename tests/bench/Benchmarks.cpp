@@ -5,10 +5,15 @@
 //                          cost on a 2-variable QP, to compare against the problem's size)
 //   equilibrate            the whole equilibration (build, solve, set synapses), no stability
 //   equilibrate_stability  equilibration plus the stability analysis (the seed's F6)
+//   derivatives            one evaluation of the equations of motion (Simbody's realisation
+//                          through accelerations, muscles included): what each integrator
+//                          stage costs (Runge-Kutta-Merson makes about 5 per step)
 //   simulate               the model falling from its posture with the file's activations,
 //                          default integrator and accuracy; counter rtf = model s / wall s
 //   simulate_cpodes        the same with Simbody's implicit CPodes integrator
 //   render_720p            snapshot + scene + one 1280x720 frame (the GUI's per-frame work)
+//   render_720p_moving     the same at one sample per pixel, as the viewport draws while the
+//                          camera moves or a simulation plays
 //   render_1080p_png       snapshot + scene + one 1920x1080 frame + PNG encoding
 // Times are wall-clock (UseRealTime): the renderer's llvmpipe works on several threads.
 #include "Benchmarks.h"
@@ -165,6 +170,18 @@ void equilibrate(benchmark::State& state, const BenchModel& m, bool withStabilit
     }
 }
 
+void derivatives(benchmark::State& state, const BenchModel& m) {
+    auto sim = postured(m);
+    const int dof = sim->unlockedDofs().front();
+    const double q = sim->position(dof);
+    long k = 0;
+    for (auto _ : state) {
+        // A new position each time, so nothing cached is reused (as between integrator stages).
+        sim->setPosition(dof, q + 1e-9 * static_cast<double>(++k & 1));
+        benchmark::DoNotOptimize(sim->accelerations());
+    }
+}
+
 void simulate(benchmark::State& state, const BenchModel& m, double modelSeconds,
               const std::string& integrator, double accuracy = 0) {
     auto sim = postured(m);
@@ -217,7 +234,8 @@ RenderSetup renderSetup(const BenchModel& m) {
     return r;
 }
 
-void renderFrame(benchmark::State& state, const BenchModel& m, int width, int height, bool png) {
+void renderFrame(benchmark::State& state, const BenchModel& m, int width, int height, bool png,
+                 int supersampling = 0) {
     RenderSetup r = renderSetup(m);
     if (!r.error.empty()) {
         state.SkipWithError(r.error.c_str());
@@ -238,7 +256,9 @@ void renderFrame(benchmark::State& state, const BenchModel& m, int width, int he
         const render::Scene scene = render::buildScene(r.sim->snapshot(), r.prefs);
         const render::Camera camera = render::defaultCamera(scene, aspect);
         const auto t1 = Clock::now();
-        const render::Image image = r.renderer->render(scene, camera, width, height);
+        render::RenderOptions options;
+        options.supersampling = supersampling;
+        const render::Image image = r.renderer->render(scene, camera, width, height, options);
         if (png) {
             const auto t2 = Clock::now();
             const std::vector<std::uint8_t> encoded = render::encodePng(image);
@@ -283,6 +303,10 @@ void registerBenchmarks(bool fullChainSimulations) {
         benchmark::RegisterBenchmark(("equilibrate_stability/" + m.name).c_str(),
                                      [&m](benchmark::State& s) { equilibrate(s, m, true); })
             ->Unit(kMillisecond)->UseRealTime();
+    for (const BenchModel& m : all)
+        benchmark::RegisterBenchmark(("derivatives/" + m.name).c_str(),
+                                     [&m](benchmark::State& s) { derivatives(s, m); })
+            ->Unit(benchmark::kMicrosecond)->UseRealTime();
     // One model second each, except the explicit integrator on the 100-link chain: its step
     // is bound by the chain's fastest mode (about -1.6e5 /s), so a model second takes about
     // 13 minutes; it runs 0.01 s unless asked for the full second. The chains' runs take
@@ -315,6 +339,11 @@ void registerBenchmarks(bool fullChainSimulations) {
     const BenchModel& ten = all.front();
     benchmark::RegisterBenchmark("render_720p/ten_muscle",
                                  [&ten](benchmark::State& s) { renderFrame(s, ten, 1280, 720, false); })
+        ->Unit(kMillisecond)->UseRealTime();
+    // What the GUI viewport draws while the camera moves or a simulation plays (one sample
+    // per pixel); it redraws the anti-aliased frame above once things settle.
+    benchmark::RegisterBenchmark("render_720p_moving/ten_muscle",
+                                 [&ten](benchmark::State& s) { renderFrame(s, ten, 1280, 720, false, 1); })
         ->Unit(kMillisecond)->UseRealTime();
     benchmark::RegisterBenchmark("render_1080p_png/ten_muscle",
                                  [&ten](benchmark::State& s) { renderFrame(s, ten, 1920, 1080, true); })

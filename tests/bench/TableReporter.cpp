@@ -24,6 +24,7 @@ const std::map<std::string, Target>& targets() {
         {"simulate/ten_muscle", {Target::MinRtf, 200}},
         {"render_1080p_png/ten_muscle", {Target::MaxMs, 150}},
         {"render_720p/ten_muscle", {Target::MaxMs, 33}},
+        {"render_720p_moving/ten_muscle", {Target::MaxMs, 33}},
     };
     return t;
 }
