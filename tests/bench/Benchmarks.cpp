@@ -309,7 +309,7 @@ void registerBenchmarks(bool fullChainSimulations) {
             ->Unit(benchmark::kMicrosecond)->UseRealTime();
     // One model second each, except the explicit integrator on the 100-link chain: its step
     // is bound by the chain's fastest mode (about -1.6e5 /s), so a model second takes about
-    // 13 minutes; it runs 0.01 s unless asked for the full second. The chains' runs take
+    // 5 minutes; it runs 0.01 s unless asked for the full second. The chains' runs take
     // seconds to minutes: one iteration each.
     for (const BenchModel& m : all) {
         const double t = (m.links >= 100 && !fullChainSimulations) ? 0.01 : 1.0;

@@ -2,7 +2,7 @@
 // (--benchmark_filter=..., --benchmark_format=json); besides those:
 //   --table        print one plain-text table at the end (tools/bench.sh uses this)
 //   --full-chains  simulate the 100-link chain a whole model second with the explicit
-//                  integrator too (about 13 minutes) instead of 0.01 s
+//                  integrator too (about 5 minutes) instead of 0.01 s
 #include <benchmark/benchmark.h>
 
 #include <cstring>
