@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -70,6 +71,50 @@ Recording makeRecording(const model::Model& model, const std::vector<Sample>& sa
         rec.rows.push_back(std::move(row));
     }
     return rec;
+}
+
+bool samplesFromRecording(const model::Model& model, const Recording& rec,
+                          std::vector<Sample>& out, std::string* error) {
+    auto fail = [&](const std::string& message) {
+        if (error) *error = message;
+        return false;
+    };
+    // The column of every entry of a Sample, in makeRecording's order.
+    const std::vector<std::string> wanted = recordingColumns(model);
+    std::vector<int> at;
+    for (const auto& name : wanted) {
+        const int c = rec.column(name);
+        if (c < 0) return fail("the samples have no column '" + name + "'");
+        at.push_back(c);
+    }
+    const auto order = model.dofOrder();
+    const auto nd = static_cast<Eigen::Index>(order.size());
+    const auto nm = static_cast<Eigen::Index>(model.muscles.size());
+    std::vector<Sample> samples;
+    samples.reserve(rec.rows.size());
+    for (size_t r = 0; r < rec.rows.size(); ++r) {
+        const auto& row = rec.rows[r];
+        if (row.size() != rec.columns.size())
+            return fail("sample " + std::to_string(r + 1) + " has " + std::to_string(row.size()) +
+                        " values for " + std::to_string(rec.columns.size()) + " columns");
+        for (size_t k = 0; k < at.size(); ++k)
+            if (!std::isfinite(row[at[k]]))
+                return fail("sample " + std::to_string(r + 1) + ": " + wanted[k] + " is not a number");
+        Sample s;
+        s.time = row[at[0]];
+        if (!samples.empty() && !(s.time > samples.back().time))
+            return fail("sample " + std::to_string(r + 1) + ": the time does not increase");
+        s.positions.resize(nd);
+        s.velocities.resize(nd);
+        s.forces.resize(nm);
+        s.activations.resize(nm);
+        int k = 1;
+        for (Eigen::VectorXd* v : {&s.positions, &s.velocities, &s.forces, &s.activations})
+            for (Eigen::Index i = 0; i < v->size(); ++i) (*v)[i] = row[at[k++]];
+        samples.push_back(std::move(s));
+    }
+    out = std::move(samples);
+    return true;
 }
 
 std::string toCsv(const Recording& rec) {

@@ -444,6 +444,7 @@ double Simulation::potentialEnergy() const {
 }
 
 double Simulation::time() const { return impl_->state.getTime(); }
+void Simulation::setTime(double t) { impl_->state.setTime(t); }
 
 Snapshot Simulation::snapshot() const {
     impl_->realize(SimTK::Stage::Velocity);

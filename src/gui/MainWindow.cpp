@@ -12,6 +12,7 @@
 #include <QMessageBox>
 #include <QProgressBar>
 #include <QSettings>
+#include <QSlider>
 #include <QStatusBar>
 #include <QToolBar>
 #include <QUndoView>
@@ -96,6 +97,8 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
                             tr("%1 was refused; the old value is kept.\n\n%2").arg(label, why));
     });
     connect(controller_, &SimulationController::timeChanged, this, &MainWindow::updateTime);
+    connect(controller_, &SimulationController::samplesChanged, this, &MainWindow::updateActions);
+    connect(controller_, &SimulationController::sampleShown, this, &MainWindow::updateTimeline);
     connect(controller_, &SimulationController::stateChanged, this, [this] {
         updateActions();
         const bool running = controller_->isRunning();
@@ -257,6 +260,11 @@ void MainWindow::createMenus() {
     reset->setIcon(style()->standardIcon(QStyle::SP_MediaSkipBackward));
     reset->setToolTip(tr("Back to the state before the run (Ctrl+R)"));
     connect(reset, &QAction::triggered, controller_, &SimulationController::reset);
+    QAction* replay = addAction(sim, QStringLiteral("Replay"), tr("Re&play Samples"),
+                                QKeySequence(Qt::SHIFT | Qt::Key_F5));
+    replay->setIcon(style()->standardIcon(QStyle::SP_MediaSeekBackward));
+    replay->setToolTip(tr("Show the samples again from the one on the timeline (Shift+F5)"));
+    connect(replay, &QAction::triggered, controller_, &SimulationController::replay);
     sim->addSeparator();
     QAction* realTime = addAction(sim, QStringLiteral("RealTime"), tr("Play in Real &Time"));
     realTime->setCheckable(true);
@@ -271,7 +279,7 @@ void MainWindow::createMenus() {
     QAction* stability = addAction(tools, QStringLiteral("Stability"), tr("&Stability Analysis"),
                                    QKeySequence(Qt::SHIFT | Qt::Key_F6));
     connect(stability, &QAction::triggered, this, &MainWindow::analyzeStability);
-    modelActions_ << run << pause << step << reset << equilibrate << stability;
+    modelActions_ << run << pause << step << reset << replay << equilibrate << stability;
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
     connect(addAction(help, QStringLiteral("About"), tr("&About Sinew")), &QAction::triggered, this,
@@ -300,6 +308,14 @@ void MainWindow::createToolBar() {
     time_->setMinimumWidth(110);
     time_->setToolTip(tr("Simulated time of the state shown"));
     bar->addWidget(time_);
+    timeline_ = new QSlider(Qt::Horizontal, bar);
+    timeline_->setObjectName(QStringLiteral("Timeline"));
+    timeline_->setMinimumWidth(200);
+    timeline_->setToolTip(tr("The samples of the runs since the last reset (or of the opened "
+                             "file): drag to show one"));
+    bar->addWidget(timeline_);
+    connect(timeline_, &QSlider::valueChanged, controller_, &SimulationController::showSample);
+    bar->addAction(action(QStringLiteral("Replay")));
     bar->addAction(action(QStringLiteral("RealTime")));
     bar->addSeparator();
     bar->addAction(action(QStringLiteral("Equilibrate")));
@@ -321,6 +337,11 @@ void MainWindow::updateActions() {
     action(QStringLiteral("Run"))->setEnabled(model && !running);
     action(QStringLiteral("Pause"))->setEnabled(running);
     action(QStringLiteral("Step"))->setEnabled(model && !running);
+    const bool replaying = controller_->isReplaying();
+    action(QStringLiteral("Pause"))->setEnabled(running || replaying);
+    const int samples = static_cast<int>(controller_->samples().size());
+    action(QStringLiteral("Replay"))->setEnabled(model && !running && !replaying && samples > 1);
+    updateTimeline();
     action(QStringLiteral("ExportResults"))->setEnabled(model && !controller_->samples().empty());
     duration_->setEnabled(model);
 }
@@ -331,6 +352,15 @@ void MainWindow::updateTime() {
     duration_->setValue(controller_->duration() > 0 ? controller_->duration() : 1.0);
     if (!controller_->isRunning())
         action(QStringLiteral("ExportResults"))->setEnabled(session_->hasModel() && !controller_->samples().empty());
+}
+
+void MainWindow::updateTimeline() {
+    if (!timeline_) return;
+    const int n = static_cast<int>(controller_->samples().size());
+    const QSignalBlocker block(timeline_);  // following the controller is not a request
+    timeline_->setRange(0, std::max(0, n - 1));
+    timeline_->setValue(std::max(0, controller_->shownSample()));
+    timeline_->setEnabled(session_->hasModel() && n > 1 && !controller_->isRunning());
 }
 
 void MainWindow::durationEdited() {

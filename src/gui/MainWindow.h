@@ -12,6 +12,7 @@ class QDoubleSpinBox;
 class QLabel;
 class QMenu;
 class QProgressBar;
+class QSlider;
 
 namespace sinew::gui {
 
@@ -50,6 +51,7 @@ public:
     QAction* action(const QString& name) const;
     QDoubleSpinBox* durationBox() const { return duration_; }
     QLabel* timeLabel() const { return time_; }
+    QSlider* timeline() const { return timeline_; }
     void setPrompts(std::shared_ptr<UserPrompts> prompts);
 
     // Opens a body file. A file that fails to load shows its diagnostics in the log and the
@@ -81,6 +83,7 @@ private:
     void updateTitle();
     void updateActions();
     void updateTime();
+    void updateTimeline();
     void updateRecentMenu();
     void addRecentFile(const QString& path);
     // Asks about unsaved changes; false when the user cancelled.
@@ -109,6 +112,7 @@ private:
     QMenu* recentMenu_ = nullptr;
     QDoubleSpinBox* duration_ = nullptr;
     QLabel* time_ = nullptr;
+    QSlider* timeline_ = nullptr;
     QProgressBar* progress_ = nullptr;
     QList<QAction*> modelActions_;  // enabled only while a model is open
 };

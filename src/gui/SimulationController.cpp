@@ -1,6 +1,8 @@
 #include "SimulationController.h"
 
+#include <QDateTime>
 #include <QThread>
+#include <QTimer>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -56,6 +58,9 @@ SimulationController::SimulationController(ModelSession* session, QObject* paren
             Qt::DirectConnection);
     connect(session_, &ModelSession::simulationRebuilt, this,
             &SimulationController::onSimulationRebuilt);
+    // After simulationRebuilt (which clears the samples): a file brings its own.
+    connect(session_, &ModelSession::modelReplaced, this,
+            [this] { loadDocumentRecording(); });
 }
 
 SimulationController::~SimulationController() { stop(); }
@@ -84,14 +89,116 @@ void SimulationController::setState(State s) {
 }
 
 void SimulationController::onSimulationRebuilt() {
+    stopReplay();
     samples_.clear();
+    shown_ = -1;
     target_ = 0;
     setState(State::Idle);
+    emit samplesChanged();
     emit timeChanged(time());
     emit progress(0);
 }
 
+bool SimulationController::loadDocumentRecording() {
+    const io::Document* doc = session_->document();
+    const model::Model* m = session_->model();
+    if (!doc || !m || isRunning()) return false;
+    dynamics::Recording rec;
+    std::string why;
+    if (!dynamics::readDynamic(*doc, rec, &why)) {
+        if (doc->root() && io::firstChild(doc->root(), "Dynamic"))  // one, but unusable
+            emit logMessage(tr("%1: warning: the samples in <Dynamic> cannot be shown: %2")
+                                .arg(session_->filePath(), QString::fromStdString(why)));
+        return false;
+    }
+    std::vector<dynamics::Sample> samples;
+    if (!dynamics::samplesFromRecording(*m, rec, samples, &why)) {
+        emit logMessage(tr("%1: warning: the samples in <Dynamic> do not fit this model (%2); "
+                           "they stay in the file but cannot be shown")
+                            .arg(session_->filePath(), QString::fromStdString(why)));
+        return false;
+    }
+    if (samples.empty()) return false;
+    samples_ = std::move(samples);
+    shown_ = -1;
+    // The Document's state is where the recorded run started: show that sample.
+    const double t = time();
+    for (int i = 0; i < static_cast<int>(samples_.size()); ++i)
+        if (std::abs(samples_[i].time - t) < 1e-12) shown_ = i;
+    setState(State::Finished);
+    emit samplesChanged();
+    emit sampleShown(shown_);
+    emit logMessage(tr("%1: %2 samples from t = %3 s to %4 s; drag the timeline or Replay "
+                       "(Shift+F5) to show them")
+                        .arg(session_->filePath())
+                        .arg(samples_.size())
+                        .arg(samples_.front().time)
+                        .arg(samples_.back().time));
+    return true;
+}
+
+void SimulationController::showSample(int index) {
+    dynamics::Simulation* sim = session_->simulation();
+    if (!sim || isRunning() || index < 0 || index >= static_cast<int>(samples_.size())) return;
+    const dynamics::Sample& s = samples_[index];
+    if (s.positions.size() != sim->dofCount()) return;
+    for (int i = 0; i < sim->dofCount(); ++i) {
+        sim->setPosition(i, s.positions[i]);
+        sim->setVelocity(i, s.velocities[i]);
+    }
+    sim->setTime(s.time);
+    shown_ = index;
+    session_->simulationStateChanged();
+    if (state_ == State::Idle) setState(State::Finished);
+    emit sampleShown(index);
+    emit timeChanged(time());
+}
+
+void SimulationController::replay() {
+    if (isRunning() || isReplaying() || samples_.size() < 2) return;
+    if (shown_ < 0 || shown_ >= static_cast<int>(samples_.size()) - 1) showSample(0);
+    replayFromTime_ = samples_[shown_].time;
+    replayStartMs_ = QDateTime::currentMSecsSinceEpoch();
+    replayTimer_ = new QTimer(this);
+    replayTimer_->setInterval(16);  // about one frame
+    connect(replayTimer_, &QTimer::timeout, this, &SimulationController::replayTick);
+    replayTimer_->start();
+    emit stateChanged(state_);  // the actions follow isReplaying()
+}
+
+void SimulationController::replayTick() {
+    const int last = static_cast<int>(samples_.size()) - 1;
+    int next = shown_ + 1;
+    if (realTime_) {  // the last sample whose time has come
+        const double due =
+            replayFromTime_ + 1e-3 * static_cast<double>(QDateTime::currentMSecsSinceEpoch() - replayStartMs_);
+        next = shown_;
+        while (next < last && samples_[next + 1].time <= due) ++next;
+    }
+    if (next > shown_) showSample(std::min(next, last));
+    if (shown_ >= last) stopReplay();
+}
+
+void SimulationController::stopReplay() {
+    if (!replayTimer_) return;
+    replayTimer_->stop();
+    replayTimer_->deleteLater();
+    replayTimer_ = nullptr;
+    emit stateChanged(state_);
+}
+
+void SimulationController::dropSamplesAfterShown() {
+    const int n = static_cast<int>(samples_.size());
+    if (shown_ < 0 || shown_ >= n - 1) return;
+    emit logMessage(tr("continuing from t = %1 s: the %2 later samples are dropped")
+                        .arg(samples_[shown_].time)
+                        .arg(n - 1 - shown_));
+    samples_.resize(shown_ + 1);
+    emit samplesChanged();
+}
+
 void SimulationController::run() {
+    stopReplay();
     if (isRunning() || !session_->simulation()) return;
     const double t = time();
     if (state_ == State::Idle || state_ == State::Finished || target_ <= t + 1e-12)
@@ -99,11 +206,15 @@ void SimulationController::run() {
     start(target_ - t, realTime_);
 }
 
-void SimulationController::pause() { stop(); }
+void SimulationController::pause() {
+    stopReplay();
+    stop();
+}
 
 void SimulationController::start(double duration, bool paced) {
     std::unique_ptr<dynamics::Simulation> sim = session_->borrowSimulation();
     if (!sim) return;
+    dropSamplesAfterShown();
     running_ = std::move(sim);
     dynamics::SimulationSettings s = settings();
     s.duration = duration;
@@ -158,6 +269,9 @@ void SimulationController::deliver() {
         if (!samples_.empty() && std::abs(samples_.back().time - p.sample.time) < 1e-12) continue;
         samples_.push_back(p.sample);
     }
+    shown_ = static_cast<int>(samples_.size()) - 1;
+    emit samplesChanged();
+    emit sampleShown(shown_);
     const Pending& last = batch.back();
     session_->showLiveState(last.snapshot, toVector(last.sample.positions));
     emit timeChanged(last.sample.time);
@@ -190,9 +304,11 @@ void SimulationController::finish() {
 }
 
 void SimulationController::step() {
+    stopReplay();
     if (isRunning()) return;
     dynamics::Simulation* sim = session_->simulation();
     if (!sim) return;
+    dropSamplesAfterShown();
     const double t = time();
     if (state_ == State::Idle || state_ == State::Finished || target_ <= t + 1e-12)
         target_ = t + duration();
@@ -202,6 +318,9 @@ void SimulationController::step() {
     for (const auto& sample : r.samples)
         if (samples_.empty() || std::abs(samples_.back().time - sample.time) >= 1e-12)
             samples_.push_back(sample);
+    shown_ = static_cast<int>(samples_.size()) - 1;
+    emit samplesChanged();
+    emit sampleShown(shown_);
     lastStatus_ = r.status;
     if (r.status == dynamics::RunStatus::Failed)
         emit logMessage(runSummary(session_->filePath(), r, s, *sim));
@@ -212,12 +331,14 @@ void SimulationController::step() {
 }
 
 void SimulationController::reset() {
+    stopReplay();
     stop();
-    if (session_->atDocumentState()) {
+    if (session_->atDocumentState())
         onSimulationRebuilt();
-        return;
-    }
-    session_->resetSimulation();  // emits simulationRebuilt
+    else
+        session_->resetSimulation();  // emits simulationRebuilt
+    // An unedited .nmco keeps its samples.
+    if (!session_->isModified()) loadDocumentRecording();
 }
 
 }  // namespace sinew::gui

@@ -3,6 +3,11 @@
 // worker borrows the session's Simulation for the run and reports every sample; the view
 // shows the latest one (paced to real time unless that is switched off), so the window stays
 // responsive. Reset restores the state the Document holds (the state before the run).
+//
+// The samples (those of the runs since the last reset, or those of an opened file's
+// <Dynamic> element) can be shown one by one (the timeline) or replayed: showing a sample
+// puts the Simulation in that sample's state, so every tool (F6, stability, screenshots)
+// works on what is shown, and a run from there drops the samples after it.
 #include <QObject>
 #include <QString>
 #include <atomic>
@@ -14,6 +19,7 @@
 #include "sinew/dynamics/Simulator.h"
 
 class QThread;
+class QTimer;
 
 namespace sinew::gui {
 
@@ -48,6 +54,12 @@ public:
     dynamics::Recording recording() const;
     // The last run's status and message.
     dynamics::RunStatus lastStatus() const { return lastStatus_; }
+    // Index into samples() of the state shown, -1 when it is none of them.
+    int shownSample() const { return shown_; }
+    bool isReplaying() const { return replayTimer_ != nullptr; }
+    // Takes the samples of the Document's <Dynamic> element (an .nmco file), when it has
+    // one that fits the model; says in the log what it did. False when there were none.
+    bool loadDocumentRecording();
 
 public slots:
     void run();
@@ -57,6 +69,12 @@ public slots:
     void reset();
     // Stops a running worker and waits for it (the Simulation returns to the session).
     void stop();
+    // Puts the Simulation in the state of samples()[index] (not while running).
+    void showSample(int index);
+    // Shows the samples from the one shown to the last, paced by simulated time when real
+    // time is on, else one per frame. Pause stops it.
+    void replay();
+    void stopReplay();
 
 signals:
     void stateChanged(sinew::gui::SimulationController::State state);
@@ -64,6 +82,9 @@ signals:
     // Fraction (0..1) of the current run done.
     void progress(double fraction);
     void logMessage(const QString& text);
+    // samples() changed (a run added some, a reset cleared them, a file brought some).
+    void samplesChanged();
+    void sampleShown(int index);
 
 private:
     struct Pending {
@@ -76,12 +97,21 @@ private:
     void finish();             // GUI thread: the worker is done
     void setState(State s);
     void onSimulationRebuilt();
+    void replayTick();
+    // Before a run or step from a sample that is not the last: drops the later ones.
+    void dropSamplesAfterShown();
 
     ModelSession* session_;
     State state_ = State::Idle;
     bool realTime_ = true;
     std::vector<dynamics::Sample> samples_;
     dynamics::RunStatus lastStatus_ = dynamics::RunStatus::Completed;
+    int shown_ = -1;
+
+    // The replay in progress.
+    QTimer* replayTimer_ = nullptr;
+    double replayFromTime_ = 0;      // simulated time where it started
+    qint64 replayStartMs_ = 0;       // wall clock (ms since epoch) when it started
 
     // The run in progress.
     QThread* thread_ = nullptr;

@@ -1,6 +1,8 @@
 // Recording: the CSV and .nmco (Dynamic element) forms round-trip exactly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -119,4 +121,55 @@ TEST(Recording, MalformedDynamicIsAnError) {
     std::string error;
     EXPECT_FALSE(readDynamic(doc, r, &error));
     EXPECT_NE(error.find("multiple"), std::string::npos) << error;
+}
+
+TEST(Recording, SamplesComeBackExactlyInAnyColumnOrder) {
+    const model::Model m = threeLinkMuscles(0.3, -0.2, 0.1);
+    Simulation sim(m);
+    SimulationSettings set;
+    set.duration = 0.05;
+    const auto run = Simulator(set).run(sim);
+    ASSERT_EQ(run.status, RunStatus::Completed);
+    Recording rec = makeRecording(m, run.samples);
+    // Reverse the columns (and every row with them), and add one nobody asked for.
+    std::reverse(rec.columns.begin(), rec.columns.end());
+    rec.columns.push_back("Extra");
+    for (auto& row : rec.rows) {
+        std::reverse(row.begin(), row.end());
+        row.push_back(42);
+    }
+    std::vector<Sample> back;
+    std::string error;
+    ASSERT_TRUE(samplesFromRecording(m, rec, back, &error)) << error;
+    ASSERT_EQ(back.size(), run.samples.size());
+    for (size_t i = 0; i < back.size(); ++i) {
+        EXPECT_EQ(back[i].time, run.samples[i].time);
+        EXPECT_EQ(back[i].positions, run.samples[i].positions);
+        EXPECT_EQ(back[i].velocities, run.samples[i].velocities);
+        EXPECT_EQ(back[i].forces, run.samples[i].forces);
+        EXPECT_EQ(back[i].activations, run.samples[i].activations);
+    }
+}
+
+TEST(Recording, SamplesThatDoNotFitTheModelAreRefused) {
+    const model::Model m = threeLinkMuscles(0, 0, 0);
+    const Recording good = shortRun();
+    std::vector<Sample> out;
+    std::string error;
+
+    Recording missing = good;
+    missing.columns[missing.column("link2rz_velocity")] = "renamed";
+    EXPECT_FALSE(samplesFromRecording(m, missing, out, &error));
+    EXPECT_NE(error.find("'link2rz_velocity'"), std::string::npos) << error;
+
+    Recording backwards = good;
+    std::swap(backwards.rows[1], backwards.rows[2]);
+    EXPECT_FALSE(samplesFromRecording(m, backwards, out, &error));
+    EXPECT_NE(error.find("sample 3: the time does not increase"), std::string::npos) << error;
+
+    Recording nan = good;
+    nan.rows[1][nan.column("MuscleLink2A_force")] = std::nan("");
+    EXPECT_FALSE(samplesFromRecording(m, nan, out, &error));
+    EXPECT_NE(error.find("sample 2: MuscleLink2A_force is not a number"), std::string::npos) << error;
+    EXPECT_TRUE(out.empty());  // untouched by the failures
 }

@@ -31,3 +31,5 @@ sinew_gui_test(RenderingTest musclePreferenceChangesPixels preferencesCancelRest
 sinew_gui_test(FilesTest
   brokenFileKeepsCurrentModel unsavedChangesAreAskedAbout saveKeepsEditsAndIsAtomic
   simulationResultsExportAndReopen recentFilesRemembered commandLineHelp)
+sinew_gui_test(TimelineTest scrubReplayAndRunOn nmcoOpensWithItsSamples
+  nmcoThatDoesNotFitTheModelIsOpenedWithoutSamples)

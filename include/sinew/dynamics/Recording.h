@@ -33,6 +33,12 @@ struct Recording {
 
 std::vector<std::string> recordingColumns(const model::Model& model);
 Recording makeRecording(const model::Model& model, const std::vector<Sample>& samples);
+// The samples a Recording holds, for `model` (the inverse of makeRecording). Columns are
+// matched by name, ignoring case, so their order does not matter and extra columns are
+// ignored. False with a message when a column the model needs is missing, a value is not a
+// number or the times do not increase.
+bool samplesFromRecording(const model::Model& model, const Recording& rec,
+                          std::vector<Sample>& out, std::string* error);
 
 // Numbers are written in their shortest round-trip form, so reading gives the same doubles.
 std::string toCsv(const Recording& rec);

@@ -78,6 +78,7 @@ public:
     double kineticEnergy() const;
     double potentialEnergy() const;  // gravity only
     double time() const;
+    void setTime(double t);  // e.g. to show a recorded sample
 
     Snapshot snapshot() const;
 
