@@ -6,11 +6,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <iomanip>
-#include <sstream>
 #include <thread>
 
 #include "ModelSession.h"
+#include "sinew/dynamics/RunSummary.h"
 
 namespace sinew::gui {
 
@@ -18,35 +17,16 @@ namespace {
 
 std::vector<double> toVector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
-// What `sinew simulate FILE` prints for a run (its text form), for the log window.
+// What `sinew simulate FILE` prints for a run, for the log window (with the reason first
+// when it did not complete).
 QString runSummary(const QString& file, const dynamics::SimulationResult& result,
                    const dynamics::SimulationSettings& settings, const dynamics::Simulation& sim) {
-    const char* status = result.status == dynamics::RunStatus::Completed ? "completed"
-                         : result.status == dynamics::RunStatus::Stopped ? "stopped"
-                                                                          : "failed";
-    const double simulated =
-        result.samples.empty() ? 0.0 : result.samples.back().time - result.samples.front().time;
-    const double rtf = result.wallSeconds > 0 ? simulated / result.wallSeconds : 0.0;
-    std::ostringstream s;
+    QString text;
     if (result.status != dynamics::RunStatus::Completed && !result.message.empty())
-        s << file.toStdString() << ": " << (result.status == dynamics::RunStatus::Failed ? "error: " : "")
-          << result.message << "\n";
-    s << file.toStdString() << ": " << status << ", " << simulated << " s simulated in "
-      << result.samples.size() << " samples (" << result.steps << " integrator steps, "
-      << settings.integrator << ", accuracy " << settings.accuracy << ")\n";
-    s << "final state at t = " << sim.time() << " s:\n";
-    const std::vector<int> unlocked = sim.unlockedDofs();
-    std::size_t width = 4;
-    for (int d : unlocked) width = std::max(width, sim.dofName(d).size());
-    for (int d : unlocked) {
-        const bool rot = sim.isRotation(d);
-        s << "  " << std::left << std::setw(static_cast<int>(width)) << sim.dofName(d) << std::right
-          << "  position " << std::setw(13) << sim.position(d) << (rot ? " rad  " : " m    ")
-          << " velocity " << std::setw(13) << sim.velocity(d) << (rot ? " rad/s" : " m/s") << "\n";
-    }
-    if (unlocked.empty()) s << "  (every degree of freedom is locked)\n";
-    s << "wall time " << result.wallSeconds << " s, real-time factor " << rtf;
-    return QString::fromStdString(s.str());
+        text = file + ": " + (result.status == dynamics::RunStatus::Failed ? "error: " : "") +
+               QString::fromStdString(result.message) + "\n";
+    return text + QString::fromStdString(
+                      dynamics::formatRunSummary(file.toStdString(), result, settings, sim));
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "sinew/model/Compiler.h"
+#include "sinew/model/ClosestName.h"
 
 #include "sinew/io/Document.h"
 
@@ -17,35 +18,6 @@ using tinyxml2::XMLElement;
 using io::equalsIgnoreCase;
 
 namespace {
-
-// Edit distance, case-insensitive, for "did you mean" hints.
-int editDistance(const std::string& a0, const std::string& b0) {
-    const std::string a = io::toLower(a0), b = io::toLower(b0);
-    std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
-    for (size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
-    for (size_t i = 1; i <= a.size(); ++i) {
-        cur[0] = static_cast<int>(i);
-        for (size_t j = 1; j <= b.size(); ++j)
-            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1,
-                               prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-        std::swap(prev, cur);
-    }
-    return prev[b.size()];
-}
-
-std::string closest(const std::string& name, const std::vector<std::string>& candidates) {
-    std::string best;
-    int bestDistance = 1 << 30;
-    for (const auto& c : candidates) {
-        const int d = editDistance(name, c);
-        if (d < bestDistance) {
-            bestDistance = d;
-            best = c;
-        }
-    }
-    const int limit = std::max<int>(2, static_cast<int>(name.size()) / 3);
-    return bestDistance <= limit ? best : std::string();
-}
 
 // Splits whitespace-separated text into numbers; false with the offending token.
 bool parseNumbers(const std::string& text, std::vector<double>& out, std::string& bad) {
@@ -518,7 +490,7 @@ private:
     std::string referenceMessage(const XMLElement* e, const std::string& what,
                                  const std::string& name, const std::vector<std::string>& names) {
         std::string msg = where(e) + ": unknown " + what + " '" + name + "'";
-        const std::string hint = closest(name, names);
+        const std::string hint = closestName(name, names);
         if (!hint.empty()) msg += "; did you mean '" + hint + "'?";
         return msg;
     }

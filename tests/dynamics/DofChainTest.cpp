@@ -211,8 +211,9 @@ TEST(DofChain, LockedDofsFoldIntoTheFixedFramesExactly) {
         const Eigen::VectorXd expected = Muu.ldlt().solve(fu);
         const Eigen::VectorXd a = sim.accelerations();
         for (Eigen::Index i = 0; i < nu; ++i) EXPECT_NEAR(a[u[i]], expected[i], 1e-11);
-        for (int i = 0; i < n; ++i) {
-            if (sim.isLocked(i)) EXPECT_EQ(a[i], 0.0);
-        }
+        for (int i = 0; i < n; ++i)
+            if (sim.isLocked(i)) {
+                EXPECT_EQ(a[i], 0.0);
+            }
     }
 }

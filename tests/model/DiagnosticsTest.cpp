@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "sinew/model/ClosestName.h"
 #include "sinew/model/Compiler.h"
 
 namespace {
@@ -281,4 +282,14 @@ TEST(DofSetting, RadiansDegreesAndErrors) {
     EXPECT_DOUBLE_EQ(s.value, 1.5);
     for (const char* bad : {"link1rz", "=1", "link1rz=", "link1rz=abc", "link1rz=nan", "link1rz=1e999", "a=1.0.0"})
         EXPECT_FALSE(sinew::model::parseDofSetting(bad, s, error)) << bad;
+}
+
+TEST(ClosestName, NearMisspellingsOnly) {
+    const std::vector<std::string> names{"NeuronLink1A", "NeuronLink2B", "link1rz"};
+    EXPECT_EQ(sinew::model::closestName("NeuronLnk2B", names), "NeuronLink2B");
+    EXPECT_EQ(sinew::model::closestName("neuronlink1a", names), "NeuronLink1A");  // case is free
+    EXPECT_EQ(sinew::model::closestName("Link1RZ", names), "link1rz");
+    EXPECT_EQ(sinew::model::closestName("elbow", names), "");  // too far to be a typo
+    EXPECT_EQ(sinew::model::closestName("x", {}), "");
+    EXPECT_EQ(sinew::model::editDistance("kitten", "SITTING"), 3);
 }

@@ -18,6 +18,7 @@
 #include "sinew/analysis/Equilibrator.h"
 #include "sinew/analysis/Stability.h"
 #include "sinew/dynamics/Simulation.h"
+#include "sinew/model/ClosestName.h"
 #include "sinew/model/DocumentEdits.h"
 
 namespace sinew::cli {
@@ -28,21 +29,6 @@ struct EquilibrateOptions {
     std::vector<std::string> sets, ccosts;
     bool json = false;
 };
-
-size_t editDistance(const std::string& a, const std::string& b) {
-    std::vector<size_t> row(b.size() + 1);
-    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (size_t i = 1; i <= a.size(); ++i) {
-        size_t diag = row[0];
-        row[0] = i;
-        for (size_t j = 1; j <= b.size(); ++j) {
-            const size_t up = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-            diag = up;
-        }
-    }
-    return row[b.size()];
-}
 
 // "--ccost NAME=V": the neuron's index, or -1 with a message naming the closest neuron.
 int resolveNeuron(const model::Model& m, const std::string& name, std::string& error) {
@@ -55,13 +41,10 @@ int resolveNeuron(const model::Model& m, const std::string& name, std::string& e
         return -1;
     }
     error = "no neuron named '" + name + "'";
-    size_t best = std::string::npos;
-    std::string closest;
-    for (const auto& neuron : m.neurons) {
-        const size_t d = editDistance(io::toLower(name), io::toLower(neuron.name));
-        if (d < best) best = d, closest = neuron.name;
-    }
-    if (!closest.empty()) error += " (closest: '" + closest + "')";
+    std::vector<std::string> names;
+    for (const auto& neuron : m.neurons) names.push_back(neuron.name);
+    if (const std::string hint = model::closestName(name, names); !hint.empty())
+        error += " (closest: '" + hint + "')";
     return -1;
 }
 

@@ -11,6 +11,7 @@
 #include "sinew/io/Document.h"
 #include "Common.h"
 #include "sinew/dynamics/Recording.h"
+#include "sinew/dynamics/RunSummary.h"
 #include "sinew/dynamics/Simulation.h"
 #include "sinew/dynamics/Simulator.h"
 
@@ -24,15 +25,6 @@ struct SimulateOptions {
     std::vector<std::string> sets;
     bool json = false;
 };
-
-const char* statusName(dynamics::RunStatus s) {
-    switch (s) {
-        case dynamics::RunStatus::Completed: return "completed";
-        case dynamics::RunStatus::Stopped: return "stopped";
-        case dynamics::RunStatus::Failed: return "failed";
-    }
-    return "failed";
-}
 
 bool endsWith(const std::string& s, const std::string& suffix) {
     return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -105,9 +97,6 @@ std::function<int()> setup(CLI::App& app) {
             return 1;
         }
         const dynamics::SimulationResult result = dynamics::Simulator(settings).run(*sim);
-        const double simulated =
-            result.samples.empty() ? 0.0 : result.samples.back().time - result.samples.front().time;
-        const double rtf = result.wallSeconds > 0 ? simulated / result.wallSeconds : 0.0;
 
         if (format != Format::None) {
             const dynamics::Recording rec = dynamics::makeRecording(model, result.samples);
@@ -127,7 +116,7 @@ std::function<int()> setup(CLI::App& app) {
         if (o->json) {
             nlohmann::json j;
             j["file"] = o->file;
-            j["status"] = statusName(result.status);
+            j["status"] = dynamics::toString(result.status);
             j["message"] = result.message;
             j["duration"] = settings.duration;
             j["interval"] = settings.outputInterval;
@@ -137,7 +126,7 @@ std::function<int()> setup(CLI::App& app) {
             j["steps"] = result.steps;
             j["final_time"] = sim->time();
             j["wall_seconds"] = result.wallSeconds;
-            j["real_time_factor"] = rtf;
+            j["real_time_factor"] = dynamics::realTimeFactor(result);
             nlohmann::json fin = nlohmann::json::array();
             for (int d : unlocked)
                 fin.push_back({{"name", sim->dofName(d)},
@@ -147,25 +136,8 @@ std::function<int()> setup(CLI::App& app) {
             j["output"] = o->out.empty() ? nlohmann::json(nullptr) : nlohmann::json(o->out);
             std::cout << j.dump(2) << "\n";
         } else {
-            std::ostringstream s;
-            s << o->file << ": " << statusName(result.status) << ", " << simulated
-              << " s simulated in " << result.samples.size() << " samples ("
-              << result.steps << " integrator steps, " << settings.integrator << ", accuracy "
-              << settings.accuracy << ")\n";
-            s << "final state at t = " << sim->time() << " s:\n";
-            size_t width = 4;
-            for (int d : unlocked) width = std::max(width, sim->dofName(d).size());
-            for (int d : unlocked) {
-                const bool rot = sim->isRotation(d);
-                s << "  " << std::left << std::setw(static_cast<int>(width)) << sim->dofName(d)
-                  << std::right << "  position " << std::setw(13) << sim->position(d)
-                  << (rot ? " rad  " : " m    ") << " velocity " << std::setw(13)
-                  << sim->velocity(d) << (rot ? " rad/s" : " m/s") << "\n";
-            }
-            if (unlocked.empty()) s << "  (every degree of freedom is locked)\n";
-            s << "wall time " << result.wallSeconds << " s, real-time factor " << rtf << "\n";
-            if (!o->out.empty()) s << "wrote " << o->out << "\n";
-            std::cout << s.str();
+            std::cout << dynamics::formatRunSummary(o->file, result, settings, *sim) << "\n";
+            if (!o->out.empty()) std::cout << "wrote " << o->out << "\n";
         }
         return result.status == dynamics::RunStatus::Failed ? 1 : 0;
     };
