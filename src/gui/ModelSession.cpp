@@ -167,6 +167,11 @@ bool ModelSession::rebuild(model::Diagnostics* diagnostics, QString* error) {
     return true;
 }
 
+void ModelSession::refuseEdit(const QString& label, const QString& why) {
+    emit logMessage(tr("%1 refused:\n%2").arg(label, why));
+    emit editRefused(label, why);
+}
+
 bool ModelSession::applyEdit(const QString& label,
                              const std::function<bool(io::Document&)>& change, QString* error,
                              const QString& mergeKey) {
@@ -187,9 +192,8 @@ bool ModelSession::applyEdit(const QString& label,
         // Back to the last good Document, in place (the tree's pointers stay valid).
         const bool structural = syncTree(&doc_->xml(), &current_->xml());
         if (structural) emit documentChanged(true);
-        emit logMessage(tr("%1 refused:\n%2").arg(label, why));
         if (error) *error = why;
-        emit editRefused(label, why);
+        refuseEdit(label, why);
         return false;
     }
     auto previous = current_;

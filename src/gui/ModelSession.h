@@ -57,6 +57,10 @@ public:
     bool applyEdit(const QString& label, const std::function<bool(io::Document&)>& change,
                    QString* error = nullptr, const QString& mergeKey = {});
 
+    // Reports an edit that cannot be made (log and editRefused), as applyEdit does for one
+    // that does not compile.
+    void refuseEdit(const QString& label, const QString& why);
+
     // Called by the undo commands: makes the live Document equal to a snapshot.
     void restoreSnapshot(const std::shared_ptr<const io::Document>& snapshot);
 

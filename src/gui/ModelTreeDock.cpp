@@ -30,6 +30,21 @@ QModelIndex fromRowChain(const QAbstractItemModel* m, const std::vector<int>& ro
     return i;
 }
 
+// Renaming (the Element column) only on purpose: F2 or a programmatic edit(), never a
+// double click (which expands and collapses, as in every tree) or a click on the selection.
+class ElementTreeView : public QTreeView {
+public:
+    using QTreeView::QTreeView;
+
+protected:
+    bool edit(const QModelIndex& index, EditTrigger trigger, QEvent* event) override {
+        if (index.column() == ModelTreeModel::ElementColumn && trigger != EditKeyPressed &&
+            trigger != AllEditTriggers)
+            return false;
+        return QTreeView::edit(index, trigger, event);
+    }
+};
+
 }  // namespace
 
 ModelTreeDock::ModelTreeDock(ModelSession* session, QWidget* parent)
@@ -51,7 +66,7 @@ ModelTreeDock::ModelTreeDock(ModelSession* session, QWidget* parent)
     search_->setPlaceholderText(tr("Search elements, names and values"));
     search_->setClearButtonEnabled(true);
     layout->addWidget(search_);
-    view_ = new QTreeView(box);
+    view_ = new ElementTreeView(box);
     view_->setObjectName(QStringLiteral("ModelTreeView"));
     view_->setModel(proxy_);
     view_->setItemDelegateForColumn(ModelTreeModel::ValueColumn, new ValueDelegate(view_));

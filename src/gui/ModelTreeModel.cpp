@@ -8,6 +8,7 @@
 #include "ElementValue.h"
 #include "ModelSession.h"
 #include "sinew/io/Document.h"
+#include "sinew/model/DocumentEdits.h"
 
 namespace sinew::gui {
 
@@ -24,6 +25,8 @@ struct ModelTreeModel::Node {
     // signal exactly what changed.
     ElementValue value;
     QString attributes;
+    QString label;       // "RigidBody [link1]"
+    bool named = false;  // has a Name attribute (so it can be renamed)
 };
 
 ModelTreeModel::ModelTreeModel(ModelSession* session, QObject* parent)
@@ -59,6 +62,8 @@ void ModelTreeModel::rebuild() {
         n->row = static_cast<int>(parent->children.size());
         n->value = elementValue(e, session_->model());
         n->attributes = attributesText(e);
+        n->label = elementLabel(e);
+        n->named = io::attribute(e, "Name") != nullptr;
         Node* raw = n.get();
         parent->children.push_back(std::move(n));
         for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) add(raw, c);
@@ -88,10 +93,13 @@ void ModelTreeModel::refreshValues(Node* n) {
     if (n->element) {
         ElementValue value = elementValue(n->element, session_->model());
         QString attributes = attributesText(n->element);
+        QString label = elementLabel(n->element);
         if (value.text != n->value.text || value.kind != n->value.kind ||
-            value.choices != n->value.choices || attributes != n->attributes) {
+            value.choices != n->value.choices || attributes != n->attributes || label != n->label) {
             n->value = std::move(value);
             n->attributes = std::move(attributes);
+            n->label = std::move(label);
+            n->named = io::attribute(n->element, "Name") != nullptr;
             emit dataChanged(indexOf(n, ElementColumn), indexOf(n, AttributesColumn));
         }
     }
@@ -154,7 +162,8 @@ QVariant ModelTreeModel::data(const QModelIndex& index, int role) const {
     const ElementValue& v = n->value;
     switch (index.column()) {
         case ElementColumn:
-            if (role == Qt::DisplayRole) return elementLabel(e);
+            if (role == Qt::DisplayRole) return n->label;
+            if (role == Qt::EditRole) return QString::fromStdString(io::nameOf(e));
             if (role == Qt::ToolTipRole) {
                 QString tip = QString::fromStdString(io::pathOf(e));
                 if (e->GetLineNum() > 0) tip += tr("\nline %1").arg(e->GetLineNum());
@@ -185,7 +194,7 @@ QVariant ModelTreeModel::data(const QModelIndex& index, int role) const {
             if (role == ChoicesRole) return v.choices;
             break;
         case AttributesColumn:
-            if (role == Qt::DisplayRole) return n->attributes;
+            if (role == Qt::DisplayRole || role == Qt::EditRole) return n->attributes;
             if (role == Qt::ForegroundRole)
                 return QGuiApplication::palette().brush(QPalette::Disabled, QPalette::Text);
             break;
@@ -200,12 +209,22 @@ Qt::ItemFlags ModelTreeModel::flags(const QModelIndex& index) const {
         const ElementValue& v = node(index)->value;
         if (v.kind == ValueKind::Boolean) f |= Qt::ItemIsUserCheckable;
         else if (v.kind != ValueKind::None) f |= Qt::ItemIsEditable;
+    } else if (index.column() == ElementColumn) {
+        // From the cache: while the model is about to be reset (a file replaced by another)
+        // the view still asks for flags, and the old elements are gone.
+        if (node(index)->named) f |= Qt::ItemIsEditable;  // rename
+    } else if (index.column() == AttributesColumn) {
+        f |= Qt::ItemIsEditable;
     }
     return f;
 }
 
 bool ModelTreeModel::setData(const QModelIndex& index, const QVariant& value, int role) {
-    if (!index.isValid() || index.column() != ValueColumn) return false;
+    if (!index.isValid()) return false;
+    if (index.column() == ElementColumn && role == Qt::EditRole) return rename(index, value.toString());
+    if (index.column() == AttributesColumn && role == Qt::EditRole)
+        return commitAttributes(index, value.toString());
+    if (index.column() != ValueColumn) return false;
     if (role == Qt::CheckStateRole)
         return commit(index, value.toInt() == Qt::Checked ? QStringLiteral("true")
                                                           : QStringLiteral("false"));
@@ -235,6 +254,39 @@ bool ModelTreeModel::commit(const QModelIndex& index, const QString& text) {
         io::setText(e, newText);
         return true;
     });
+}
+
+bool ModelTreeModel::rename(const QModelIndex& index, const QString& name) {
+    tinyxml2::XMLElement* e = node(index)->element;
+    const std::string newName = name.trimmed().toStdString();
+    const std::string old = io::nameOf(e);
+    if (newName == old) return true;
+    const QString label = tr("Rename %1 %2 to %3")
+                              .arg(QString::fromUtf8(e->Name()), QString::fromStdString(old),
+                                   QString::fromStdString(newName));
+    std::string why;
+    const bool ok = session_->applyEdit(label, [e, newName, &why](io::Document& doc) {
+        return model::renameElement(doc, e, newName, &why);
+    });
+    if (!ok && !why.empty()) session_->refuseEdit(label, QString::fromStdString(why));
+    return ok;
+}
+
+bool ModelTreeModel::commitAttributes(const QModelIndex& index, const QString& text) {
+    Node* n = node(index);
+    tinyxml2::XMLElement* e = n->element;
+    if (text.simplified() == n->attributes.simplified()) return true;
+    const std::string owner = io::nameOf(e);
+    const QString label = owner.empty() ? tr("Set attributes of %1").arg(QString::fromUtf8(e->Name()))
+                                        : tr("Set attributes of %1 %2")
+                                              .arg(QString::fromUtf8(e->Name()), QString::fromStdString(owner));
+    std::string why;
+    const std::string newText = text.toStdString();
+    const bool ok = session_->applyEdit(label, [e, newText, &why](io::Document&) {
+        return model::setAttributesFromText(e, newText, &why);
+    });
+    if (!ok && !why.empty()) session_->refuseEdit(label, QString::fromStdString(why));
+    return ok;
 }
 
 QModelIndex ModelTreeModel::indexForPath(const QString& path) const {

@@ -1,8 +1,10 @@
 #pragma once
-// The Document's element tree as a Qt item model: column 0 the tag (and Name), column 1 the
-// value (editable: text, a check box for booleans, a drop-down for enumerations), column 2 the
-// other attributes. Edits go through ModelSession::applyEdit, so they are compiled first
-// (refused with the diagnostic when the Document would not compile) and undoable.
+// The Document's element tree as a Qt item model: column 0 the tag and Name (editing it
+// renames the element and every reference to it), column 1 the value (editable: text, a
+// check box for booleans, a drop-down for enumerations), column 2 the other attributes
+// (editable as the text shows them, `Parent="link1" Type="Rotation"`). Edits go through
+// ModelSession::applyEdit, so they are compiled first (refused with the diagnostic when the
+// Document would not compile) and undoable.
 #include <QAbstractItemModel>
 #include <memory>
 #include <vector>
@@ -53,6 +55,8 @@ private:
     Node* node(const QModelIndex& index) const;
     QModelIndex indexOf(const Node* n, int column = 0) const;
     bool commit(const QModelIndex& index, const QString& text);
+    bool rename(const QModelIndex& index, const QString& name);
+    bool commitAttributes(const QModelIndex& index, const QString& text);
 
     ModelSession* session_;
     std::unique_ptr<Node> root_;  // an invisible root holding the NeuromechanicFile node

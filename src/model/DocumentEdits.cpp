@@ -1,6 +1,8 @@
 #include "sinew/model/DocumentEdits.h"
 
+#include <cctype>
 #include <charconv>
+#include <functional>
 #include <sstream>
 
 namespace sinew::model {
@@ -35,6 +37,124 @@ XMLElement* child(XMLElement* parent, const char* tag) {
 }
 
 }  // namespace
+
+namespace {
+
+// Every element below e (e included), depth first.
+void forEachElement(XMLElement* e, const std::function<void(XMLElement*)>& f) {
+    f(e);
+    for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) forEachElement(c, f);
+}
+
+bool isTag(const XMLElement* e, const char* tag) { return io::equalsIgnoreCase(e->Name(), tag); }
+
+}  // namespace
+
+bool renameElement(io::Document& doc, XMLElement* e, const std::string& newName,
+                   std::string* error) {
+    auto fail = [&](const std::string& m) {
+        if (error) *error = m;
+        return false;
+    };
+    if (!e || !io::attribute(e, "Name")) return fail("this element has no Name");
+    const std::string old = io::nameOf(e);
+    if (newName.empty()) return fail("a name cannot be empty");
+    for (char c : newName)
+        if (std::isspace(static_cast<unsigned char>(c)))
+            return fail("'" + newName + "': a name cannot hold spaces");
+    if (newName == old) return true;
+    if (isTag(e, "RigidBody") && io::equalsIgnoreCase(newName, "ground"))
+        return fail("'ground' is the reserved name of the world frame");
+    if (auto* parent = e->Parent())
+        for (auto* sibling = parent->FirstChildElement(); sibling; sibling = sibling->NextSiblingElement())
+            if (sibling != e && io::equalsIgnoreCase(sibling->Name(), e->Name()) &&
+                io::equalsIgnoreCase(io::nameOf(sibling), newName))
+                return fail(std::string("there is already a ") + e->Name() + " named '" +
+                            io::nameOf(sibling) + "'");
+
+    if (doc.root()) {
+        if (isTag(e, "RigidBody")) {
+            forEachElement(doc.root(), [&](XMLElement* x) {
+                const char* parent = io::attribute(x, "Parent");
+                if (parent && io::equalsIgnoreCase(parent, old))
+                    io::setAttribute(x, "Parent", newName.c_str());
+            });
+        } else if (isTag(e, "Neuron")) {
+            for (auto* muscles : io::children(doc.root(), "Muscles"))
+                for (auto* muscle : io::children(muscles, "Muscle"))
+                    for (auto* ref : io::children(muscle, "MotorNeuron")) {
+                        if (io::equalsIgnoreCase(io::nameOf(ref), old))
+                            io::setAttribute(ref, "Name", newName.c_str());
+                        std::string text = io::textOf(ref);
+                        const auto a = text.find_first_not_of(" \t\r\n");
+                        const auto b = text.find_last_not_of(" \t\r\n");
+                        if (a != std::string::npos && io::equalsIgnoreCase(text.substr(a, b - a + 1), old))
+                            io::setText(ref, text.substr(0, a) + newName + text.substr(b + 1));
+                    }
+        } else if (isTag(e, "Spline")) {
+            for (auto* muscles : io::children(doc.root(), "Muscles"))
+                for (auto* muscle : io::children(muscles, "Muscle"))
+                    forEachElement(muscle, [&](XMLElement* x) {
+                        const XMLElement* up = x->Parent() ? x->Parent()->ToElement() : nullptr;
+                        if (!up || !isTag(up, "FunctionReferences")) return;
+                        std::string text = io::textOf(x);
+                        const auto a = text.find_first_not_of(" \t\r\n");
+                        const auto b = text.find_last_not_of(" \t\r\n");
+                        if (a != std::string::npos && io::equalsIgnoreCase(text.substr(a, b - a + 1), old))
+                            io::setText(x, text.substr(0, a) + newName + text.substr(b + 1));
+                    });
+        }
+    }
+    io::setAttribute(e, "Name", newName.c_str());
+    return true;
+}
+
+bool setAttributesFromText(XMLElement* e, const std::string& text, std::string* error) {
+    auto fail = [&](const std::string& m) {
+        if (error) *error = m;
+        return false;
+    };
+    // name="value" pairs separated by whitespace.
+    std::vector<std::pair<std::string, std::string>> pairs;
+    size_t i = 0;
+    auto skipSpace = [&] {
+        while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+    };
+    for (skipSpace(); i < text.size(); skipSpace()) {
+        const size_t start = i;
+        while (i < text.size() && (std::isalnum(static_cast<unsigned char>(text[i])) || text[i] == '_' ||
+                                   text[i] == '-' || text[i] == ':' || text[i] == '.'))
+            ++i;
+        const std::string name = text.substr(start, i - start);
+        skipSpace();
+        if (name.empty() || i >= text.size() || text[i] != '=')
+            return fail("expected name=\"value\" at '" + text.substr(start) + "'");
+        ++i;
+        skipSpace();
+        if (i >= text.size() || (text[i] != '"' && text[i] != '\''))
+            return fail("the value of " + name + " must be in quotes");
+        const char quote = text[i++];
+        const size_t end = text.find(quote, i);
+        if (end == std::string::npos) return fail("the value of " + name + " has no closing quote");
+        if (io::equalsIgnoreCase(name, "Name"))
+            return fail("the Name is edited in the Element column, not here");
+        for (const auto& p : pairs)
+            if (io::equalsIgnoreCase(p.first, name)) return fail(name + " is given twice");
+        pairs.emplace_back(name, text.substr(i, end - i));
+        i = end + 1;
+    }
+    // Remove what is not listed (keeping Name), then set the rest in the order given.
+    std::vector<std::string> drop;
+    for (const auto* a = e->FirstAttribute(); a; a = a->Next()) {
+        if (io::equalsIgnoreCase(a->Name(), "Name")) continue;
+        bool kept = false;
+        for (const auto& p : pairs) kept = kept || io::equalsIgnoreCase(p.first, a->Name());
+        if (!kept) drop.emplace_back(a->Name());
+    }
+    for (const auto& d : drop) e->DeleteAttribute(d.c_str());
+    for (const auto& [name, value] : pairs) io::setAttribute(e, name.c_str(), value.c_str());
+    return true;
+}
 
 std::string formatNumber(double v) {
     char buf[64];

@@ -21,7 +21,8 @@ function(sinew_gui_test suite)
 endfunction()
 
 sinew_gui_test(ModelTreeTest
-  opensTenMuscleModel editEquilibrationTypeThenUndo invalidValueIsRefused booleanIsCheckBox
+  opensTenMuscleModel editEquilibrationTypeThenUndo renameCarriesReferencesAndUndoes
+  doubleClickExpandsInsteadOfRenaming attributesEditReparentsAndRefusesACycle invalidValueIsRefused booleanIsCheckBox
   searchFilters selectionHighlightsAndPickSelects)
 sinew_gui_test(EquilibrateTest
   jointAnglesThenF6ThenHoldsStill seedTablesReproduced equilibrationEditorSetsCosts postureStoreAndRecall lockFromJointEditor)

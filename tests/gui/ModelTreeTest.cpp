@@ -105,6 +105,90 @@ private slots:
         QCOMPARE(text(source, ModelTreeModel::ValueColumn), QStringLiteral("MinimumForce"));
     }
 
+    void renameCarriesReferencesAndUndoes() {
+        TestWindow w = openWindow();
+        ModelTreeDock* dock = w->modelTree();
+        ModelTreeModel* m = dock->treeModel();
+        const QModelIndex link1 = m->indexForObject("link1");
+        QVERIFY(link1.flags() & Qt::ItemIsEditable);
+        QCOMPARE(link1.data(Qt::EditRole).toString(), QStringLiteral("link1"));
+        // As a user does it: F2 on the row, type, Return.
+        QTreeView* view = dock->view();
+        const QModelIndex shown = dock->proxyModel()->mapFromSource(link1);
+        view->scrollTo(shown);
+        view->setCurrentIndex(shown);
+        view->setFocus();
+        QTest::keyClick(view, Qt::Key_F2);
+        auto* editor = view->findChild<QLineEdit*>();
+        QVERIFY(editor);
+        editor->selectAll();
+        QTest::keyClicks(editor, "upperArm");
+        QTest::keyClick(editor, Qt::Key_Return);
+        QTRY_COMPARE(text(m->indexForObject("upperArm")), QStringLiteral("RigidBody [upperArm]"));
+        const sinew::model::Model* model = w->session()->model();
+        const int arm = model->findBody("upperArm");
+        QVERIFY(arm >= 0);
+        QCOMPARE(model->bodies[model->findBody("link2")].parent, arm);  // references followed
+        QCOMPARE(model->muscles[model->findMuscle("MuscleLink1A")].path.back().body, arm);
+        QCOMPARE(plain(w->action("Undo")->text()), QStringLiteral("Undo Rename RigidBody link1 to upperArm"));
+        // A name that is taken is refused, with the reason, and nothing changes.
+        QSignalSpy refused(w->session(), &ModelSession::editRefused);
+        QVERIFY(!m->setData(m->indexForObject("link2"), QStringLiteral("UPPERARM"), Qt::EditRole));
+        QCOMPARE(refused.count(), 1);
+        QVERIFY(refused.front().at(1).toString().contains(QStringLiteral("already a RigidBody named 'upperArm'")));
+        QVERIFY(m->indexForObject("link2").isValid());
+        w->action("Undo")->trigger();
+        QVERIFY(m->indexForObject("link1").isValid());
+        QCOMPARE(w->session()->model()->bodies[w->session()->model()->findBody("link2")].parent,
+                 w->session()->model()->findBody("link1"));
+        QVERIFY(!w->session()->isModified());
+    }
+
+    void doubleClickExpandsInsteadOfRenaming() {
+        TestWindow w = openWindow();
+        ModelTreeDock* dock = w->modelTree();
+        QTreeView* view = dock->view();
+        const QModelIndex shown = dock->proxyModel()->mapFromSource(dock->treeModel()->indexForObject("link2"));
+        view->scrollTo(shown);
+        QVERIFY(!view->isExpanded(shown));
+        QSignalSpy doubleClicked(view, &QTreeView::doubleClicked);
+        // A double click is a press and release, then the double-click press and a release.
+        const QPoint at = view->visualRect(shown).center();
+        QTest::mouseClick(view->viewport(), Qt::LeftButton, {}, at);
+        QTest::mouseDClick(view->viewport(), Qt::LeftButton, {}, at);
+        QCOMPARE(doubleClicked.count(), 1);
+        QVERIFY(view->isExpanded(shown));
+        QVERIFY(!view->findChild<QLineEdit*>() || !view->findChild<QLineEdit*>()->isVisible());
+        QCOMPARE(w->session()->undoStack()->count(), 0);
+    }
+
+    void attributesEditReparentsAndRefusesACycle() {
+        TestWindow w = openWindow();
+        ModelTreeModel* m = w->modelTree()->treeModel();
+        const QModelIndex frame = m->indexForPath("NeuromechanicFile/Bodies/RigidBody[link3]/FrameLocation");
+        QVERIFY(frame.isValid());
+        const QModelIndex attrs = frame.sibling(frame.row(), ModelTreeModel::AttributesColumn);
+        QCOMPARE(attrs.data(Qt::EditRole).toString(), QStringLiteral("Parent=\"link2\""));
+        QVERIFY(attrs.flags() & Qt::ItemIsEditable);
+        QVERIFY(m->setData(attrs, QStringLiteral("Parent=\"link1\""), Qt::EditRole));
+        const sinew::model::Model* model = w->session()->model();
+        QCOMPARE(model->bodies[model->findBody("link3")].parent, model->findBody("link1"));
+        QCOMPARE(plain(w->action("Undo")->text()), QStringLiteral("Undo Set attributes of FrameLocation"));
+        // link1 under link3 (which now hangs from link1): a cycle, refused by the compiler.
+        QSignalSpy refused(w->session(), &ModelSession::editRefused);
+        const QModelIndex frame1 = m->indexForPath("NeuromechanicFile/Bodies/RigidBody[link1]/FrameLocation");
+        QVERIFY(!m->setData(frame1.sibling(frame1.row(), ModelTreeModel::AttributesColumn),
+                            QStringLiteral("Parent=\"link3\""), Qt::EditRole));
+        QCOMPARE(refused.count(), 1);
+        QVERIFY2(refused.front().at(1).toString().contains(QStringLiteral("cycle")),
+                 qPrintable(refused.front().at(1).toString()));
+        // Text that is not name="value" pairs is refused before it reaches the Document.
+        QVERIFY(!m->setData(attrs, QStringLiteral("Parent=link2"), Qt::EditRole));
+        QCOMPARE(refused.count(), 2);
+        QCOMPARE(w->session()->model()->bodies[w->session()->model()->findBody("link3")].parent,
+                 w->session()->model()->findBody("link1"));
+    }
+
     void invalidValueIsRefused() {
         TestWindow w = openWindow();
         ModelTreeModel* m = w->modelTree()->treeModel();

@@ -188,3 +188,70 @@ TEST(Document, LoadModelReportsAMissingFile) {
     EXPECT_NE(loaded.compiled.diagnostics.items()[0].format().find("/no/such/file.nmcb: error: cannot open"),
               std::string::npos);
 }
+
+namespace {
+
+tinyxml2::XMLElement* named(Document& d, const char* section, const char* tag, const char* name) {
+    for (auto* s : sinew::io::children(d.root(), section))
+        for (auto* e : sinew::io::children(s, tag))
+            if (sinew::io::nameOf(e) == name) return e;
+    return nullptr;
+}
+
+}  // namespace
+
+TEST(DocumentEdits, RenamingCarriesEveryReference) {
+    Document d;
+    sinew::io::LoadError err;
+    ASSERT_TRUE(d.loadFile(std::string(SINEW_MODELS) + "/three_link_pendulum_muscles.nmcb", &err));
+    std::string why;
+    ASSERT_TRUE(sinew::model::renameElement(d, named(d, "Bodies", "RigidBody", "link1"), "upperArm", &why)) << why;
+    ASSERT_TRUE(sinew::model::renameElement(d, named(d, "Neurons", "Neuron", "NeuronLink2A"), "Flexor2", &why)) << why;
+    ASSERT_TRUE(sinew::model::renameElement(d, named(d, "Functions", "Spline", "activeforcelengthcurve"), "afl", &why)) << why;
+
+    const auto compiled = sinew::model::compile(d);
+    ASSERT_TRUE(compiled.ok()) << compiled.diagnostics.format();
+    const sinew::model::Model& m = *compiled.model;
+    const int arm = m.findBody("upperArm");
+    ASSERT_GE(arm, 0);
+    EXPECT_EQ(m.bodies[m.findBody("link2")].parent, arm);  // FrameLocation Parent followed
+    const auto& mono = m.muscles[m.findMuscle("MuscleLink1A")];
+    EXPECT_EQ(mono.path.back().body, arm);  // path points followed
+    EXPECT_EQ(m.neurons[m.muscles[m.findMuscle("MuscleLink2A")].neuron].name, "Flexor2");
+    for (const auto& mu : m.muscles) EXPECT_EQ(m.splines[mu.activeForceLength].name, "afl");
+    EXPECT_EQ(d.toString().find("\"link1\""), std::string::npos);
+
+    // Refused, and nothing changes.
+    const std::string before = d.toString();
+    auto* link2 = named(d, "Bodies", "RigidBody", "link2");
+    EXPECT_FALSE(sinew::model::renameElement(d, link2, "UPPERARM", &why));
+    EXPECT_NE(why.find("already a RigidBody named 'upperArm'"), std::string::npos) << why;
+    EXPECT_FALSE(sinew::model::renameElement(d, link2, "Ground", &why));
+    EXPECT_FALSE(sinew::model::renameElement(d, link2, "fore arm", &why));
+    EXPECT_NE(why.find("spaces"), std::string::npos) << why;
+    EXPECT_FALSE(sinew::model::renameElement(d, link2, "", &why));
+    EXPECT_FALSE(sinew::model::renameElement(d, sinew::io::firstChild(d.root(), "Bodies"), "x", &why));
+    EXPECT_EQ(d.toString(), before);
+}
+
+TEST(DocumentEdits, AttributesFromTheTreesText) {
+    Document d;
+    sinew::io::LoadError err;
+    ASSERT_TRUE(d.loadString(R"(<NeuromechanicFile><A Name="a" Parent="ground" Type="Rotation"/></NeuromechanicFile>)",
+                             "t.nmcb", &err));
+    auto* a = sinew::io::firstChild(d.root(), "A");
+    std::string why;
+    ASSERT_TRUE(sinew::model::setAttributesFromText(a, R"( Type = "Translation"  Extra='x y' )", &why)) << why;
+    EXPECT_STREQ(a->Attribute("Type"), "Translation");
+    EXPECT_STREQ(a->Attribute("Extra"), "x y");
+    EXPECT_EQ(a->Attribute("Parent"), nullptr);  // left out: removed
+    EXPECT_STREQ(a->Attribute("Name"), "a");     // Name is not this text's business
+    const std::string before = d.toString();
+    for (const char* bad : {"Type=Rotation", "Type=\"Rotation", "=\"x\"", "Name=\"b\"", "T=\"1\" t=\"2\""}) {
+        EXPECT_FALSE(sinew::model::setAttributesFromText(a, bad, &why)) << bad;
+        EXPECT_FALSE(why.empty());
+    }
+    EXPECT_EQ(d.toString(), before);
+    ASSERT_TRUE(sinew::model::setAttributesFromText(a, "", &why));
+    EXPECT_EQ(a->FirstAttribute()->Next(), nullptr);  // only Name left
+}

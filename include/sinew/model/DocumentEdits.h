@@ -33,6 +33,20 @@ struct DofValue {
 // false when none of them exists. Recalling a posture is setDofState with its values.
 bool storePosture(io::Document& doc, const std::string& name, const std::vector<DofValue>& values);
 
+// Renames a named element (its Name attribute) and every reference to it: a RigidBody in
+// every Parent attribute (FrameLocation, path points), a Neuron in every muscle's
+// MotorNeuron, a Spline in every muscle's FunctionReferences (references match ignoring
+// case, as the compiler does). False with a message, the Document untouched, when the new
+// name is empty, holds whitespace, is "ground" for a body, or is taken by a sibling of the
+// same tag.
+bool renameElement(io::Document& doc, tinyxml2::XMLElement* e, const std::string& newName,
+                   std::string* error);
+
+// Replaces an element's attributes other than Name with those in text, written as the
+// tree shows them: `Parent="ground" Type="Rotation"` (an attribute left out is removed).
+// False with a message, the element untouched, when the text is not name="value" pairs.
+bool setAttributesFromText(tinyxml2::XMLElement* e, const std::string& text, std::string* error);
+
 // Shortest round-trip text for a number ("0.11", "1e-07").
 std::string formatNumber(double v);
 
