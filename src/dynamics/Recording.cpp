@@ -79,8 +79,17 @@ bool samplesFromRecording(const model::Model& model, const Recording& rec,
         if (error) *error = message;
         return false;
     };
+    for (size_t i = 0; i < rec.columns.size(); ++i)
+        for (size_t j = 0; j < i; ++j)
+            if (io::equalsIgnoreCase(rec.columns[i], rec.columns[j]))
+                return fail("the column '" + rec.columns[i] + "' appears twice");
     // The column of every entry of a Sample, in makeRecording's order.
     const std::vector<std::string> wanted = recordingColumns(model);
+    for (size_t i = 0; i < wanted.size(); ++i)
+        for (size_t j = 0; j < i; ++j)
+            if (io::equalsIgnoreCase(wanted[i], wanted[j]))
+                return fail("the model has two columns named '" + wanted[i] +
+                            "' (a DOF or muscle name that clashes with another column)");
     std::vector<int> at;
     for (const auto& name : wanted) {
         const int c = rec.column(name);

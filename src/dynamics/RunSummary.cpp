@@ -4,6 +4,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include "sinew/io/Document.h"
+
 namespace sinew::dynamics {
 
 const char* toString(RunStatus s) {
@@ -43,6 +45,15 @@ std::string formatRunSummary(const std::string& file, const SimulationResult& re
     }
     if (unlocked.empty()) s << "  (every degree of freedom is locked)\n";
     s << "wall time " << result.wallSeconds << " s, real-time factor " << realTimeFactor(result);
+    // An explicit integrator crawling along: stiffness (long chains, strong damping), which
+    // the implicit one handles with a few hundred steps per second.
+    const double simulated = simulatedSeconds(result);
+    const double rate = simulated > 0 ? static_cast<double>(result.steps) / simulated : 0.0;
+    if (rate > kStiffStepsPerSecond && !io::equalsIgnoreCase(settings.integrator, "CPodes"))
+        s << "\nhint: " << static_cast<long>(rate)
+          << " integrator steps per simulated second: the model is probably stiff; the implicit "
+             "CPodes integrator usually needs far fewer (--integrator CPodes, or "
+             "Parameters/Integrator)";
     return s.str();
 }
 

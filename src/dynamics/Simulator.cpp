@@ -114,6 +114,7 @@ SimulationSettings settingsFrom(const model::Parameters& p) {
     s.duration = p.simulationDuration;
     s.outputInterval = p.outputInterval;
     s.accuracy = p.integratorAccuracy;
+    s.integrator = p.integrator;
     return s;
 }
 
@@ -150,11 +151,11 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
     if (!(set.accuracy > 0) || !(set.accuracy < 1))
         return finish(RunStatus::Failed, "the integrator accuracy must be between 0 and 1");
     auto integ = makeIntegrator(set.integrator, sim.system());
-    if (!integ)
-        return finish(RunStatus::Failed,
-                      "unknown integrator '" + set.integrator +
-                          "' (RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg, CPodes, "
-                          "Verlet, SemiExplicitEuler2)");
+    if (!integ) {
+        std::string known;
+        for (const auto& n : model::integratorNames()) known += (known.empty() ? "" : ", ") + n;
+        return finish(RunStatus::Failed, "unknown integrator '" + set.integrator + "' (" + known + ")");
+    }
 
     auto record = [&] {
         result.samples.push_back(sample(sim));

@@ -49,6 +49,11 @@ ElementValue elementValue(const tinyxml2::XMLElement* e, const model::Model* mod
                      QStringLiteral("UserDefined")};
         return v;
     }
+    if (is(e, "Integrator") && parentIs(e, "Parameters")) {
+        v.kind = ValueKind::Choice;
+        for (const auto& n : model::integratorNames()) v.choices << QString::fromStdString(n);
+        return v;
+    }
     if (model && is(e, "MotorNeuron") && parentIs(e, "Muscle")) {
         v.kind = ValueKind::Choice;
         for (const auto& n : model->neurons) v.choices << QString::fromStdString(n.name);

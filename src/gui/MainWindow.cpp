@@ -315,6 +315,7 @@ void MainWindow::createToolBar() {
                              "file): drag to show one"));
     bar->addWidget(timeline_);
     connect(timeline_, &QSlider::valueChanged, controller_, &SimulationController::showSample);
+    connect(timeline_, &QSlider::sliderPressed, controller_, &SimulationController::stopReplay);
     bar->addAction(action(QStringLiteral("Replay")));
     bar->addAction(action(QStringLiteral("RealTime")));
     bar->addSeparator();

@@ -1,6 +1,7 @@
 #include "ModelSession.h"
 
 #include <QFileInfo>
+#include <utility>
 
 #include "DocumentSync.h"
 #include "SnapshotCommand.h"
@@ -80,7 +81,8 @@ bool ModelSession::open(const QString& path, const std::function<bool()>& mayRep
     }
     if (mayReplace && !mayReplace()) return false;
     emit aboutToChange();
-    doc_ = std::move(loaded.document);
+    // The old Document lives until every view has seen modelReplaced (they hold elements).
+    const std::unique_ptr<io::Document> old = std::exchange(doc_, std::move(loaded.document));
     model_ = std::move(loaded.compiled.model);
     sim_ = std::move(sim);
     current_ = takeSnapshot();
@@ -127,7 +129,7 @@ void ModelSession::close() {
     undo_.clear();
     sim_.reset();
     model_.reset();
-    doc_.reset();
+    const std::unique_ptr<io::Document> old = std::move(doc_);  // until modelReplaced is seen
     current_.reset();
     snapshot_ = {};
     positions_.clear();
@@ -167,6 +169,16 @@ bool ModelSession::rebuild(model::Diagnostics* diagnostics, QString* error) {
     return true;
 }
 
+namespace {
+
+int countElements(const tinyxml2::XMLNode* n) {
+    int count = 0;
+    for (auto* c = n->FirstChildElement(); c; c = c->NextSiblingElement()) count += 1 + countElements(c);
+    return count;
+}
+
+}  // namespace
+
 void ModelSession::refuseEdit(const QString& label, const QString& why) {
     emit logMessage(tr("%1 refused:\n%2").arg(label, why));
     emit editRefused(label, why);
@@ -181,8 +193,15 @@ bool ModelSession::applyEdit(const QString& label,
     }
     emit aboutToChange();
     const std::string before = doc_->toString();
-    if (!change(*doc_)) {
-        if (syncTree(&doc_->xml(), &current_->xml())) emit documentChanged(true);
+    const int elementsBefore = countElements(&doc_->xml());
+    const bool changed = change(*doc_);
+    // Views holding elements must let go of removed ones before anything else runs.
+    if (countElements(&doc_->xml()) != elementsBefore) emit structureChanged();
+    if (!changed) {
+        if (syncTree(&doc_->xml(), &current_->xml())) {
+            emit structureChanged();
+            emit documentChanged(true);
+        }
         if (error) *error = tr("%1: nothing to change").arg(label);
         return false;
     }
@@ -191,7 +210,10 @@ bool ModelSession::applyEdit(const QString& label,
     if (!rebuild(nullptr, &why)) {
         // Back to the last good Document, in place (the tree's pointers stay valid).
         const bool structural = syncTree(&doc_->xml(), &current_->xml());
-        if (structural) emit documentChanged(true);
+        if (structural) {
+            emit structureChanged();
+            emit documentChanged(true);
+        }
         if (error) *error = why;
         refuseEdit(label, why);
         return false;
@@ -199,17 +221,6 @@ bool ModelSession::applyEdit(const QString& label,
     auto previous = current_;
     current_ = takeSnapshot();
     // A structural edit adds or removes elements; detect it by comparing element counts.
-    auto countElements = [](const tinyxml2::XMLNode* n) {
-        int count = 0;
-        std::function<void(const tinyxml2::XMLNode*)> walk = [&](const tinyxml2::XMLNode* x) {
-            for (auto* c = x->FirstChildElement(); c; c = c->NextSiblingElement()) {
-                ++count;
-                walk(c);
-            }
-        };
-        walk(n);
-        return count;
-    };
     const bool structural = countElements(&previous->xml()) != countElements(&current_->xml());
     undo_.push(new SnapshotCommand(this, label, previous, current_, mergeKey));
     emit documentChanged(structural);
@@ -221,6 +232,7 @@ void ModelSession::restoreSnapshot(const std::shared_ptr<const io::Document>& sn
     if (!doc_ || !snapshot) return;
     emit aboutToChange();
     const bool structural = syncTree(&doc_->xml(), &snapshot->xml());
+    if (structural) emit structureChanged();
     current_ = snapshot;
     QString why;
     if (!rebuild(nullptr, &why)) emit logMessage(tr("error: %1").arg(why));

@@ -89,6 +89,10 @@ signals:
     // An edit, undo or redo changed the Document (and so the Model and the Simulation).
     // `structural` is true when elements were added or removed.
     void documentChanged(bool structural);
+    // Elements of the live Document were just added or removed in place (an edit, undo or
+    // redo), before it is compiled: views holding elements must drop them now. Followed by
+    // documentChanged(true) (or editRefused).
+    void structureChanged();
     // The drawn state changed (edit, simulation sample, reset).
     void stateChanged();
     // The Simulation was built afresh from the Model (open, edit, undo, reset): it is at the

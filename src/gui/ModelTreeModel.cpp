@@ -36,8 +36,13 @@ ModelTreeModel::ModelTreeModel(ModelSession* session, QObject* parent)
         rebuild();
         endResetModel();
     });
-    connect(session_, &ModelSession::documentChanged, this, [this](bool structural) {
-        if (!structural && matchesDocument()) {
+    connect(session_, &ModelSession::structureChanged, this, [this] {
+        beginResetModel();
+        rebuild();
+        endResetModel();
+    });
+    connect(session_, &ModelSession::documentChanged, this, [this](bool) {
+        if (matchesDocument()) {  // (a structural change has reset the tree already)
             refreshValues(root_.get());
         } else {
             beginResetModel();

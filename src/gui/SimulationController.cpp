@@ -137,6 +137,7 @@ void SimulationController::showSample(int index) {
 void SimulationController::replay() {
     if (isRunning() || isReplaying() || samples_.size() < 2) return;
     if (shown_ < 0 || shown_ >= static_cast<int>(samples_.size()) - 1) showSample(0);
+    if (shown_ < 0) return;  // the samples do not fit the Simulation
     replayFromTime_ = samples_[shown_].time;
     replayStartMs_ = QDateTime::currentMSecsSinceEpoch();
     replayTimer_ = new QTimer(this);
@@ -169,7 +170,14 @@ void SimulationController::stopReplay() {
 
 void SimulationController::dropSamplesAfterShown() {
     const int n = static_cast<int>(samples_.size());
-    if (shown_ < 0 || shown_ >= n - 1) return;
+    if (n > 0 && shown_ < 0) {  // the state is none of them: a new run starts a new record
+        emit logMessage(tr("the %1 samples shown before are dropped: the run starts from another state")
+                            .arg(n));
+        samples_.clear();
+        emit samplesChanged();
+        return;
+    }
+    if (shown_ >= n - 1) return;
     emit logMessage(tr("continuing from t = %1 s: the %2 later samples are dropped")
                         .arg(samples_[shown_].time)
                         .arg(n - 1 - shown_));
@@ -260,6 +268,7 @@ void SimulationController::deliver() {
 }
 
 void SimulationController::stop() {
+    stopReplay();  // also before any change of the Document or the Simulation
     if (!thread_) return;
     stopFlag_ = true;
     finish();

@@ -67,7 +67,8 @@ public slots:
     // Integrates one output interval (synchronously).
     void step();
     void reset();
-    // Stops a running worker and waits for it (the Simulation returns to the session).
+    // Stops a replay, and a running worker, waiting for it (the Simulation returns to the
+    // session).
     void stop();
     // Puts the Simulation in the state of samples()[index] (not while running).
     void showSample(int index);

@@ -305,6 +305,22 @@ private:
                 positive(e, p.integratorAccuracy);
             } else if (equalsIgnoreCase(n, "OutputInterval")) {
                 positive(e, p.outputInterval);
+            } else if (equalsIgnoreCase(n, "Integrator")) {
+                const std::string t = trimmedText(e);
+                const auto& names = integratorNames();
+                const auto it = std::find_if(names.begin(), names.end(),
+                                             [&](const std::string& k) { return equalsIgnoreCase(k, t); });
+                if (it != names.end()) {
+                    p.integrator = *it;
+                } else {
+                    std::string msg = where(e) + ": unknown Integrator '" + shorten(t) + "' (expected ";
+                    for (size_t i = 0; i < names.size(); ++i)
+                        msg += (i ? (i + 1 == names.size() ? " or " : ", ") : "") + names[i];
+                    msg += ")";
+                    if (const std::string hint = closestName(t, names); !hint.empty())
+                        msg += "; did you mean '" + hint + "'?";
+                    error(e, msg);
+                }
             } else {
                 unknown(e);
             }

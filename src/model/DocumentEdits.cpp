@@ -91,6 +91,25 @@ bool renameElement(io::Document& doc, XMLElement* e, const std::string& newName,
                         if (a != std::string::npos && io::equalsIgnoreCase(text.substr(a, b - a + 1), old))
                             io::setText(ref, text.substr(0, a) + newName + text.substr(b + 1));
                     }
+        } else if (isTag(e, "DegreeOfFreedom") || isTag(e, "Muscle")) {
+            // The columns of recorded samples (<Dynamic>) are named after DOFs and muscles.
+            const bool dof = isTag(e, "DegreeOfFreedom");
+            const std::vector<std::pair<std::string, std::string>> renames =
+                dof ? std::vector<std::pair<std::string, std::string>>{{old, newName},
+                                                                       {old + "_velocity", newName + "_velocity"}}
+                    : std::vector<std::pair<std::string, std::string>>{{old + "_force", newName + "_force"},
+                                                                       {old + "_activation", newName + "_activation"}};
+            for (auto* dynamic : io::children(doc.root(), "Dynamic"))
+                for (auto* columns : io::children(dynamic, "Columns")) {
+                    std::istringstream in(io::textOf(columns));
+                    std::string out, word;
+                    while (in >> word) {
+                        for (const auto& [from, to] : renames)
+                            if (io::equalsIgnoreCase(word, from)) word = to;
+                        out += (out.empty() ? "" : " ") + word;
+                    }
+                    io::setText(columns, out);
+                }
         } else if (isTag(e, "Spline")) {
             for (auto* muscles : io::children(doc.root(), "Muscles"))
                 for (auto* muscle : io::children(muscles, "Muscle"))
@@ -122,9 +141,13 @@ bool setAttributesFromText(XMLElement* e, const std::string& text, std::string* 
     };
     for (skipSpace(); i < text.size(); skipSpace()) {
         const size_t start = i;
-        while (i < text.size() && (std::isalnum(static_cast<unsigned char>(text[i])) || text[i] == '_' ||
-                                   text[i] == '-' || text[i] == ':' || text[i] == '.'))
-            ++i;
+        // An XML name: a letter, '_' or ':' first, then also digits, '-' and '.'.
+        auto nameChar = [&](size_t k, bool first) {
+            const unsigned char c = static_cast<unsigned char>(text[k]);
+            return std::isalpha(c) || c == '_' || c == ':' || c >= 0x80 ||
+                   (!first && (std::isdigit(c) || c == '-' || c == '.'));
+        };
+        while (i < text.size() && nameChar(i, i == start)) ++i;
         const std::string name = text.substr(start, i - start);
         skipSpace();
         if (name.empty() || i >= text.size() || text[i] != '=')

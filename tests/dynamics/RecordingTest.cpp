@@ -167,6 +167,11 @@ TEST(Recording, SamplesThatDoNotFitTheModelAreRefused) {
     EXPECT_FALSE(samplesFromRecording(m, backwards, out, &error));
     EXPECT_NE(error.find("sample 3: the time does not increase"), std::string::npos) << error;
 
+    Recording twice = good;
+    twice.columns[3] = "TIME";
+    EXPECT_FALSE(samplesFromRecording(m, twice, out, &error));
+    EXPECT_NE(error.find("the column 'TIME' appears twice"), std::string::npos) << error;
+
     Recording nan = good;
     nan.rows[1][nan.column("MuscleLink2A_force")] = std::nan("");
     EXPECT_FALSE(samplesFromRecording(m, nan, out, &error));

@@ -7,6 +7,7 @@
 
 #include "TestModels.h"
 #include "sinew/dynamics/Simulation.h"
+#include "sinew/dynamics/RunSummary.h"
 #include "sinew/dynamics/Simulator.h"
 
 using namespace sinew;
@@ -128,4 +129,33 @@ TEST(Simulator, OtherIntegratorsRun) {
         EXPECT_EQ(r.status, RunStatus::Completed) << name << ": " << r.message;
         EXPECT_EQ(r.samples.size(), 21u) << name;
     }
+}
+
+TEST(Simulator, TheModelsIntegratorParameterIsUsed) {
+    model::Model m = pendulum(0.5);
+    m.parameters.integrator = "CPodes";
+    const SimulationSettings set = settingsFrom(m.parameters);
+    EXPECT_EQ(set.integrator, "CPodes");
+    Simulation sim(m);
+    const auto r = Simulator(set).run(sim);
+    ASSERT_EQ(r.status, RunStatus::Completed) << r.message;
+    EXPECT_NE(formatRunSummary("p.nmcb", r, set, sim).find("CPodes"), std::string::npos);
+}
+
+TEST(Simulator, RunSummaryHintsAtCPodesForStiffRuns) {
+    Simulation sim(pendulum(0.5));
+    SimulationSettings set;
+    set.duration = 1;
+    SimulationResult r = Simulator(set).run(sim);
+    ASSERT_EQ(r.status, RunStatus::Completed);
+    const std::string calm = formatRunSummary("p.nmcb", r, set, sim);
+    EXPECT_EQ(calm.find("hint:"), std::string::npos) << calm;
+    EXPECT_NE(calm.find("p.nmcb: completed, 1 s simulated in 101 samples ("), std::string::npos) << calm;
+    EXPECT_NE(calm.find("wall time "), std::string::npos);
+    r.steps = 50000;  // as a stiff model makes an explicit integrator do
+    const std::string stiff = formatRunSummary("p.nmcb", r, set, sim);
+    EXPECT_NE(stiff.find("hint: 50000 integrator steps per simulated second"), std::string::npos) << stiff;
+    EXPECT_NE(stiff.find("--integrator CPodes"), std::string::npos);
+    set.integrator = "CPodes";  // already implicit: nothing to suggest
+    EXPECT_EQ(formatRunSummary("p.nmcb", r, set, sim).find("hint:"), std::string::npos);
 }

@@ -10,6 +10,7 @@
 #include <QSlider>
 #include <QTemporaryDir>
 #include <QTest>
+#include <cctype>
 #include <cmath>
 
 #include "GuiTestSupport.h"
@@ -149,6 +150,36 @@ private slots:
         QCOMPARE(c->time(), 0.0);
         QVERIFY(!w->session()->isModified());
         QCOMPARE(contents(path), before);
+    }
+
+    void runFromAStateOutsideTheSamplesStartsAfresh() {
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        const QString path = writeNmco(QDir(dir.path()), 0.05);
+        QVERIFY(!path.isEmpty());
+        // Samples that do not start at the file's state (t = 0): recorded from elsewhere.
+        QByteArray text = contents(path);
+        const int at = text.indexOf("<Samples>");
+        QVERIFY(at > 0);
+        int first = at + 9;
+        while (std::isspace(static_cast<unsigned char>(text[first]))) ++first;
+        QCOMPARE(text[first], '0');
+        text.replace(first, 1, "-0.005");
+        {
+            QFile f(path);
+            QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+            f.write(text);
+        }
+        TestWindow w = openWindow(path);
+        SimulationController* c = w->simulation();
+        QCOMPARE(c->samples().size(), std::size_t(6));
+        QCOMPARE(c->shownSample(), -1);  // the state shown is none of them
+        w->action("RealTime")->setChecked(false);
+        w->action("Run")->trigger();  // the file's 1 s (editing the duration would reset)
+        QTRY_COMPARE_WITH_TIMEOUT(c->state(), SimulationController::State::Finished, 60000);
+        QVERIFY(w->log()->text().contains(QStringLiteral("the 6 samples shown before are dropped")));
+        QCOMPARE(c->samples().size(), std::size_t(101));  // 0 … 1 s: a record of this run alone
+        QCOMPARE(c->samples().front().time, 0.0);
     }
 
     void nmcoThatDoesNotFitTheModelIsOpenedWithoutSamples() {

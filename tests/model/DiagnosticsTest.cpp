@@ -220,6 +220,18 @@ TEST(Diagnostics, BadEnumerationsAndBooleans) {
                 "unknown EquilibrationType 'Fastest'");
     expectError(replaced(kBase, "<Locked>false</Locked>", "<Locked>maybe</Locked>"),
                 "'maybe' is not a boolean");
+    expectError(replaced(kBase, "<Functions>",
+                         "<Parameters><Integrator>CPode</Integrator></Parameters><Functions>"),
+                "unknown Integrator 'CPode' (expected RungeKuttaMerson, RungeKutta3, "
+                "RungeKuttaFeldberg, CPodes, Verlet or SemiExplicitEuler2); did you mean 'CPodes'?");
+}
+
+TEST(Diagnostics, IntegratorParameterIsReadIgnoringCase) {
+    EXPECT_EQ(compileText(kBase).model->parameters.integrator, "RungeKuttaMerson");
+    const auto r = compileText(replaced(kBase, "<Functions>",
+                                        "<Parameters><Integrator> cpodes </Integrator></Parameters><Functions>"));
+    ASSERT_TRUE(r.ok()) << r.diagnostics.format();
+    EXPECT_EQ(r.model->parameters.integrator, "CPodes");  // the canonical spelling
 }
 
 TEST(Diagnostics, UnknownElementsWarnOnceEachAndNeverFail) {

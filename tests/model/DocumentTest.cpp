@@ -234,6 +234,29 @@ TEST(DocumentEdits, RenamingCarriesEveryReference) {
     EXPECT_EQ(d.toString(), before);
 }
 
+TEST(DocumentEdits, RenamingADofOrMuscleRenamesItsRecordedColumns) {
+    std::string text = readFile(fs::path(SINEW_MODELS) / "three_link_pendulum_muscles.nmcb");
+    const auto end = text.rfind("</NeuromechanicFile>");
+    ASSERT_NE(end, std::string::npos);
+    text.insert(end, "<Dynamic><Columns>time link1rz LINK1RZ_velocity MuscleLink1A_force "
+                     "MuscleLink1A_activation link2rz</Columns><Samples>0 0 0 0 0 0</Samples></Dynamic>\n");
+    Document d;
+    sinew::io::LoadError err;
+    ASSERT_TRUE(d.loadString(text, "t.nmco", &err));
+    tinyxml2::XMLElement* dof = nullptr;
+    for (auto* b : sinew::io::children(sinew::io::firstChild(d.root(), "Bodies"), "RigidBody"))
+        for (auto* x : sinew::io::children(b, "DegreeOfFreedom"))
+            if (sinew::io::nameOf(x) == "link1rz") dof = x;
+    ASSERT_TRUE(dof);
+    std::string why;
+    ASSERT_TRUE(sinew::model::renameElement(d, dof, "shoulder", &why)) << why;
+    ASSERT_TRUE(sinew::model::renameElement(d, named(d, "Muscles", "Muscle", "MuscleLink1A"), "m1", &why)) << why;
+    const auto* columns = sinew::io::firstChild(sinew::io::firstChild(d.root(), "Dynamic"), "Columns");
+    EXPECT_EQ(sinew::io::textOf(columns),
+              "time shoulder shoulder_velocity m1_force m1_activation link2rz");
+    EXPECT_TRUE(sinew::model::compile(d).ok());
+}
+
 TEST(DocumentEdits, AttributesFromTheTreesText) {
     Document d;
     sinew::io::LoadError err;
@@ -247,7 +270,8 @@ TEST(DocumentEdits, AttributesFromTheTreesText) {
     EXPECT_EQ(a->Attribute("Parent"), nullptr);  // left out: removed
     EXPECT_STREQ(a->Attribute("Name"), "a");     // Name is not this text's business
     const std::string before = d.toString();
-    for (const char* bad : {"Type=Rotation", "Type=\"Rotation", "=\"x\"", "Name=\"b\"", "T=\"1\" t=\"2\""}) {
+    for (const char* bad : {"Type=Rotation", "Type=\"Rotation", "=\"x\"", "Name=\"b\"", "T=\"1\" t=\"2\"",
+                            "1st=\"x\"", "-a=\"x\""}) {
         EXPECT_FALSE(sinew::model::setAttributesFromText(a, bad, &why)) << bad;
         EXPECT_FALSE(why.empty());
     }

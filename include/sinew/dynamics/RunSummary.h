@@ -12,9 +12,14 @@ const char* toString(RunStatus s);  // "completed", "stopped", "failed"
 double simulatedSeconds(const SimulationResult& r);
 double realTimeFactor(const SimulationResult& r);
 
+// Above this many steps per simulated second an explicit integrator is taken to be fighting
+// stiffness (the tutorial's model needs about 400 at 1e-6, a 30-link chain 33 000).
+inline constexpr double kStiffStepsPerSecond = 10000;
+
 // "FILE: completed, 1 s simulated in 101 samples (416 integrator steps, ...)", the final
 // position and velocity of every unlocked DOF of sim, the wall time and the real-time
-// factor; one line each, the last without a newline.
+// factor, and a hint to use CPodes when an explicit integrator needed more than
+// kStiffStepsPerSecond; one line each, the last without a newline.
 std::string formatRunSummary(const std::string& file, const SimulationResult& result,
                              const SimulationSettings& settings, const Simulation& sim);
 

@@ -28,12 +28,11 @@ struct SimulationSettings {
     // A run that needs more internal steps than this for one output interval is stopped as
     // Failed (too stiff, or blowing up) instead of grinding on.
     long maxStepsPerInterval = 100000;
-    std::string integrator = "RungeKuttaMerson";  // or "RungeKutta3", "RungeKuttaFeldberg",
-                                                  // "CPodes", "Verlet", "SemiExplicitEuler2"
+    std::string integrator = model::integratorNames().front();  // one of integratorNames()
 };
 
 // The model's own settings (<Parameters> SimulationDuration, OutputInterval,
-// IntegratorAccuracy); the integrator stays the default.
+// IntegratorAccuracy, Integrator).
 SimulationSettings settingsFrom(const model::Parameters& p);
 
 enum class RunStatus { Completed, Stopped, Failed };
@@ -50,7 +49,9 @@ class Simulator {
 public:
     explicit Simulator(SimulationSettings settings) : settings_(std::move(settings)) {}
     // Integrates sim's state forward; on return sim holds the last good state.
-    // onSample (optional) is called for every sample, on the calling thread.
+    // onSample (optional) is called for every sample, on the calling thread; it may read sim
+    // but must not lock, unlock or move a locked DOF (that rebuilds the Simbody system the
+    // integrator is running on).
     SimulationResult run(Simulation& sim, const std::atomic<bool>* stop = nullptr,
                          const std::function<void(const Sample&)>& onSample = {}) const;
 

@@ -35,8 +35,9 @@ bool storePosture(io::Document& doc, const std::string& name, const std::vector<
 
 // Renames a named element (its Name attribute) and every reference to it: a RigidBody in
 // every Parent attribute (FrameLocation, path points), a Neuron in every muscle's
-// MotorNeuron, a Spline in every muscle's FunctionReferences (references match ignoring
-// case, as the compiler does). False with a message, the Document untouched, when the new
+// MotorNeuron, a Spline in every muscle's FunctionReferences, a DOF or muscle in the
+// column names of recorded samples (<Dynamic><Columns>); references match ignoring case,
+// as the compiler does. False with a message, the Document untouched, when the new
 // name is empty, holds whitespace, is "ground" for a body, or is taken by a sibling of the
 // same tag.
 bool renameElement(io::Document& doc, tinyxml2::XMLElement* e, const std::string& newName,

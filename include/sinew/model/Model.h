@@ -85,14 +85,24 @@ struct Neuron {
 
 enum class EquilibrationType { MinimumActivation, MinimumForce, UserDefined };
 
+// The integrators a simulation can use (Simbody's), as Parameters/Integrator names them;
+// the first is the default.
+inline const std::vector<std::string>& integratorNames() {
+    static const std::vector<std::string> names{"RungeKuttaMerson", "RungeKutta3",
+                                                "RungeKuttaFeldberg", "CPodes", "Verlet",
+                                                "SemiExplicitEuler2"};
+    return names;
+}
+
 struct Parameters {
     EquilibrationType equilibrationType = EquilibrationType::MinimumActivation;
     double muscleSpecificTension = 225000;  // N/m^2
     // Simulation settings (ours): Parameters/SimulationDuration, IntegratorAccuracy,
-    // OutputInterval.
+    // OutputInterval, Integrator.
     double simulationDuration = 1.0;   // s
     double integratorAccuracy = 1e-6;  // relative
     double outputInterval = 0.01;      // s
+    std::string integrator = integratorNames().front();  // spelt as in integratorNames()
 };
 
 struct Spline {
