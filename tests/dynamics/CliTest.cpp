@@ -62,6 +62,16 @@ TEST(SimulateCli, SummaryWithoutOutput) {
     EXPECT_NE(r.out.find("real-time factor"), std::string::npos) << r.out;
 }
 
+TEST(SimulateCli, IntegratorNamesIgnoreCase) {
+    const CliResult r = sinewCli("simulate " + shipped("three_link_pendulum_muscles.nmcb") +
+                                 " --duration 0.05 --integrator cpodes");
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("integrator steps, CPodes, accuracy"), std::string::npos) << r.out;
+    const CliResult bad = sinewCli("simulate " + shipped("three_link_pendulum_muscles.nmcb") +
+                                   " --integrator Euler");
+    EXPECT_EQ(bad.exitCode, 2) << bad.out << bad.err;
+}
+
 TEST(SimulateCli, JsonSummary) {
     const CliResult r = sinewCli("simulate " + shipped("three_link_pendulum_muscles.nmcb") + " " +
                            kTwenty + " --duration 0.5 --interval 0.05 --accuracy 1e-7 --json");

@@ -49,11 +49,10 @@ std::function<int()> setup(CLI::App& app) {
                          ->check(CLI::Range(1e-15, 0.5));
     auto* integrator =
         cmd->add_option("--integrator", o->integrator,
-                        "RungeKuttaMerson (default), RungeKutta3, RungeKuttaFeldberg, CPodes, "
-                        "Verlet or SemiExplicitEuler2")
-            ->check(CLI::IsMember({"RungeKuttaMerson", "RungeKutta3", "RungeKuttaFeldberg",
-                                   "CPodes", "Verlet", "SemiExplicitEuler2"},
-                                  CLI::ignore_case));
+                        "RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg, CPodes (implicit: "
+                        "for stiff models such as long chains), Verlet or SemiExplicitEuler2 "
+                        "(default: Parameters/Integrator, else RungeKuttaMerson)")
+            ->check(CLI::IsMember(model::integratorNames(), CLI::ignore_case));
     auto* maxSteps = cmd->add_option("--max-steps", o->maxSteps,
                                      "give up when one output interval needs more integrator "
                                      "steps than this (default 100000)")
@@ -85,7 +84,9 @@ std::function<int()> setup(CLI::App& app) {
         if (duration->count()) settings.duration = o->duration;
         if (interval->count()) settings.outputInterval = o->interval;
         if (accuracy->count()) settings.accuracy = o->accuracy;
-        if (integrator->count()) settings.integrator = o->integrator;
+        if (integrator->count())  // in its canonical spelling (CLI11 checked it is one)
+            for (const auto& name : model::integratorNames())
+                if (io::equalsIgnoreCase(name, o->integrator)) settings.integrator = name;
         if (maxSteps->count()) settings.maxStepsPerInterval = o->maxSteps;
 
         std::unique_ptr<dynamics::Simulation> sim;
