@@ -3,7 +3,7 @@
 set(CMAKE_AUTOMOC ON)
 sinew_layer(sinew_gui)
 target_link_libraries(sinew_gui
-  PUBLIC sinew_model sinew_dynamics sinew_analysis sinew_render Qt6::Widgets nlohmann_json::nlohmann_json)
+  PUBLIC sinew_model sinew_dynamics sinew_analysis sinew_render Qt6::Widgets Qt6::Charts nlohmann_json::nlohmann_json)
 
 add_executable(sinew-gui app/main.cpp)
 target_compile_options(sinew-gui PRIVATE ${SINEW_WARNINGS})

@@ -23,6 +23,7 @@
 #include "FrameRenderer.h"
 #include "JointEditor.h"
 #include "LogDock.h"
+#include "PlotDock.h"
 #include "ModelSession.h"
 #include "ModelTreeDock.h"
 #include "PreferencesDialog.h"
@@ -164,6 +165,10 @@ void MainWindow::createDocks() {
     addDockWidget(Qt::RightDockWidgetArea, equilibration_);
     log_ = new LogDock(this);
     addDockWidget(Qt::BottomDockWidgetArea, log_);
+    plots_ = new PlotDock(session_, controller_, this);
+    addDockWidget(Qt::BottomDockWidgetArea, plots_);
+    tabifyDockWidget(log_, plots_);
+    log_->raise();
     history_ = new QDockWidget(tr("History"), this);
     history_->setObjectName(QStringLiteral("HistoryDock"));
     auto* undoView = new QUndoView(session_->undoStack(), history_);
@@ -242,7 +247,8 @@ void MainWindow::createMenus() {
         modelActions_ << a;
     }
     view->addSeparator();
-    for (QDockWidget* d : {static_cast<QDockWidget*>(tree_), static_cast<QDockWidget*>(log_), history_})
+    for (QDockWidget* d : {static_cast<QDockWidget*>(tree_), static_cast<QDockWidget*>(log_),
+                           static_cast<QDockWidget*>(plots_), history_})
         view->addAction(d->toggleViewAction());
 
     QMenu* sim = menuBar()->addMenu(tr("&Simulation"));

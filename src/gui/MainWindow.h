@@ -19,6 +19,7 @@ namespace sinew::gui {
 class EquilibrationEditor;
 class JointEditor;
 class LogDock;
+class PlotDock;
 class ModelSession;
 class ModelTreeDock;
 class PreferencesStore;
@@ -44,6 +45,7 @@ public:
     ModelTreeDock* modelTree() const { return tree_; }
     ViewportWidget* viewport() const { return viewport_; }
     LogDock* log() const { return log_; }
+    PlotDock* plots() const { return plots_; }
     JointEditor* jointEditor() const { return joints_; }
     EquilibrationEditor* equilibrationEditor() const { return equilibration_; }
     // Menu and toolbar actions by object name ("Open", "Save", "Undo", "Equilibrate", "Run",
@@ -106,6 +108,7 @@ private:
     ViewportWidget* viewport_;
     ModelTreeDock* tree_;
     LogDock* log_;
+    PlotDock* plots_;
     JointEditor* joints_;
     EquilibrationEditor* equilibration_;
     QDockWidget* history_;

@@ -5,7 +5,7 @@ function(sinew_gui_test suite)
   add_executable(${suite} ${suite}.cpp GuiTestSupport.cpp)
   set_target_properties(${suite} PROPERTIES AUTOMOC ON
                         RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  target_link_libraries(${suite} PRIVATE sinew_gui Qt6::Test)
+  target_link_libraries(${suite} PRIVATE sinew_gui Qt6::Test Qt6::Charts)
   target_include_directories(${suite} PRIVATE ${PROJECT_SOURCE_DIR}/src/gui)
   target_compile_options(${suite} PRIVATE ${SINEW_WARNINGS})
   target_compile_definitions(${suite} PRIVATE
@@ -34,3 +34,4 @@ sinew_gui_test(FilesTest
   simulationResultsExportAndReopen recentFilesRemembered commandLineHelp)
 sinew_gui_test(TimelineTest scrubReplayAndRunOn nmcoOpensWithItsSamples runFromAStateOutsideTheSamplesStartsAfresh
   nmcoThatDoesNotFitTheModelIsOpenedWithoutSamples)
+sinew_gui_test(PlotTest curvesFollowTheSamples lockedDofsAreNotPlotted)

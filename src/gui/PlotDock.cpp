@@ -1,0 +1,226 @@
+#include "PlotDock.h"
+
+#include <QChart>
+#include <QChartView>
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLegendMarker>
+#include <QLineSeries>
+#include <QMouseEvent>
+#include <QPen>
+#include <QValueAxis>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numbers>
+
+#include "ModelSession.h"
+#include "SimulationController.h"
+
+namespace sinew::gui {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A chart view whose clicks pick a time.
+class TimeChartView : public QChartView {
+public:
+    TimeChartView(QChart* chart, std::function<void(double)> onClick, QWidget* parent)
+        : QChartView(chart, parent), onClick_(std::move(onClick)) {}
+
+protected:
+    void mousePressEvent(QMouseEvent* e) override {
+        if (e->button() == Qt::LeftButton && chart()->plotArea().contains(e->position()))
+            onClick_(chart()->mapToValue(e->position()).x());
+        QChartView::mousePressEvent(e);
+    }
+
+private:
+    std::function<void(double)> onClick_;
+};
+
+}  // namespace
+
+PlotDock::PlotDock(ModelSession* session, SimulationController* controller, QWidget* parent)
+    : QDockWidget(tr("Plots"), parent), session_(session), controller_(controller), cursorTime_(kNaN) {
+    setObjectName(QStringLiteral("PlotDock"));
+    auto* box = new QWidget(this);
+    auto* layout = new QVBoxLayout(box);
+    layout->setContentsMargins(2, 2, 2, 2);
+    auto* top = new QHBoxLayout;
+    quantityBox_ = new QComboBox(box);
+    quantityBox_->setObjectName(QStringLiteral("PlotQuantity"));
+    quantityBox_->addItems({tr("Joint positions"), tr("Joint velocities"), tr("Muscle forces"),
+                            tr("Muscle activations")});
+    top->addWidget(quantityBox_);
+    note_ = new QLabel(box);
+    top->addWidget(note_, 1);
+    layout->addLayout(top);
+
+    chart_ = new QChart;
+    chart_->legend()->setAlignment(Qt::AlignRight);
+    chart_->setMargins(QMargins(4, 4, 4, 4));
+    timeAxis_ = new QValueAxis(chart_);
+    timeAxis_->setTitleText(tr("time (s)"));
+    valueAxis_ = new QValueAxis(chart_);
+    chart_->addAxis(timeAxis_, Qt::AlignBottom);
+    chart_->addAxis(valueAxis_, Qt::AlignLeft);
+    cursor_ = new QLineSeries(chart_);
+    cursor_->setName(tr("shown"));
+    QPen pen(Qt::gray);
+    pen.setStyle(Qt::DashLine);
+    cursor_->setPen(pen);
+    chart_->addSeries(cursor_);
+    cursor_->attachAxis(timeAxis_);
+    cursor_->attachAxis(valueAxis_);
+    for (QLegendMarker* m : chart_->legend()->markers(cursor_)) m->setVisible(false);
+    auto* view = new TimeChartView(chart_, [this](double t) {
+        const int i = sampleNearest(t);
+        if (i >= 0) controller_->showSample(i);
+    }, box);
+    view->setObjectName(QStringLiteral("PlotView"));
+    view->setRenderHint(QPainter::Antialiasing);
+    view->setMinimumSize(120, 80);  // small windows stay possible (docks share the height)
+    layout->addWidget(view, 1);
+    setWidget(box);
+
+    connect(quantityBox_, &QComboBox::currentIndexChanged, this,
+            [this](int i) { setQuantity(static_cast<Quantity>(i)); });
+    connect(controller_, &SimulationController::samplesChanged, this, &PlotDock::update);
+    connect(controller_, &SimulationController::sampleShown, this, &PlotDock::moveCursor);
+    connect(session_, &ModelSession::modelReplaced, this, &PlotDock::rebuild);
+    connect(session_, &ModelSession::documentChanged, this, &PlotDock::rebuild);  // locks, names
+    rebuild();
+}
+
+void PlotDock::setQuantity(Quantity q) {
+    if (q == quantity_) return;
+    quantity_ = q;
+    const QSignalBlocker block(quantityBox_);
+    quantityBox_->setCurrentIndex(static_cast<int>(q));
+    rebuild();
+}
+
+std::vector<PlotDock::Curve> PlotDock::curveSources() const {
+    std::vector<Curve> out;
+    const model::Model* m = session_->model();
+    if (!m) return out;
+    if (quantity_ == Quantity::Positions || quantity_ == Quantity::Velocities) {
+        const auto order = m->dofOrder();
+        for (int i = 0; i < static_cast<int>(order.size()); ++i) {
+            const auto& d = m->dof(order[i]);
+            if (d.locked) continue;  // constant: nothing to see
+            const bool rotation = d.type == model::DofType::Rotation;
+            out.push_back({QString::fromStdString(d.name), i, rotation ? 180 / std::numbers::pi : 1.0});
+        }
+    } else {
+        for (int i = 0; i < static_cast<int>(m->muscles.size()); ++i)
+            out.push_back({QString::fromStdString(m->muscles[i].name), i, 1.0});
+    }
+    return out;
+}
+
+void PlotDock::rebuild() {
+    for (QLineSeries* s : curves_) {
+        chart_->removeSeries(s);
+        delete s;
+    }
+    curves_.clear();
+    plotted_ = 0;
+    minValue_ = std::numeric_limits<double>::infinity();
+    maxValue_ = -std::numeric_limits<double>::infinity();
+    sources_ = curveSources();
+    const int total = static_cast<int>(sources_.size());
+    if (total > kMaxCurves) sources_.resize(kMaxCurves);
+    note_->setText(total > kMaxCurves ? tr("the first %1 of %2").arg(kMaxCurves).arg(total) : QString());
+    static const char* titles[] = {QT_TR_NOOP("position (deg; m for translations)"),
+                                   QT_TR_NOOP("velocity (deg/s; m/s)"), QT_TR_NOOP("force (N)"),
+                                   QT_TR_NOOP("activation")};
+    valueAxis_->setTitleText(tr(titles[static_cast<int>(quantity_)]));
+    for (const Curve& c : sources_) {
+        auto* s = new QLineSeries;
+        s->setName(c.name);
+        chart_->addSeries(s);
+        s->attachAxis(timeAxis_);
+        s->attachAxis(valueAxis_);
+        curves_ << s;
+    }
+    update();
+}
+
+void PlotDock::update() {
+    const auto& samples = controller_->samples();
+    const int n = static_cast<int>(samples.size());
+    // A continuation keeps what is plotted; anything else (a reset, samples dropped, a new
+    // file) starts again.
+    if (plotted_ > 0 && (n < plotted_ || samples[plotted_ - 1].time != lastTime_)) {
+        rebuild();
+        return;
+    }
+    if (n > plotted_) {
+        for (int k = 0; k < static_cast<int>(curves_.size()); ++k) {
+            const Curve& c = sources_[k];
+            QList<QPointF> points;
+            points.reserve(n - plotted_);
+            for (int i = plotted_; i < n; ++i) {
+                const dynamics::Sample& s = samples[i];
+                const Eigen::VectorXd& v = quantity_ == Quantity::Positions    ? s.positions
+                                           : quantity_ == Quantity::Velocities ? s.velocities
+                                           : quantity_ == Quantity::Forces     ? s.forces
+                                                                               : s.activations;
+                if (c.index >= v.size()) continue;
+                const double y = v[c.index] * c.scale;
+                minValue_ = std::min(minValue_, y);
+                maxValue_ = std::max(maxValue_, y);
+                points << QPointF(s.time, y);
+            }
+            curves_[k]->append(points);
+        }
+        plotted_ = n;
+        lastTime_ = samples[n - 1].time;
+    }
+    fitAxes();
+    moveCursor();
+}
+
+void PlotDock::fitAxes() {
+    const auto& samples = controller_->samples();
+    if (samples.empty() || !(maxValue_ >= minValue_)) {
+        timeAxis_->setRange(0, 1);
+        valueAxis_->setRange(0, 1);
+        return;
+    }
+    const double t0 = samples.front().time, t1 = samples.back().time;
+    timeAxis_->setRange(t0, t1 > t0 ? t1 : t0 + 1);
+    const double pad = std::max(1e-9, 0.05 * (maxValue_ - minValue_));
+    valueAxis_->setRange(minValue_ - pad, maxValue_ + pad);
+}
+
+void PlotDock::moveCursor() {
+    const int i = controller_->shownSample();
+    const auto& samples = controller_->samples();
+    if (i < 0 || i >= static_cast<int>(samples.size())) {
+        cursor_->clear();
+        cursorTime_ = kNaN;
+        return;
+    }
+    cursorTime_ = samples[i].time;
+    cursor_->replace(QList<QPointF>{{cursorTime_, valueAxis_->min()}, {cursorTime_, valueAxis_->max()}});
+}
+
+int PlotDock::sampleNearest(double t) const {
+    const auto& samples = controller_->samples();
+    if (samples.empty()) return -1;
+    const auto it = std::lower_bound(samples.begin(), samples.end(), t,
+                                     [](const dynamics::Sample& s, double v) { return s.time < v; });
+    int i = static_cast<int>(it - samples.begin());
+    if (i >= static_cast<int>(samples.size())) return static_cast<int>(samples.size()) - 1;
+    if (i > 0 && std::abs(samples[i - 1].time - t) <= std::abs(samples[i].time - t)) --i;
+    return i;
+}
+
+}  // namespace sinew::gui
