@@ -631,6 +631,7 @@ bool MainWindow::equilibrate() {
     const analysis::EquilibrationResult& r = out.result;
     log_->append(QString::fromStdString(
         analysis::formatEquilibrationLog(r, out.stability ? &*out.stability : nullptr)));
+    if (out.stability) plots_->setStability(*out.stability);
     if (!r.solved()) {
         statusBar()->showMessage(tr("Equilibration %1: %2")
                                      .arg(QString::fromLatin1(analysis::toString(r.status)),
@@ -669,6 +670,7 @@ bool MainWindow::analyzeStability() {
     const analysis::StabilityReport report =
         busy(statusBar(), tr("Analysing stability…"), [&] { return analysis::analyzeStability(*sim); });
     log_->append(QString::fromStdString(analysis::formatStability(report)));
+    plots_->setStability(report);
     statusBar()->showMessage(report.atEquilibrium ? tr("Stability analysis done")
                                                   : tr("Stability analysis done (not at an equilibrium)"),
                              5000);

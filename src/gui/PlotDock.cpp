@@ -9,6 +9,7 @@
 #include <QLineSeries>
 #include <QMouseEvent>
 #include <QPen>
+#include <QScatterSeries>
 #include <QValueAxis>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -55,7 +56,7 @@ PlotDock::PlotDock(ModelSession* session, SimulationController* controller, QWid
     quantityBox_ = new QComboBox(box);
     quantityBox_->setObjectName(QStringLiteral("PlotQuantity"));
     quantityBox_->addItems({tr("Joint positions"), tr("Joint velocities"), tr("Muscle forces"),
-                            tr("Muscle activations")});
+                            tr("Muscle activations"), tr("Eigenvalues (stability)")});
     top->addWidget(quantityBox_);
     note_ = new QLabel(box);
     top->addWidget(note_, 1);
@@ -79,6 +80,7 @@ PlotDock::PlotDock(ModelSession* session, SimulationController* controller, QWid
     cursor_->attachAxis(valueAxis_);
     for (QLegendMarker* m : chart_->legend()->markers(cursor_)) m->setVisible(false);
     auto* view = new TimeChartView(chart_, [this](double t) {
+        if (quantity_ == Quantity::Eigenvalues) return;
         const int i = sampleNearest(t);
         if (i >= 0) controller_->showSample(i);
     }, box);
@@ -92,7 +94,10 @@ PlotDock::PlotDock(ModelSession* session, SimulationController* controller, QWid
             [this](int i) { setQuantity(static_cast<Quantity>(i)); });
     connect(controller_, &SimulationController::samplesChanged, this, &PlotDock::update);
     connect(controller_, &SimulationController::sampleShown, this, &PlotDock::moveCursor);
-    connect(session_, &ModelSession::modelReplaced, this, &PlotDock::rebuild);
+    connect(session_, &ModelSession::modelReplaced, this, [this] {
+        modes_.clear();  // they were another model's
+        rebuild();
+    });
     connect(session_, &ModelSession::documentChanged, this, &PlotDock::rebuild);  // locks, names
     rebuild();
 }
@@ -124,12 +129,27 @@ std::vector<PlotDock::Curve> PlotDock::curveSources() const {
     return out;
 }
 
+void PlotDock::setStability(const analysis::StabilityReport& report) {
+    modes_ = report.modes;
+    if (quantity_ == Quantity::Eigenvalues) rebuild();
+}
+
 void PlotDock::rebuild() {
     for (QLineSeries* s : curves_) {
         chart_->removeSeries(s);
         delete s;
     }
     curves_.clear();
+    for (QScatterSeries* s : points_) {
+        chart_->removeSeries(s);
+        delete s;
+    }
+    points_.clear();
+    if (quantity_ == Quantity::Eigenvalues) {
+        showEigenvalues();
+        return;
+    }
+    timeAxis_->setTitleText(tr("time (s)"));
     plotted_ = 0;
     minValue_ = std::numeric_limits<double>::infinity();
     maxValue_ = -std::numeric_limits<double>::infinity();
@@ -152,7 +172,45 @@ void PlotDock::rebuild() {
     update();
 }
 
+void PlotDock::showEigenvalues() {
+    plotted_ = 0;
+    cursor_->clear();
+    cursorTime_ = kNaN;
+    timeAxis_->setTitleText(tr("real part (1/s)"));
+    valueAxis_->setTitleText(tr("imaginary part (rad/s)"));
+    note_->setText(modes_.empty() ? tr("no stability analysis yet: Tools → Stability Analysis (Shift+F6)")
+                                  : tr("%1 eigenvalues of the last stability analysis").arg(modes_.size()));
+    const std::pair<QString, QColor> kinds[] = {
+        {tr("stable"), QColor(0, 110, 200)}, {tr("unstable"), QColor(210, 40, 30)}, {tr("neutral"), Qt::darkGray}};
+    double reMin = -1, reMax = 1, imMax = 1;
+    for (const auto& [name, colour] : kinds) {
+        auto* s = new QScatterSeries;
+        s->setName(name);
+        s->setColor(colour);
+        s->setBorderColor(colour);
+        s->setMarkerSize(9);
+        chart_->addSeries(s);
+        s->attachAxis(timeAxis_);
+        s->attachAxis(valueAxis_);
+        points_ << s;
+    }
+    for (const analysis::Mode& m : modes_) {
+        const bool unstable = m.type == analysis::ModeType::UNM || m.type == analysis::ModeType::UOM;
+        const bool neutral = m.type == analysis::ModeType::RBM || m.type == analysis::ModeType::POM;
+        points_[unstable ? 1 : neutral ? 2 : 0]->append(m.re, m.im);
+        reMin = std::min(reMin, m.re);
+        reMax = std::max(reMax, m.re);
+        imMax = std::max(imMax, std::abs(m.im));
+    }
+    const double pad = 0.08 * (reMax - reMin);
+    timeAxis_->setRange(reMin - pad, reMax + pad);
+    valueAxis_->setRange(-1.15 * imMax, 1.15 * imMax);
+    timeAxis_->applyNiceNumbers();
+    valueAxis_->applyNiceNumbers();
+}
+
 void PlotDock::update() {
+    if (quantity_ == Quantity::Eigenvalues) return;  // not a function of the samples
     const auto& samples = controller_->samples();
     const int n = static_cast<int>(samples.size());
     // A continuation keeps what is plotted; anything else (a reset, samples dropped, a new
@@ -201,6 +259,7 @@ void PlotDock::fitAxes() {
 }
 
 void PlotDock::moveCursor() {
+    if (quantity_ == Quantity::Eigenvalues) return;
     const int i = controller_->shownSample();
     const auto& samples = controller_->samples();
     if (i < 0 || i >= static_cast<int>(samples.size())) {

@@ -2,16 +2,20 @@
 // Plots of the samples against time (the runs since the last reset, or an opened .nmco's):
 // joint positions, joint velocities, muscle forces or activations, one curve per unlocked
 // DOF or muscle, with a cursor at the sample shown. Clicking a plot shows the sample nearest
-// that time. Curves grow as a run reports its samples.
+// that time. Curves grow as a run reports its samples. And the eigenvalues of the last
+// stability analysis in the complex plane, stable and unstable apart.
 #include <QDockWidget>
 #include <QList>
 #include <QString>
 #include <vector>
 
+#include "sinew/analysis/Stability.h"
+
 class QChart;
 class QComboBox;
 class QLabel;
 class QLineSeries;
+class QScatterSeries;
 class QValueAxis;
 
 namespace sinew::gui {
@@ -22,7 +26,7 @@ class SimulationController;
 class PlotDock : public QDockWidget {
     Q_OBJECT
 public:
-    enum class Quantity { Positions, Velocities, Forces, Activations };
+    enum class Quantity { Positions, Velocities, Forces, Activations, Eigenvalues };
     static constexpr int kMaxCurves = 16;  // more would be unreadable; the title says so
 
     PlotDock(ModelSession* session, SimulationController* controller, QWidget* parent = nullptr);
@@ -36,6 +40,10 @@ public:
     double cursorTime() const { return cursorTime_; }
     // The sample nearest time t (what a click shows), -1 when there are none.
     int sampleNearest(double t) const;
+    // The eigenvalues to plot (from the last stability analysis); cleared with the model.
+    void setStability(const analysis::StabilityReport& report);
+    // Eigenvalues: the stable (Re < 0), unstable (Re > 0) and neutral (Re = 0) points.
+    QList<QScatterSeries*> eigenvalueSeries() const { return points_; }
 
 private:
     struct Curve {  // which entry of a Sample a curve plots
@@ -46,6 +54,7 @@ private:
     void rebuild();        // every curve from the first sample
     void update();         // appends new samples, or rebuilds when they are not a continuation
     void moveCursor();
+    void showEigenvalues();
     void fitAxes();
     std::vector<Curve> curveSources() const;
 
@@ -58,6 +67,8 @@ private:
     QValueAxis* timeAxis_;
     QValueAxis* valueAxis_;
     QList<QLineSeries*> curves_;
+    QList<QScatterSeries*> points_;
+    std::vector<analysis::Mode> modes_;
     std::vector<Curve> sources_;
     QLineSeries* cursor_;
     double cursorTime_;

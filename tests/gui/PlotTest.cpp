@@ -6,6 +6,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLineSeries>
+#include <QScatterSeries>
 #include <QSlider>
 #include <QTest>
 #include <QValueAxis>
@@ -79,6 +80,35 @@ private slots:
         w->action("Reset")->trigger();
         QCOMPARE(plots->curves()[0]->count(), 0);
         QVERIFY(std::isnan(plots->cursorTime()));
+    }
+
+    void eigenvaluesOfTheLastStabilityAnalysis() {
+        TestWindow w = openWindow();
+        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"}) QVERIFY(w->applyDofSetting(s));
+        PlotDock* plots = w->plots();
+        plots->setQuantity(PlotDock::Quantity::Eigenvalues);
+        QCOMPARE(plots->quantityBox()->currentIndex(), 4);
+        QCOMPARE(plots->eigenvalueSeries().size(), 3);
+        QCOMPARE(plots->eigenvalueSeries()[0]->count() + plots->eigenvalueSeries()[1]->count(), 0);
+        QVERIFY(plots->curves().isEmpty());
+        QVERIFY(w->equilibrate());  // F6: equilibrium, then its stability
+        QScatterSeries* stable = plots->eigenvalueSeries()[0];
+        QScatterSeries* unstable = plots->eigenvalueSeries()[1];
+        // The seed's table: 4.105 and 0.762 unstable; -4.823, -6.415 +- 13.081i, -193.9 stable.
+        QCOMPARE(unstable->count(), 2);
+        QCOMPARE(stable->count(), 4);
+        QVERIFY(std::abs(unstable->at(0).x() - 4.105) < 5e-3);
+        QCOMPARE(unstable->at(0).y(), 0.0);
+        bool pair = false;
+        for (int i = 0; i < stable->count(); ++i)
+            pair = pair || (std::abs(stable->at(i).x() + 6.415) < 5e-3 && std::abs(std::abs(stable->at(i).y()) - 13.081) < 5e-3);
+        QVERIFY(pair);
+        auto* real = qobject_cast<QValueAxis*>(plots->chart()->axes(Qt::Horizontal).front());
+        QVERIFY(real->min() < -193.9 && real->max() > 4.105);
+        // Back to the samples: the curves return, the points go.
+        plots->setQuantity(PlotDock::Quantity::Positions);
+        QCOMPARE(plots->curves().size(), 3);
+        QVERIFY(plots->eigenvalueSeries().isEmpty());
     }
 
     void lockedDofsAreNotPlotted() {
