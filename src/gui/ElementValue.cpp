@@ -27,8 +27,10 @@ QString attributesText(const tinyxml2::XMLElement* e) {
     QStringList parts;
     for (const auto* a = e->FirstAttribute(); a; a = a->Next()) {
         if (io::equalsIgnoreCase(a->Name(), "Name")) continue;
-        parts << QStringLiteral("%1=\"%2\"").arg(QString::fromUtf8(a->Name()),
-                                                  QString::fromUtf8(a->Value()));
+        const QString value = QString::fromUtf8(a->Value());
+        // Single quotes around a value holding a double quote, so the text edits back.
+        const QChar quote = value.contains('"') ? QChar('\'') : QChar('"');
+        parts << QStringLiteral("%1=%2%3%2").arg(QString::fromUtf8(a->Name()), quote, value);
     }
     return parts.join(' ');
 }

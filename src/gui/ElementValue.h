@@ -24,7 +24,8 @@ ElementValue elementValue(const tinyxml2::XMLElement* e, const model::Model* mod
 // The element's own text with runs of whitespace collapsed (what the tree shows).
 QString simplifiedText(const tinyxml2::XMLElement* e);
 
-// Attributes other than Name, as `Parent="ground" Type="Rotation"`.
+// Attributes other than Name, as `Parent="ground" Type="Rotation"` (single quotes around a
+// value that holds a double quote), the text model::setAttributesFromText reads back.
 QString attributesText(const tinyxml2::XMLElement* e);
 
 // The tag and, for a named element, its name: "RigidBody [link1]".

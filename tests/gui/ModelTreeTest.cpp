@@ -182,6 +182,11 @@ private slots:
         QCOMPARE(refused.count(), 1);
         QVERIFY2(refused.front().at(1).toString().contains(QStringLiteral("cycle")),
                  qPrintable(refused.front().at(1).toString()));
+        // A value holding a double quote is shown in single quotes, so it edits back.
+        QVERIFY(m->setData(attrs, QStringLiteral("Parent=\"link1\" Note='say \"hi\"'"), Qt::EditRole));
+        QCOMPARE(attrs.data(Qt::EditRole).toString(), QStringLiteral("Parent=\"link1\" Note='say \"hi\"'"));
+        QVERIFY(m->setData(attrs, attrs.data(Qt::EditRole).toString() + QStringLiteral(" "), Qt::EditRole));
+        QCOMPARE(QString::fromUtf8(m->element(frame)->Attribute("Note")), QStringLiteral("say \"hi\""));
         // Text that is not name="value" pairs is refused before it reaches the Document.
         QVERIFY(!m->setData(attrs, QStringLiteral("Parent=link2"), Qt::EditRole));
         QCOMPARE(refused.count(), 2);
