@@ -3,6 +3,11 @@
 #include <QChart>
 #include <QChartView>
 #include <QComboBox>
+#include <QFileDialog>
+#include <QImage>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QSaveFile>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLegendMarker>
@@ -60,6 +65,11 @@ PlotDock::PlotDock(ModelSession* session, SimulationController* controller, QWid
     top->addWidget(quantityBox_);
     note_ = new QLabel(box);
     top->addWidget(note_, 1);
+    auto* save = new QPushButton(tr("Save Image…"), box);
+    save->setObjectName(QStringLiteral("SavePlot"));
+    save->setToolTip(tr("Save this plot as a PNG picture"));
+    top->addWidget(save);
+    connect(save, &QPushButton::clicked, this, &PlotDock::saveImageAs);
     layout->addLayout(top);
 
     chart_ = new QChart;
@@ -88,6 +98,7 @@ PlotDock::PlotDock(ModelSession* session, SimulationController* controller, QWid
     view->setRenderHint(QPainter::Antialiasing);
     view->setMinimumSize(120, 80);  // small windows stay possible (docks share the height)
     layout->addWidget(view, 1);
+    view_ = view;
     setWidget(box);
 
     connect(quantityBox_, &QComboBox::currentIndexChanged, this,
@@ -269,6 +280,25 @@ void PlotDock::moveCursor() {
     }
     cursorTime_ = samples[i].time;
     cursor_->replace(QList<QPointF>{{cursorTime_, valueAxis_->min()}, {cursorTime_, valueAxis_->max()}});
+}
+
+bool PlotDock::saveImage(const QString& path, QString* error) const {
+    const QImage image = view_->grab().toImage();
+    QSaveFile file(path);  // a temporary file renamed over path: never half a picture
+    if (!file.open(QIODevice::WriteOnly) || !image.save(&file, "PNG") || !file.commit()) {
+        if (error) *error = file.errorString().isEmpty() ? tr("cannot write a PNG") : file.errorString();
+        return false;
+    }
+    return true;
+}
+
+void PlotDock::saveImageAs() {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save Plot"), QStringLiteral("plot.png"),
+                                                      tr("PNG pictures (*.png)"));
+    if (path.isEmpty()) return;
+    QString error;
+    if (!saveImage(path, &error))
+        QMessageBox::warning(this, tr("Save Plot"), tr("Cannot save %1: %2").arg(path, error));
 }
 
 int PlotDock::sampleNearest(double t) const {

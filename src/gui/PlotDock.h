@@ -12,6 +12,7 @@
 #include "sinew/analysis/Stability.h"
 
 class QChart;
+class QChartView;
 class QComboBox;
 class QLabel;
 class QLineSeries;
@@ -40,6 +41,11 @@ public:
     double cursorTime() const { return cursorTime_; }
     // The sample nearest time t (what a click shows), -1 when there are none.
     int sampleNearest(double t) const;
+    // Writes the plot as a PNG (atomically); false with a message on failure.
+    bool saveImage(const QString& path, QString* error) const;
+    // Asks for a file name, then saves.
+    void saveImageAs();
+
     // The eigenvalues to plot (from the last stability analysis); cleared with the model.
     void setStability(const analysis::StabilityReport& report);
     // Eigenvalues: the stable (Re < 0), unstable (Re > 0) and neutral (Re = 0) points.
@@ -64,6 +70,7 @@ private:
     QComboBox* quantityBox_;
     QLabel* note_;
     QChart* chart_;
+    QChartView* view_;
     QValueAxis* timeAxis_;
     QValueAxis* valueAxis_;
     QList<QLineSeries*> curves_;

@@ -8,6 +8,9 @@
 #include <QLineSeries>
 #include <QScatterSeries>
 #include <QSlider>
+#include <QDir>
+#include <QImage>
+#include <QTemporaryDir>
 #include <QTest>
 #include <QValueAxis>
 #include <cmath>
@@ -75,6 +78,19 @@ private slots:
         const QPointF at = plots->chart()->mapToPosition(QPointF(0.2, axis->min()), plots->curves()[0]);
         QTest::mouseClick(view->viewport(), Qt::LeftButton, {}, QPoint(int(at.x()), int(plots->chart()->plotArea().center().y())));
         QTRY_VERIFY(std::abs(c->time() - 0.2) < 0.011);
+
+        // Saved as a picture, atomically; a folder that does not exist is an error, not a crash.
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        QString error;
+        QVERIFY2(plots->saveImage(dir.filePath("forces.png"), &error), qPrintable(error));
+        const QImage picture(dir.filePath("forces.png"));
+        QCOMPARE(picture.size(), view->size() * view->devicePixelRatio());
+        QVERIFY(picture.pixelColor(picture.width() / 2, picture.height() / 2) != picture.pixelColor(2, 2) ||
+                picture.pixelColor(picture.width() / 3, picture.height() / 3) != picture.pixelColor(2, 2));
+        QVERIFY(!plots->saveImage(dir.filePath("no/such/folder/x.png"), &error));
+        QVERIFY(!error.isEmpty());
+        QCOMPARE(QDir(dir.path()).entryList(QDir::Files), QStringList{QStringLiteral("forces.png")});
 
         // Reset clears the curves.
         w->action("Reset")->trigger();
