@@ -72,6 +72,19 @@ TEST(SimulateCli, IntegratorNamesIgnoreCase) {
     EXPECT_EQ(bad.exitCode, 2) << bad.out << bad.err;
 }
 
+TEST(SimulateCli, ProgressOnStderrWhenAsked) {
+    const std::string run = "simulate " + shipped("three_link_pendulum_muscles.nmcb") + " " + kTwenty +
+                            " --duration 2 --accuracy 1e-10";  // long enough to report (> 0.2 s)
+    const CliResult shown = sinewCli(run + " --progress");
+    ASSERT_EQ(shown.exitCode, 0) << shown.err;
+    EXPECT_NE(shown.err.find("simulating: t = "), std::string::npos) << shown.err;
+    EXPECT_NE(shown.err.find("simulating: done"), std::string::npos) << shown.err;
+    EXPECT_EQ(shown.out.find("simulating"), std::string::npos);  // stdout stays the summary
+    const CliResult quiet = sinewCli(run);  // stderr is a pipe here: no progress by default
+    EXPECT_EQ(quiet.err.find("simulating"), std::string::npos) << quiet.err;
+    EXPECT_EQ(sinewCli(run + " --progress --no-progress").exitCode, 2);
+}
+
 TEST(SimulateCli, JsonSummary) {
     const CliResult r = sinewCli("simulate " + shipped("three_link_pendulum_muscles.nmcb") + " " +
                            kTwenty + " --duration 0.5 --interval 0.05 --accuracy 1e-7 --json");

@@ -1,6 +1,11 @@
 // sinew simulate FILE: a forward simulation from the file's state (after --set), recorded at
 // the output interval to CSV or .nmco, or summarised.
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -24,6 +29,7 @@ struct SimulateOptions {
     long maxSteps = 0;
     std::vector<std::string> sets;
     bool json = false;
+    bool progress = false, noProgress = false;
 };
 
 bool endsWith(const std::string& s, const std::string& suffix) {
@@ -63,6 +69,10 @@ std::function<int()> setup(CLI::App& app) {
                     "write the samples: .csv (one row per sample) or .nmco (the model plus a "
                     "<Dynamic> element)");
     cmd->add_flag("--json", o->json, "print the summary as one JSON object");
+    auto* progressFlag = cmd->add_flag("--progress", o->progress,
+                                       "show how far the run is on stderr (the default when "
+                                       "stderr is a terminal)");
+    cmd->add_flag("--no-progress", o->noProgress, "never show it")->excludes(progressFlag);
 
     return [=]() {
         enum class Format { None, Csv, Nmco } format = Format::None;
@@ -97,7 +107,22 @@ std::function<int()> setup(CLI::App& app) {
                       << "\n";
             return 1;
         }
-        const dynamics::SimulationResult result = dynamics::Simulator(settings).run(*sim);
+        // Progress on stderr, at most five times a second, for runs a person waits for.
+        const bool progress = o->progress || (!o->noProgress && ::isatty(2) != 0);
+        const double t0 = sim->time(), total = settings.duration;
+        auto lastShown = std::chrono::steady_clock::now();
+        bool shown = false;
+        auto report = [&](const dynamics::Sample& s) {
+            const auto now = std::chrono::steady_clock::now();
+            if (now - lastShown < std::chrono::milliseconds(200)) return;
+            lastShown = now;
+            shown = true;
+            std::fprintf(stderr, "\rsimulating: t = %.3f s of %g s (%3.0f%%)", s.time - t0, total,
+                         total > 0 ? 100 * (s.time - t0) / total : 100.0);
+        };
+        const dynamics::SimulationResult result =
+            dynamics::Simulator(settings).run(*sim, nullptr, progress ? report : std::function<void(const dynamics::Sample&)>{});
+        if (progress && shown) std::fprintf(stderr, "\rsimulating: done%40s\n", "");
 
         if (format != Format::None) {
             const dynamics::Recording rec = dynamics::makeRecording(model, result.samples);
