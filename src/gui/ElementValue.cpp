@@ -27,9 +27,13 @@ QString attributesText(const tinyxml2::XMLElement* e) {
     QStringList parts;
     for (const auto* a = e->FirstAttribute(); a; a = a->Next()) {
         if (io::equalsIgnoreCase(a->Name(), "Name")) continue;
-        const QString value = QString::fromUtf8(a->Value());
-        // Single quotes around a value holding a double quote, so the text edits back.
-        const QChar quote = value.contains('"') ? QChar('\'') : QChar('"');
+        // & written as &amp;; single quotes around a value holding a double quote; &quot; when
+        // it holds both: the text model::setAttributesFromText reads back.
+        QString value = QString::fromUtf8(a->Value());
+        value.replace('&', QStringLiteral("&amp;"));
+        const bool both = value.contains('"') && value.contains('\'');
+        if (both) value.replace('"', QStringLiteral("&quot;"));
+        const QChar quote = !both && value.contains('"') ? QChar('\'') : QChar('"');
         parts << QStringLiteral("%1=%2%3%2").arg(QString::fromUtf8(a->Name()), quote, value);
     }
     return parts.join(' ');

@@ -24,8 +24,9 @@ ElementValue elementValue(const tinyxml2::XMLElement* e, const model::Model* mod
 // The element's own text with runs of whitespace collapsed (what the tree shows).
 QString simplifiedText(const tinyxml2::XMLElement* e);
 
-// Attributes other than Name, as `Parent="ground" Type="Rotation"` (single quotes around a
-// value that holds a double quote), the text model::setAttributesFromText reads back.
+// Attributes other than Name, as `Parent="ground" Type="Rotation"` (& as &amp;, single quotes
+// around a value that holds a double quote, &quot; when it holds both): the text
+// model::setAttributesFromText reads back.
 QString attributesText(const tinyxml2::XMLElement* e);
 
 // The tag and, for a named element, its name: "RigidBody [link1]".

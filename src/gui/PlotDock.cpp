@@ -4,6 +4,7 @@
 #include <QChartView>
 #include <QComboBox>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QImage>
 #include <QMessageBox>
 #include <QPushButton>
@@ -110,6 +111,8 @@ PlotDock::PlotDock(ModelSession* session, SimulationController* controller, QWid
         rebuild();
     });
     connect(session_, &ModelSession::documentChanged, this, &PlotDock::rebuild);  // locks, names
+    // Before the samples of a new model arrive: curves for its DOFs and muscles.
+    connect(session_, &ModelSession::simulationRebuilt, this, &PlotDock::rebuild);
     rebuild();
 }
 
@@ -265,7 +268,8 @@ void PlotDock::fitAxes() {
     }
     const double t0 = samples.front().time, t1 = samples.back().time;
     timeAxis_->setRange(t0, t1 > t0 ? t1 : t0 + 1);
-    const double pad = std::max(1e-9, 0.05 * (maxValue_ - minValue_));
+    const double pad = std::max({1e-9, 0.05 * (maxValue_ - minValue_),
+                                 1e-3 * std::max(std::abs(minValue_), std::abs(maxValue_))});
     valueAxis_->setRange(minValue_ - pad, maxValue_ + pad);
 }
 
@@ -285,17 +289,27 @@ void PlotDock::moveCursor() {
 bool PlotDock::saveImage(const QString& path, QString* error) const {
     const QImage image = view_->grab().toImage();
     QSaveFile file(path);  // a temporary file renamed over path: never half a picture
-    if (!file.open(QIODevice::WriteOnly) || !image.save(&file, "PNG") || !file.commit()) {
-        if (error) *error = file.errorString().isEmpty() ? tr("cannot write a PNG") : file.errorString();
+    if (!file.open(QIODevice::WriteOnly)) {
+        if (error) *error = file.errorString();
+        return false;
+    }
+    if (!image.save(&file, "PNG")) {
+        file.cancelWriting();
+        if (error) *error = tr("the picture could not be encoded as PNG");
+        return false;
+    }
+    if (!file.commit()) {
+        if (error) *error = file.errorString();
         return false;
     }
     return true;
 }
 
 void PlotDock::saveImageAs() {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Save Plot"), QStringLiteral("plot.png"),
-                                                      tr("PNG pictures (*.png)"));
+    QString path = QFileDialog::getSaveFileName(this, tr("Save Plot"), QStringLiteral("plot.png"),
+                                                tr("PNG pictures (*.png)"));
     if (path.isEmpty()) return;
+    if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".png");
     QString error;
     if (!saveImage(path, &error))
         QMessageBox::warning(this, tr("Save Plot"), tr("Cannot save %1: %2").arg(path, error));

@@ -121,7 +121,7 @@ void SimulationController::showSample(int index) {
     dynamics::Simulation* sim = session_->simulation();
     if (!sim || isRunning() || index < 0 || index >= static_cast<int>(samples_.size())) return;
     const dynamics::Sample& s = samples_[index];
-    if (s.positions.size() != sim->dofCount()) return;
+    if (s.positions.size() != sim->dofCount() || s.velocities.size() != sim->dofCount()) return;
     for (int i = 0; i < sim->dofCount(); ++i) {
         sim->setPosition(i, s.positions[i]);
         sim->setVelocity(i, s.velocities[i]);

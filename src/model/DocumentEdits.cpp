@@ -1,6 +1,7 @@
 #include "sinew/model/DocumentEdits.h"
 
 #include <cctype>
+#include <cstring>
 #include <charconv>
 #include <functional>
 #include <sstream>
@@ -163,7 +164,22 @@ bool setAttributesFromText(XMLElement* e, const std::string& text, std::string* 
             return fail("the Name is edited in the Element column, not here");
         for (const auto& p : pairs)
             if (io::equalsIgnoreCase(p.first, name)) return fail(name + " is given twice");
-        pairs.emplace_back(name, text.substr(i, end - i));
+        // The five XML entities, so any value can be written (&quot; inside "...").
+        std::string value = text.substr(i, end - i), decoded;
+        for (size_t k = 0; k < value.size(); ++k) {
+            static const std::pair<const char*, char> entities[] = {
+                {"&quot;", '"'}, {"&apos;", '\''}, {"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}};
+            bool hit = false;
+            for (const auto& [entity, c] : entities)
+                if (value.compare(k, std::strlen(entity), entity) == 0) {
+                    decoded += c;
+                    k += std::strlen(entity) - 1;
+                    hit = true;
+                    break;
+                }
+            if (!hit) decoded += value[k];
+        }
+        pairs.emplace_back(name, decoded);
         i = end + 1;
     }
     // Remove what is not listed (keeping Name), then set the rest in the order given.

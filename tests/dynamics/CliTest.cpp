@@ -78,7 +78,7 @@ TEST(SimulateCli, ProgressOnStderrWhenAsked) {
     const CliResult shown = sinewCli(run + " --progress");
     ASSERT_EQ(shown.exitCode, 0) << shown.err;
     EXPECT_NE(shown.err.find("simulating: t = "), std::string::npos) << shown.err;
-    EXPECT_NE(shown.err.find("simulating: done"), std::string::npos) << shown.err;
+    EXPECT_NE(shown.err.find("simulating: completed"), std::string::npos) << shown.err;
     EXPECT_EQ(shown.out.find("simulating"), std::string::npos);  // stdout stays the summary
     const CliResult quiet = sinewCli(run);  // stderr is a pipe here: no progress by default
     EXPECT_EQ(quiet.err.find("simulating"), std::string::npos) << quiet.err;

@@ -187,6 +187,11 @@ private slots:
         QCOMPARE(attrs.data(Qt::EditRole).toString(), QStringLiteral("Parent=\"link1\" Note='say \"hi\"'"));
         QVERIFY(m->setData(attrs, attrs.data(Qt::EditRole).toString() + QStringLiteral(" "), Qt::EditRole));
         QCOMPARE(QString::fromUtf8(m->element(frame)->Attribute("Note")), QStringLiteral("say \"hi\""));
+        // Both quotes (and &): entities, and the text still edits back unchanged.
+        QVERIFY(m->setData(attrs, QStringLiteral("Parent=\"link1\" Note=\"it's &quot;x&quot; &amp; y\""), Qt::EditRole));
+        QCOMPARE(attrs.data(Qt::EditRole).toString(), QStringLiteral("Parent=\"link1\" Note=\"it's &quot;x&quot; &amp; y\""));
+        QVERIFY(m->setData(attrs, attrs.data(Qt::EditRole).toString() + QStringLiteral(" "), Qt::EditRole));
+        QCOMPARE(QString::fromUtf8(m->element(frame)->Attribute("Note")), QStringLiteral("it's \"x\" & y"));
         // Text that is not name="value" pairs is refused before it reaches the Document.
         QVERIFY(!m->setData(attrs, QStringLiteral("Parent=link2"), Qt::EditRole));
         QCOMPARE(refused.count(), 2);

@@ -276,6 +276,9 @@ TEST(DocumentEdits, AttributesFromTheTreesText) {
         EXPECT_FALSE(why.empty());
     }
     EXPECT_EQ(d.toString(), before);
+    // Entities, so a value may hold both quotes (and &).
+    ASSERT_TRUE(sinew::model::setAttributesFromText(a, R"(Note="it's &quot;x&quot; &amp; y")", &why)) << why;
+    EXPECT_STREQ(a->Attribute("Note"), R"(it's "x" & y)");
     ASSERT_TRUE(sinew::model::setAttributesFromText(a, "", &why));
     EXPECT_EQ(a->FirstAttribute()->Next(), nullptr);  // only Name left
 }

@@ -122,7 +122,8 @@ std::function<int()> setup(CLI::App& app) {
         };
         const dynamics::SimulationResult result =
             dynamics::Simulator(settings).run(*sim, nullptr, progress ? report : std::function<void(const dynamics::Sample&)>{});
-        if (progress && shown) std::fprintf(stderr, "\rsimulating: done%40s\n", "");
+        if (progress && shown)
+            std::fprintf(stderr, "\rsimulating: %s%40s\n", dynamics::toString(result.status), "");
 
         if (format != Format::None) {
             const dynamics::Recording rec = dynamics::makeRecording(model, result.samples);

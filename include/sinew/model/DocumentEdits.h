@@ -44,7 +44,8 @@ bool renameElement(io::Document& doc, tinyxml2::XMLElement* e, const std::string
                    std::string* error);
 
 // Replaces an element's attributes other than Name with those in text, written as the
-// tree shows them: `Parent="ground" Type="Rotation"` (an attribute left out is removed).
+// tree shows them: `Parent="ground" Type="Rotation"` (an attribute left out is removed;
+// values in '...' or "...", with &quot; &apos; &amp; &lt; &gt; decoded).
 // False with a message, the element untouched, when the text is not name="value" pairs.
 bool setAttributesFromText(tinyxml2::XMLElement* e, const std::string& text, std::string* error);
 
