@@ -3,6 +3,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QComboBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
@@ -308,6 +309,13 @@ void MainWindow::createToolBar() {
     duration_->setToolTip(tr("Parameters/SimulationDuration: how long Run simulates"));
     bar->addWidget(duration_);
     connect(duration_, &QDoubleSpinBox::valueChanged, this, &MainWindow::durationEdited);
+    integrator_ = new QComboBox(bar);
+    integrator_->setObjectName(QStringLiteral("Integrator"));
+    for (const auto& name : model::integratorNames()) integrator_->addItem(QString::fromStdString(name));
+    integrator_->setToolTip(tr("Parameters/Integrator: CPodes (implicit) for stiff models such as "
+                               "long chains"));
+    bar->addWidget(integrator_);
+    connect(integrator_, &QComboBox::activated, this, &MainWindow::integratorEdited);
     bar->addSeparator();
     time_ = new QLabel(bar);
     time_->setObjectName(QStringLiteral("SimulatedTime"));
@@ -351,12 +359,15 @@ void MainWindow::updateActions() {
     updateTimeline();
     action(QStringLiteral("ExportResults"))->setEnabled(model && !controller_->samples().empty());
     duration_->setEnabled(model);
+    integrator_->setEnabled(model && !controller_->isRunning());
 }
 
 void MainWindow::updateTime() {
     time_->setText(tr(" t = %1 s ").arg(session_->hasModel() ? controller_->time() : 0.0, 0, 'f', 3));
     const QSignalBlocker block(duration_);
     duration_->setValue(controller_->duration() > 0 ? controller_->duration() : 1.0);
+    if (const model::Model* m = session_->model())
+        integrator_->setCurrentText(QString::fromStdString(m->parameters.integrator));
     if (!controller_->isRunning())
         action(QStringLiteral("ExportResults"))->setEnabled(session_->hasModel() && !controller_->samples().empty());
 }
@@ -376,6 +387,16 @@ void MainWindow::durationEdited() {
     if (!m || std::abs(v - m->parameters.simulationDuration) < 1e-12) return;
     session_->applyEdit(tr("Set SimulationDuration"), [v](io::Document& doc) {
         return model::setParameter(doc, "SimulationDuration", model::formatNumber(v));
+    });
+    updateTime();
+}
+
+void MainWindow::integratorEdited() {
+    const model::Model* m = session_->model();
+    const std::string name = integrator_->currentText().toStdString();
+    if (!m || name == m->parameters.integrator) return;
+    session_->applyEdit(tr("Set Integrator"), [name](io::Document& doc) {
+        return model::setParameter(doc, "Integrator", name);
     });
     updateTime();
 }

@@ -8,6 +8,7 @@
 #include <memory>
 
 class QAction;
+class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
 class QMenu;
@@ -52,6 +53,7 @@ public:
     // "Pause", "Step", "Reset", ...); null for an unknown name.
     QAction* action(const QString& name) const;
     QDoubleSpinBox* durationBox() const { return duration_; }
+    QComboBox* integratorBox() const { return integrator_; }
     QLabel* timeLabel() const { return time_; }
     QSlider* timeline() const { return timeline_; }
     void setPrompts(std::shared_ptr<UserPrompts> prompts);
@@ -97,6 +99,7 @@ private:
     void showPreferences();
     void showAbout();
     void durationEdited();
+    void integratorEdited();
     QAction* addAction(QMenu* menu, const QString& name, const QString& text,
                        const QKeySequence& shortcut = {});
     QString dialogFolder() const;
@@ -114,6 +117,7 @@ private:
     QDockWidget* history_;
     QMenu* recentMenu_ = nullptr;
     QDoubleSpinBox* duration_ = nullptr;
+    QComboBox* integrator_ = nullptr;
     QLabel* time_ = nullptr;
     QSlider* timeline_ = nullptr;
     QProgressBar* progress_ = nullptr;

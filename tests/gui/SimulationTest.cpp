@@ -1,6 +1,7 @@
 // The simulation toolbar: run on a worker thread (the window keeps processing events and the
 // view animates), pause, step, reset to the state from before the run.
 #include <QAction>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QSignalSpy>
@@ -9,6 +10,7 @@
 
 #include "GuiTestSupport.h"
 #include "JointEditor.h"
+#include "LogDock.h"
 #include "MainWindow.h"
 #include "ModelSession.h"
 #include "SimulationController.h"
@@ -100,6 +102,30 @@ private slots:
         w->action("Undo")->trigger();
         QCOMPARE(w->session()->model()->parameters.simulationDuration, 1.0);
         QCOMPARE(w->durationBox()->value(), 1.0);
+    }
+
+    void integratorFromTheToolbar() {
+        TestWindow w = openWindow();
+        QVERIFY(w->applyDofSetting("link1rz=20deg"));
+        QComboBox* box = w->integratorBox();
+        QCOMPARE(box->currentText(), QStringLiteral("RungeKuttaMerson"));
+        const int cpodes = box->findText(QStringLiteral("CPodes"));
+        QVERIFY(cpodes >= 0);
+        box->setCurrentIndex(cpodes);
+        emit box->activated(cpodes);  // as a user's choice does
+        QCOMPARE(w->session()->model()->parameters.integrator, std::string("CPodes"));
+        QCOMPARE(QString(w->action("Undo")->text()).remove('&'), QStringLiteral("Undo Set Integrator"));
+        w->action("RealTime")->setChecked(false);
+        w->durationBox()->setValue(0.05);
+        w->log()->clear();
+        w->action("Run")->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(w->simulation()->state(), SimulationController::State::Finished, 60000);
+        QVERIFY2(w->log()->text().contains(QStringLiteral("integrator steps, CPodes, accuracy")),
+                 qPrintable(w->log()->text()));
+        w->action("Undo")->trigger();  // the duration
+        w->action("Undo")->trigger();  // the integrator
+        QCOMPARE(box->currentText(), QStringLiteral("RungeKuttaMerson"));
+        QCOMPARE(w->session()->model()->parameters.integrator, std::string("RungeKuttaMerson"));
     }
 
     void editStopsARun() {
