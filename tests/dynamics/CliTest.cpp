@@ -74,7 +74,7 @@ TEST(SimulateCli, IntegratorNamesIgnoreCase) {
 
 TEST(SimulateCli, ProgressOnStderrWhenAsked) {
     const std::string run = "simulate " + shipped("three_link_pendulum_muscles.nmcb") + " " + kTwenty +
-                            " --duration 2 --accuracy 1e-10";  // long enough to report (> 0.2 s)
+                            " --duration 0.5";
     const CliResult shown = sinewCli(run + " --progress");
     ASSERT_EQ(shown.exitCode, 0) << shown.err;
     EXPECT_NE(shown.err.find("simulating: t = "), std::string::npos) << shown.err;

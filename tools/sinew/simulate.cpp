@@ -111,10 +111,11 @@ std::function<int()> setup(CLI::App& app) {
         const bool progress = o->progress || (!o->noProgress && ::isatty(2) != 0);
         const double t0 = sim->time(), total = settings.duration;
         auto lastShown = std::chrono::steady_clock::now();
+        // Asked for: from the first sample on; by default only once a run takes a while.
         bool shown = false;
         auto report = [&](const dynamics::Sample& s) {
             const auto now = std::chrono::steady_clock::now();
-            if (now - lastShown < std::chrono::milliseconds(200)) return;
+            if ((shown || !o->progress) && now - lastShown < std::chrono::milliseconds(200)) return;
             lastShown = now;
             shown = true;
             std::fprintf(stderr, "\rsimulating: t = %.3f s of %g s (%3.0f%%)", s.time - t0, total,
