@@ -49,6 +49,17 @@ void forEachElement(XMLElement* e, const std::function<void(XMLElement*)>& f) {
 
 bool isTag(const XMLElement* e, const char* tag) { return io::equalsIgnoreCase(e->Name(), tag); }
 
+// A reference written as text (<MotorNeuron> old </MotorNeuron>): the name replaced when it
+// is old (ignoring case), the whitespace around it kept.
+void renameTextReference(XMLElement* ref, const std::string& old, const std::string& to) {
+    const std::string text = io::textOf(ref);
+    const auto a = text.find_first_not_of(" \t\r\n");
+    if (a == std::string::npos) return;
+    const auto b = text.find_last_not_of(" \t\r\n");
+    if (io::equalsIgnoreCase(text.substr(a, b - a + 1), old))
+        io::setText(ref, text.substr(0, a) + to + text.substr(b + 1));
+}
+
 }  // namespace
 
 bool renameElement(io::Document& doc, XMLElement* e, const std::string& newName,
@@ -86,11 +97,7 @@ bool renameElement(io::Document& doc, XMLElement* e, const std::string& newName,
                     for (auto* ref : io::children(muscle, "MotorNeuron")) {
                         if (io::equalsIgnoreCase(io::nameOf(ref), old))
                             io::setAttribute(ref, "Name", newName.c_str());
-                        std::string text = io::textOf(ref);
-                        const auto a = text.find_first_not_of(" \t\r\n");
-                        const auto b = text.find_last_not_of(" \t\r\n");
-                        if (a != std::string::npos && io::equalsIgnoreCase(text.substr(a, b - a + 1), old))
-                            io::setText(ref, text.substr(0, a) + newName + text.substr(b + 1));
+                        renameTextReference(ref, old, newName);
                     }
         } else if (isTag(e, "DegreeOfFreedom") || isTag(e, "Muscle")) {
             // The columns of recorded samples (<Dynamic>) are named after DOFs and muscles.
@@ -114,15 +121,10 @@ bool renameElement(io::Document& doc, XMLElement* e, const std::string& newName,
         } else if (isTag(e, "Spline")) {
             for (auto* muscles : io::children(doc.root(), "Muscles"))
                 for (auto* muscle : io::children(muscles, "Muscle"))
-                    forEachElement(muscle, [&](XMLElement* x) {
-                        const XMLElement* up = x->Parent() ? x->Parent()->ToElement() : nullptr;
-                        if (!up || !isTag(up, "FunctionReferences")) return;
-                        std::string text = io::textOf(x);
-                        const auto a = text.find_first_not_of(" \t\r\n");
-                        const auto b = text.find_last_not_of(" \t\r\n");
-                        if (a != std::string::npos && io::equalsIgnoreCase(text.substr(a, b - a + 1), old))
-                            io::setText(x, text.substr(0, a) + newName + text.substr(b + 1));
-                    });
+                    for (auto* model : io::children(muscle, "Model"))  // <Model Type="Zajac">
+                        for (auto* refs : io::children(model, "FunctionReferences"))
+                            for (auto* ref = refs->FirstChildElement(); ref; ref = ref->NextSiblingElement())
+                                renameTextReference(ref, old, newName);
         }
     }
     io::setAttribute(e, "Name", newName.c_str());
