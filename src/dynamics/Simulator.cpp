@@ -3,7 +3,6 @@
 #include <Simbody.h>
 
 #include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -21,15 +20,10 @@ constexpr double kMinimumStep = 1e-12;  // s
 
 std::unique_ptr<SimTK::Integrator> makeIntegrator(const std::string& name,
                                                   const SimTK::System& system) {
-    auto is = [&](const char* n) {
-        if (name.size() != std::char_traits<char>::length(n)) return false;
-        for (size_t i = 0; i < name.size(); ++i)
-            if (std::tolower(static_cast<unsigned char>(name[i])) !=
-                std::tolower(static_cast<unsigned char>(n[i])))
-                return false;
-        return true;
-    };
-    if (name.empty() || is("RungeKuttaMerson"))
+    const std::string canonical =
+        name.empty() ? model::integratorNames().front() : model::canonicalIntegratorName(name);
+    auto is = [&](const char* n) { return canonical == n; };
+    if (is("RungeKuttaMerson"))
         return std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
     if (is("RungeKutta3")) return std::make_unique<SimTK::RungeKutta3Integrator>(system);
     if (is("RungeKuttaFeldberg"))

@@ -308,10 +308,8 @@ private:
             } else if (equalsIgnoreCase(n, "Integrator")) {
                 const std::string t = trimmedText(e);
                 const auto& names = integratorNames();
-                const auto it = std::find_if(names.begin(), names.end(),
-                                             [&](const std::string& k) { return equalsIgnoreCase(k, t); });
-                if (it != names.end()) {
-                    p.integrator = *it;
+                if (std::string canonical = canonicalIntegratorName(t); !canonical.empty()) {
+                    p.integrator = std::move(canonical);
                 } else {
                     std::string msg = where(e) + ": unknown Integrator '" + shorten(t) + "' (expected ";
                     for (size_t i = 0; i < names.size(); ++i)

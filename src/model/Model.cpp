@@ -57,4 +57,10 @@ std::vector<int> Model::topologicalOrder() const {
     return order;
 }
 
+std::string canonicalIntegratorName(const std::string& name) {
+    for (const auto& n : integratorNames())
+        if (io::equalsIgnoreCase(n, name)) return n;
+    return {};
+}
+
 }  // namespace sinew::model

@@ -94,9 +94,8 @@ std::function<int()> setup(CLI::App& app) {
         if (duration->count()) settings.duration = o->duration;
         if (interval->count()) settings.outputInterval = o->interval;
         if (accuracy->count()) settings.accuracy = o->accuracy;
-        if (integrator->count())  // in its canonical spelling (CLI11 checked it is one)
-            for (const auto& name : model::integratorNames())
-                if (io::equalsIgnoreCase(name, o->integrator)) settings.integrator = name;
+        if (integrator->count())  // CLI11 checked it is one; spelt the canonical way
+            settings.integrator = model::canonicalIntegratorName(o->integrator);
         if (maxSteps->count()) settings.maxStepsPerInterval = o->maxSteps;
 
         std::unique_ptr<dynamics::Simulation> sim;

@@ -93,6 +93,8 @@ inline const std::vector<std::string>& integratorNames() {
                                                 "SemiExplicitEuler2"};
     return names;
 }
+// The integratorNames() entry that name spells, ignoring case; "" when it is none of them.
+std::string canonicalIntegratorName(const std::string& name);
 
 struct Parameters {
     EquilibrationType equilibrationType = EquilibrationType::MinimumActivation;
