@@ -195,8 +195,10 @@ bool ModelSession::applyEdit(const QString& label,
     const std::string before = doc_->toString();
     const int elementsBefore = countElements(&doc_->xml());
     const bool changed = change(*doc_);
-    // Views holding elements must let go of removed ones before anything else runs.
-    if (countElements(&doc_->xml()) != elementsBefore) emit structureChanged();
+    // A structural edit adds or removes elements (detected by the element count). Views
+    // holding elements must let go of removed ones before anything else runs.
+    const bool structural = countElements(&doc_->xml()) != elementsBefore;
+    if (structural) emit structureChanged();
     if (!changed) {
         if (syncTree(&doc_->xml(), &current_->xml())) {
             emit structureChanged();
@@ -209,8 +211,7 @@ bool ModelSession::applyEdit(const QString& label,
     QString why;
     if (!rebuild(nullptr, &why)) {
         // Back to the last good Document, in place (the tree's pointers stay valid).
-        const bool structural = syncTree(&doc_->xml(), &current_->xml());
-        if (structural) {
+        if (syncTree(&doc_->xml(), &current_->xml())) {
             emit structureChanged();
             emit documentChanged(true);
         }
@@ -218,10 +219,8 @@ bool ModelSession::applyEdit(const QString& label,
         refuseEdit(label, why);
         return false;
     }
-    auto previous = current_;
+    auto previous = current_;  // the Document before the change (doc_ was kept equal to it)
     current_ = takeSnapshot();
-    // A structural edit adds or removes elements; detect it by comparing element counts.
-    const bool structural = countElements(&previous->xml()) != countElements(&current_->xml());
     undo_.push(new SnapshotCommand(this, label, previous, current_, mergeKey));
     emit documentChanged(structural);
     emit stateChanged();
