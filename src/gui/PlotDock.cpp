@@ -110,8 +110,8 @@ PlotDock::PlotDock(ModelSession* session, SimulationController* controller, QWid
         modes_.clear();  // they were another model's
         rebuild();
     });
-    connect(session_, &ModelSession::documentChanged, this, &PlotDock::rebuild);  // locks, names
-    // Before the samples of a new model arrive: curves for its DOFs and muscles.
+    // Every new Model (open, edit, undo, reset) comes with a new Simulation: curves for its
+    // DOFs and muscles, before its samples arrive.
     connect(session_, &ModelSession::simulationRebuilt, this, &PlotDock::rebuild);
     rebuild();
 }
