@@ -40,19 +40,24 @@ void MuscleForces::realizeTopology(State& s) const {
                                                  new SimTK::Value<SimTK::Vector>(v));
 }
 
-double MuscleForces::synapse(const State& s, int neuron) const {
-    return SimTK::Value<SimTK::Vector>::downcast(forces_.getDiscreteVariable(s, synapses_)).get()[neuron];
+const SimTK::Vector& MuscleForces::synapseValues(const State& s) const {
+    return SimTK::Value<SimTK::Vector>::downcast(forces_.getDiscreteVariable(s, synapses_)).get();
 }
+
+double MuscleForces::synapse(const State& s, int neuron) const { return synapseValues(s)[neuron]; }
 
 void MuscleForces::setSynapse(State& s, int neuron, double value) const {
     SimTK::Value<SimTK::Vector>::updDowncast(forces_.updDiscreteVariable(s, synapses_)).upd()[neuron] =
         value;
 }
 
-double MuscleForces::activation(const State& s, int muscle) const {
-    const MuscleModel& m = muscles_[muscle];
+double MuscleForces::activation(const MuscleModel& m, const SimTK::Vector& synapses) {
     if (m.neuron < 0) return 0;
-    return physiology::motorNeuronOutput(synapse(s, m.neuron), m.outputLower, m.outputUpper);
+    return physiology::motorNeuronOutput(synapses[m.neuron], m.outputLower, m.outputUpper);
+}
+
+double MuscleForces::activation(const State& s, int muscle) const {
+    return activation(muscles_[muscle], synapseValues(s));
 }
 
 void MuscleForces::readMotions(const State& s, std::vector<BodyMotion>& out) const {
@@ -108,14 +113,10 @@ void MuscleForces::calcForce(const State& s, SimTK::Vector_<SpatialVec>& bodyFor
     // Per thread, so States of one system may be realised on several threads at once.
     thread_local std::vector<BodyMotion> motions;
     readMotions(s, motions);
-    const SimTK::Vector& synapses =
-        SimTK::Value<SimTK::Vector>::downcast(forces_.getDiscreteVariable(s, synapses_)).get();
+    const SimTK::Vector& synapses = synapseValues(s);  // read once for every muscle
     for (int m = 0; m < muscleCount(); ++m) {
         const MuscleModel& mm = muscles_[m];
-        const double a =
-            mm.neuron < 0 ? 0.0
-                          : physiology::motorNeuronOutput(synapses[mm.neuron], mm.outputLower,
-                                                          mm.outputUpper);
+        const double a = activation(mm, synapses);
         const PathKinematics k = kinematics(m, motions);
         applyTension(m, motions, mm.law.force(k.length, k.velocity, a), bodyForces);
     }

@@ -70,6 +70,9 @@ public:
     SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
 private:
+    const SimTK::Vector& synapseValues(const SimTK::State& s) const;  // every neuron's
+    static double activation(const MuscleModel& m, const SimTK::Vector& synapses);
+
     const SimTK::SimbodyMatterSubsystem& matter_;
     const SimTK::GeneralForceSubsystem& forces_;
     std::vector<SimTK::MobilizedBodyIndex> bodies_;
