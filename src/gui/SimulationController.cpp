@@ -168,6 +168,18 @@ void SimulationController::stopReplay() {
     emit stateChanged(state_);
 }
 
+void SimulationController::addSample(const dynamics::Sample& sample) {
+    // A continued run starts with the state the previous one ended on: that one is there.
+    if (!samples_.empty() && std::abs(samples_.back().time - sample.time) < 1e-12) return;
+    samples_.push_back(sample);
+}
+
+void SimulationController::showLatestSample() {
+    shown_ = static_cast<int>(samples_.size()) - 1;
+    emit samplesChanged();
+    emit sampleShown(shown_);
+}
+
 void SimulationController::dropSamplesAfterShown() {
     const int n = static_cast<int>(samples_.size());
     if (n > 0 && shown_ < 0) {  // the state is none of them: a new run starts a new record
@@ -252,14 +264,8 @@ void SimulationController::deliver() {
         posted_ = false;
     }
     if (batch.empty()) return;
-    for (const Pending& p : batch) {
-        // A continued run starts with the state the previous one ended on.
-        if (!samples_.empty() && std::abs(samples_.back().time - p.sample.time) < 1e-12) continue;
-        samples_.push_back(p.sample);
-    }
-    shown_ = static_cast<int>(samples_.size()) - 1;
-    emit samplesChanged();
-    emit sampleShown(shown_);
+    for (const Pending& p : batch) addSample(p.sample);
+    showLatestSample();
     const Pending& last = batch.back();
     session_->showLiveState(last.snapshot, toVector(last.sample.positions));
     emit timeChanged(last.sample.time);
@@ -304,12 +310,8 @@ void SimulationController::step() {
     dynamics::SimulationSettings s = settings();
     s.duration = std::min(s.outputInterval, target_ - t);
     const dynamics::SimulationResult r = dynamics::Simulator(s).run(*sim);
-    for (const auto& sample : r.samples)
-        if (samples_.empty() || std::abs(samples_.back().time - sample.time) >= 1e-12)
-            samples_.push_back(sample);
-    shown_ = static_cast<int>(samples_.size()) - 1;
-    emit samplesChanged();
-    emit sampleShown(shown_);
+    for (const auto& sample : r.samples) addSample(sample);
+    showLatestSample();
     lastStatus_ = r.status;
     if (r.status == dynamics::RunStatus::Failed)
         emit logMessage(runSummary(session_->filePath(), r, s, *sim));

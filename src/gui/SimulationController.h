@@ -99,6 +99,8 @@ private:
     void setState(State s);
     void onSimulationRebuilt();
     void replayTick();
+    void addSample(const dynamics::Sample& sample);  // a run's, in time order
+    void showLatestSample();  // the state shown is the last sample (after a run's batch)
     // Before a run or step from a sample that is not the last: drops the later ones.
     void dropSamplesAfterShown();
 
