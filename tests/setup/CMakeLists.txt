@@ -1,0 +1,17 @@
+# Set-up: tools/setup.sh installs every Debian package this build read (tools/check-packages.py),
+# and the check really catches a missing one (qt6-charts-dev only recommends
+# libqt6opengl6-dev, which Qt Charts' CMake files need: issue 11).
+find_program(SINEW_PYTHON3 python3 REQUIRED)
+set(_check ${PROJECT_SOURCE_DIR}/tools/check-packages.py)
+add_test(NAME setup.everyPackageTheBuildReadIsInstalled
+         COMMAND ${SINEW_PYTHON3} ${_check} ${CMAKE_BINARY_DIR})
+set_tests_properties(setup.everyPackageTheBuildReadIsInstalled PROPERTIES
+  PASS_REGULAR_EXPRESSION "every package the build read is installed"
+  FAIL_REGULAR_EXPRESSION "MISSING")
+add_test(NAME setup.checkNamesAPackageMissingFromTheList
+         COMMAND ${CMAKE_COMMAND} -DCHECK=${_check} -DPYTHON=${SINEW_PYTHON3}
+                 -DSETUP=${PROJECT_SOURCE_DIR}/tools/setup.sh -DBUILD=${CMAKE_BINARY_DIR}
+                 -DDROP=libqt6opengl6-dev -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckWithout.cmake)
+set_tests_properties(setup.checkNamesAPackageMissingFromTheList PROPERTIES
+  PASS_REGULAR_EXPRESSION "MISSING libqt6opengl6-dev: not installed by")
