@@ -201,7 +201,15 @@ IpoptRun runIpopt(const QuadraticProgram& qp, const std::vector<int>& rows,
     opts->SetStringValue("jac_c_constant", "yes");
     opts->SetStringValue("jac_d_constant", "yes");
     opts->SetStringValue("hessian_constant", "yes");
-    if (mehrotra) opts->SetStringValue("mehrotra_algorithm", "yes");
+    if (mehrotra) {
+        opts->SetStringValue("mehrotra_algorithm", "yes");
+        // The restoration phase inherits mehrotra_algorithm, but only the main algorithm's
+        // probing mu oracle computes the affine step that Mehrotra's search direction reads
+        // (PDSearchDirCalculator::ComputeSearchDirection): a restoration step dereferences a
+        // null delta_aff and crashes (Ipopt 3.11, an infeasible LP or QP whose step
+        // computation fails). The restoration phase is a plain interior-point method.
+        opts->SetStringValue("resto.mehrotra_algorithm", "no");
+    }
     // Speed on tiny dense problems: MUMPS's default workspace (+1000%) is mostly page
     // faults here, and the final polish makes a refinement step of every solve unneeded.
     opts->SetIntegerValue("mumps_mem_percent", 5);
