@@ -1,11 +1,11 @@
 #include "sinew/dynamics/Recording.h"
 
 #include "sinew/io/AtomicFile.h"
+#include "sinew/io/TextInput.h"
 
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 namespace sinew::dynamics {
@@ -186,15 +186,12 @@ bool parseCsv(const std::string& text, Recording& out, std::string* error) {
 }
 
 bool readCsv(const std::string& path, Recording& out, std::string* error) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) {
-        if (error) *error = "cannot read " + path;
+    std::string text, e;
+    if (!io::readTextFile(path, text, &e)) {
+        if (error) *error = "cannot read " + path + ": " + e;
         return false;
     }
-    std::ostringstream text;
-    text << f.rdbuf();
-    std::string e;
-    if (!parseCsv(text.str(), out, &e)) {
+    if (!parseCsv(text, out, &e)) {
         if (error) *error = path + ": " + e;
         return false;
     }

@@ -1,25 +1,129 @@
 #include "sinew/io/Document.h"
 
 #include "sinew/io/AtomicFile.h"
-
-#include <sys/stat.h>
+#include "sinew/io/TextInput.h"
 
 #include <cctype>
-#include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <strings.h>
 
 namespace sinew::io {
 
 namespace {
-constexpr std::uintmax_t kMaxFileBytes = 256u * 1024u * 1024u;
-
 std::unique_ptr<tinyxml2::XMLDocument> newXml() {
     // Whitespace preserved so that text values (matrices of numbers) come back unchanged.
     return std::make_unique<tinyxml2::XMLDocument>(true, tinyxml2::PRESERVE_WHITESPACE);
+}
+
+// tinyxml2's error in the user's words: what is wrong and what to write instead.
+std::string parseErrorText(const tinyxml2::XMLDocument& xml, tinyxml2::XMLError rc) {
+    // tinyxml2 names the element involved in its own text: "...: XMLElement name=b".
+    std::string element;
+    if (const char* detail = xml.ErrorStr())
+        if (const char* at = std::strstr(detail, "XMLElement name=")) element = at + 16;
+    const std::string of = element.empty() ? "" : " <" + element + ">";
+    using namespace tinyxml2;
+    switch (rc) {
+        case XML_ERROR_MISMATCHED_ELEMENT:
+            return "an end tag does not match the open element" + of + " (each <Name> needs its "
+                   "own </Name>, spelt the same, case included)";
+        case XML_ERROR_PARSING_ELEMENT:
+            return "a tag is malformed or not closed with '>' (a '<' inside text must be written "
+                   "&lt;)";
+        case XML_ERROR_PARSING_ATTRIBUTE:
+            return "an attribute of" + (of.empty() ? std::string(" an element") : of) +
+                   " is malformed (write Name=\"value\", the value in quotes, each attribute once)";
+        case XML_ERROR_PARSING_TEXT:
+            return "text outside the root element (everything must be inside "
+                   "<NeuromechanicFile> ... </NeuromechanicFile>)";
+        case XML_ERROR_PARSING_CDATA: return "a <![CDATA[ section is not closed with ]]>";
+        case XML_ERROR_PARSING_COMMENT: return "a comment <!-- is not closed with -->";
+        case XML_ERROR_PARSING_DECLARATION:
+            return "the declaration <?xml ... ?> is malformed or not closed with ?>";
+        case XML_ERROR_PARSING_UNKNOWN: return "a <! ... > construct is malformed or not closed";
+        case XML_ERROR_EMPTY_DOCUMENT: return "the file is empty; expected <NeuromechanicFile>";
+        case XML_ELEMENT_DEPTH_EXCEEDED:
+            return "elements nested deeper than " + std::to_string(TINYXML2_MAX_ELEMENT_DEPTH) +
+                   " levels";
+        case XML_ERROR_PARSING:
+            return "the file ends before every element is closed, or a tag name is invalid "
+                   "(names start with a letter or _)";
+        default: return XMLDocument::ErrorIDToName(rc);
+    }
+}
+
+// The encoding an <?xml ...?> declaration names, or "".
+std::string declaredEncoding(const std::string& text) {
+    if (text.compare(0, 5, "<?xml") != 0) return {};
+    const std::size_t end = text.find("?>");
+    const std::size_t at = text.find("encoding", 0);
+    if (at == std::string::npos || at > end) return {};
+    const std::size_t q = text.find_first_of("\"'", at);
+    if (q == std::string::npos || q > end) return {};
+    const std::size_t close = text.find(text[q], q + 1);
+    if (close == std::string::npos || close > end) return {};
+    return text.substr(q + 1, close - q - 1);
+}
+
+// A character XML allows (the Char production of XML 1.0).
+bool xmlChar(char32_t c) {
+    return c == 0x9 || c == 0xA || c == 0xD || (c >= 0x20 && c <= 0xD7FF) ||
+           (c >= 0xE000 && c <= 0xFFFD) || (c >= 0x10000 && c <= 0x10FFFF);
+}
+
+// The first character reference (&#...;) outside comments and CDATA to a character XML
+// does not allow: tinyxml2 would decode &#xD800; to bytes that are not UTF-8 and &#0; to
+// the end of the string. Fills *line and *message; false when there is none.
+bool badCharacterReference(const std::string& text, int* line, std::string* message) {
+    int lineNo = 1;
+    std::size_t lineStart = 0;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (c == '\n') {
+            ++lineNo;
+            lineStart = i + 1;
+            continue;
+        }
+        if (c == '<') {
+            const char* close = text.compare(i, 4, "<!--") == 0        ? "-->"
+                                : text.compare(i, 9, "<![CDATA[") == 0 ? "]]>"
+                                                                       : nullptr;
+            if (!close) continue;
+            const std::size_t end = text.find(close, i + 4);
+            if (end == std::string::npos) return false;  // the parser reports it
+            for (; i < end; ++i)
+                if (text[i] == '\n') ++lineNo, lineStart = i + 1;
+            continue;
+        }
+        if (c != '&' || i + 2 >= text.size() || text[i + 1] != '#') continue;
+        const bool hex = text[i + 2] == 'x';
+        std::size_t j = i + (hex ? 3 : 2);
+        std::uint32_t cp = 0;
+        bool digits = false, tooBig = false;
+        for (; j < text.size(); ++j) {
+            const char d = text[j];
+            int v = -1;
+            if (d >= '0' && d <= '9') v = d - '0';
+            else if (hex && d >= 'a' && d <= 'f') v = d - 'a' + 10;
+            else if (hex && d >= 'A' && d <= 'F') v = d - 'A' + 10;
+            if (v < 0) break;
+            digits = true;
+            cp = cp * (hex ? 16 : 10) + static_cast<std::uint32_t>(v);
+            if (cp > 0x10FFFF) tooBig = true, cp = 0x110000;
+        }
+        if (!digits || j >= text.size() || text[j] != ';') continue;  // not a reference
+        if (!tooBig && xmlChar(cp)) continue;
+        *line = lineNo;
+        char what[32];
+        std::snprintf(what, sizeof what, tooBig ? "beyond U+10FFFF" : "U+%04X", cp);
+        *message = "the character reference " + text.substr(i, j - i + 1) + " at column " +
+                   std::to_string(i - lineStart + 1) + " stands for " + what +
+                   ", which XML does not allow";
+        return true;
+    }
+    return false;
 }
 }  // namespace
 
@@ -134,50 +238,45 @@ Document::~Document() = default;
 bool Document::loadFile(const std::string& path, LoadError* error) {
     path_ = path;
     xml_ = newXml();
-    struct stat st {};
-    if (::stat(path.c_str(), &st) != 0) {
-        if (error) *error = {0, std::string("cannot open file: ") + std::strerror(errno)};
+    std::string text, why;
+    int line = 0;
+    if (!readTextFile(path, text, &why, &line)) {
+        if (error) *error = {line, why};
         return false;
     }
-    if (S_ISDIR(st.st_mode)) {
-        if (error) *error = {0, "is a directory, not a body file"};
-        return false;
-    }
-    if (static_cast<std::uintmax_t>(st.st_size) > kMaxFileBytes) {
-        if (error) *error = {0, "file is larger than 256 MiB; refusing to load it"};
-        return false;
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        if (error) *error = {0, std::string("cannot open file: ") + std::strerror(errno)};
-        return false;
-    }
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return loadString(ss.str(), path, error);
+    return loadString(text, path, error);
 }
 
 bool Document::loadString(const std::string& text, const std::string& path, LoadError* error) {
     path_ = path;
     xml_ = newXml();
-    if (text.find('\0') != std::string::npos) {
-        if (error) *error = {1, "not an XML text file (contains NUL bytes)"};
-        return false;
-    }
-    const tinyxml2::XMLError rc = xml_->Parse(text.c_str(), text.size());
-    if (rc != tinyxml2::XML_SUCCESS) {
-        if (error) {
-            error->line = xml_->ErrorLineNum();
-            std::string msg = "malformed XML: ";
-            msg += xml_->ErrorStr() ? xml_->ErrorStr() : tinyxml2::XMLDocument::ErrorIDToName(rc);
-            if (rc == tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED)
-                msg = "malformed XML: elements nested deeper than " +
-                      std::to_string(TINYXML2_MAX_ELEMENT_DEPTH) + " levels";
-            error->message = msg;
-        }
+    auto fail = [&](int line, std::string message) {
+        if (error) *error = {line, std::move(message)};
         xml_ = newXml();
         return false;
+    };
+    if (TextProblem problem; findTextProblem(text, problem)) {
+        std::string message = problem.message;
+        const std::string declared = declaredEncoding(text);
+        if (!declared.empty() && !equalsIgnoreCase(declared, "UTF-8") &&
+            message.find("UTF-8") != std::string::npos)
+            message += " (the file declares encoding=\"" + declared + "\"; Sinew reads UTF-8 only)";
+        return fail(problem.line, message);
     }
+    int line = 0;
+    if (std::string bad; badCharacterReference(text, &line, &bad))
+        return fail(line, "malformed XML: " + bad);
+    const tinyxml2::XMLError rc = xml_->Parse(text.c_str(), text.size());
+    if (rc != tinyxml2::XML_SUCCESS)
+        return fail(xml_->ErrorLineNum(), "malformed XML: " + parseErrorText(*xml_, rc));
+    // What tinyxml2 lets through and XML does not: a second root element.
+    if (const tinyxml2::XMLElement* first = xml_->FirstChildElement())
+        if (const tinyxml2::XMLElement* second = first->NextSiblingElement())
+            return fail(second->GetLineNum(),
+                        std::string("malformed XML: a second top-level element <") +
+                            second->Name() + "> after <" + first->Name() +
+                            ">; a body file has one root element, <NeuromechanicFile>, that "
+                            "holds everything");
     return true;
 }
 

@@ -4,7 +4,6 @@
 #include <cctype>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <system_error>
@@ -14,6 +13,7 @@
 #include "sinew/io/Document.h"
 
 #include "sinew/io/AtomicFile.h"
+#include "sinew/io/TextInput.h"
 
 namespace sinew::render {
 namespace {
@@ -98,14 +98,12 @@ RenderPreferences loadPreferences(const std::string& path, std::string* error) {
     std::error_code ec;
     if (!fs::exists(path, ec)) return defaults;
 
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        if (error) *error = path + ": cannot be read; using default preferences";
+    std::string text, why;
+    if (!io::readTextFile(path, text, &why)) {
+        if (error) *error = path + ": cannot be read (" + why + "); using default preferences";
         return defaults;
     }
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    const json doc = json::parse(buffer.str(), nullptr, /*allow_exceptions=*/false);
+    const json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
     if (doc.is_discarded() || !doc.is_object()) {
         if (error) *error = path + ": not a JSON object; using default preferences";
         return defaults;
@@ -153,11 +151,9 @@ bool savePreferences(const RenderPreferences& p, const std::string& path, std::s
     if (error) error->clear();
     json doc = json::object();
     {  // keep other sections of an existing file
-        std::ifstream in(path, std::ios::binary);
-        if (in) {
-            std::stringstream buffer;
-            buffer << in.rdbuf();
-            json old = json::parse(buffer.str(), nullptr, false);
+        std::string text;
+        if (io::readTextFile(path, text, nullptr)) {
+            json old = json::parse(text, nullptr, false);
             if (!old.is_discarded() && old.is_object()) doc = std::move(old);
         }
     }

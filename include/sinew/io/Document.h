@@ -47,7 +47,9 @@ public:
     Document& operator=(const Document&) = delete;
 
     // Parses a file or a string. On failure returns false and fills error; the document is
-    // then empty. Refuses files larger than 256 MiB and nesting deeper than tinyxml2 allows.
+    // then empty, and error has the line and a message in the user's words. Refuses input
+    // larger than 256 MiB (io/TextInput.h), text that is not UTF-8 or holds characters XML
+    // forbids, nesting deeper than tinyxml2 allows, and a second root element.
     bool loadFile(const std::string& path, LoadError* error);
     bool loadString(const std::string& xml, const std::string& path, LoadError* error);
 
