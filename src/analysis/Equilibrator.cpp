@@ -239,7 +239,9 @@ QuadraticProgram buildEquilibrationProblem(const dynamics::Simulation& sim,
     return buildProblems(sim, options, result, nullptr);
 }
 
-EquilibrationResult equilibrate(dynamics::Simulation& sim, const EquilibrationOptions& options) {
+namespace {
+
+EquilibrationResult solveAndApply(dynamics::Simulation& sim, const EquilibrationOptions& options) {
     const auto t0 = std::chrono::steady_clock::now();
     EquilibrationResult result;
     auto done = [&]() -> EquilibrationResult {
@@ -391,6 +393,27 @@ EquilibrationResult equilibrate(dynamics::Simulation& sim, const EquilibrationOp
         }
     }
     return done();
+}
+
+}  // namespace
+
+EquilibrationResult equilibrate(dynamics::Simulation& sim, const EquilibrationOptions& options) {
+    std::vector<double> synapses;
+    for (int n = 0; n < static_cast<int>(sim.model().neurons.size()); ++n)
+        synapses.push_back(sim.neuronSynapse(n));
+    try {
+        return solveAndApply(sim, options);
+    } catch (const std::exception& e) {
+        // A library's exception (Simbody, Ipopt, std::bad_alloc) is a failed equilibration,
+        // and the Simulation gets its synapses back.
+        for (size_t n = 0; n < synapses.size(); ++n)
+            sim.setNeuronSynapse(static_cast<int>(n), synapses[n]);
+        EquilibrationResult result;
+        result.status = EquilibrationStatus::Failed;
+        result.message =
+            std::string("Equilibration failed: ") + e.what() + ". Nothing was changed.";
+        return result;
+    }
 }
 
 bool writeEquilibrium(const EquilibrationResult& result, io::Document& doc) {

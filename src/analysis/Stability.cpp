@@ -122,7 +122,9 @@ Eigen::MatrixXd linearize(dynamics::Simulation& sim, const StabilityOptions& opt
     return A;
 }
 
-StabilityReport analyzeStability(dynamics::Simulation& sim, const StabilityOptions& options) {
+namespace {
+
+StabilityReport linearizeAndClassify(dynamics::Simulation& sim, const StabilityOptions& options) {
     const std::vector<int> dofs = sim.unlockedDofs();
     const Eigen::VectorXd a = unlockedAccelerations(sim, dofs);
     const double maxAcc = a.size() ? a.cwiseAbs().maxCoeff() : 0.0;
@@ -148,6 +150,30 @@ StabilityReport analyzeStability(dynamics::Simulation& sim, const StabilityOptio
         r.warnings.push_back(w.str());
     }
     return r;
+}
+
+}  // namespace
+
+StabilityReport analyzeStability(dynamics::Simulation& sim, const StabilityOptions& options) {
+    std::vector<double> q, u;
+    for (int d = 0; d < sim.dofCount(); ++d) {
+        q.push_back(sim.position(d));
+        u.push_back(sim.velocity(d));
+    }
+    try {
+        return linearizeAndClassify(sim, options);
+    } catch (const std::exception& e) {
+        // A library's exception is a failed analysis, and the state is put back.
+        for (int d = 0; d < sim.dofCount(); ++d) {
+            sim.setPosition(d, q[d]);
+            sim.setVelocity(d, u[d]);
+        }
+        StabilityReport r;
+        for (int d : sim.unlockedDofs()) r.dofs.push_back(sim.dofName(d));
+        r.atEquilibrium = false;
+        r.warnings.push_back(std::string("The stability analysis failed: ") + e.what());
+        return r;
+    }
 }
 
 }  // namespace sinew::analysis

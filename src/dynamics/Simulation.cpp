@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "ExceptionText.h"
 #include "MuscleForces.h"
 #include "sinew/io/Document.h"
 
@@ -34,7 +35,9 @@ SimTK::Inertia inertiaAboutOrigin(const model::RigidBody& b) {
 
 SimTK::UnitVec3 unitAxis(const model::DegreeOfFreedom& d) {
     const double norm = d.axis.norm();
-    if (!(norm > 0)) throw std::invalid_argument("degree of freedom '" + d.name + "': zero axis");
+    if (!(norm > 0) || !std::isfinite(norm))
+        throw ModelError(d.line, "degree of freedom '" + d.name + "': the axis must be a finite, "
+                                 "non-zero direction");
     return SimTK::UnitVec3(toVec3(d.axis / norm));
 }
 
@@ -145,18 +148,34 @@ Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
     for (int b : m.topologicalOrder()) {
         const model::RigidBody& body = m.bodies[b];
         if (!(body.mass > 0))
-            throw std::invalid_argument("body '" + body.name + "': mass must be positive");
+            throw ModelError(body.line, "body '" + body.name + "': the mass must be positive");
         MobilizedBody parent = body.parent == model::kGround
                                    ? static_cast<MobilizedBody&>(matter.Ground())
                                    : matter.updMobilizedBody(bodyMobod[body.parent]);
         bodyParentMobod[b] = parent.getMobilizedBodyIndex();
+        auto invalid = [&](const std::exception& e) {
+            return ModelError(body.line, "body '" + body.name +
+                                             "': invalid mass properties: " + oneLine(e.what()));
+        };
+        SimTK::Inertia aboutOrigin;
+        try {
+            aboutOrigin = inertiaAboutOrigin(body);
+        } catch (const std::exception& e) {
+            throw invalid(e);
+        }
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c)
+                if (!std::isfinite(aboutOrigin.toMat33()(r, c)))
+                    throw ModelError(body.line,
+                                     "body '" + body.name + "': its inertia about the body "
+                                     "frame's origin overflows (Mass times the square of the "
+                                     "CenterOfMass distance is beyond double precision)");
         SimTK::Body::Rigid massive;
         try {
-            massive = SimTK::Body::Rigid(SimTK::MassProperties(
-                body.mass, toVec3(body.centerOfMass), inertiaAboutOrigin(body)));
+            massive = SimTK::Body::Rigid(
+                SimTK::MassProperties(body.mass, toVec3(body.centerOfMass), aboutOrigin));
         } catch (const std::exception& e) {
-            throw std::invalid_argument("body '" + body.name +
-                                        "': invalid mass properties: " + e.what());
+            throw invalid(e);
         }
         const int n = static_cast<int>(body.dofs.size());
         int lastFree = -1;
@@ -223,7 +242,7 @@ Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
     for (const auto& mu : m.muscles) {
         auto spline = [&](int i) -> const model::NaturalCubicSpline& {
             if (i < 0 || i >= static_cast<int>(m.splines.size()))
-                throw std::invalid_argument("muscle '" + mu.name + "': missing curve");
+                throw ModelError(mu.line, "muscle '" + mu.name + "': missing curve");
             return m.splines[i].curve;
         };
         MuscleModel mm{{},
@@ -236,7 +255,7 @@ Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
             mm.outputUpper = m.neurons[mu.neuron].outputUpper;
         }
         if (mu.path.size() < 2)
-            throw std::invalid_argument("muscle '" + mu.name + "': a path needs two points");
+            throw ModelError(mu.line, "muscle '" + mu.name + "': a path needs two points");
         for (const auto& p : mu.path)
             mm.path.push_back(
                 {slotOf(p.body == model::kGround ? SimTK::GroundIndex : bodyMobod[p.body]),

@@ -2,6 +2,8 @@
 
 #include <Simbody.h>
 
+#include "ExceptionText.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -54,20 +56,6 @@ bool usable(const SimTK::State& s) {
     return true;
 }
 
-// Simbody's exception text on one line, without its "thrown at file:line" preamble.
-std::string oneLine(const std::string& text) {
-    std::string out;
-    std::istringstream in(text);
-    for (std::string line; std::getline(in, line);) {
-        if (line.rfind("SimTK Exception thrown at", 0) == 0) continue;
-        const auto a = line.find_first_not_of(" \t");
-        if (a == std::string::npos) continue;
-        if (!out.empty()) out += ' ';
-        out += line.substr(a);
-    }
-    return out.empty() ? text : out;
-}
-
 // " (muscle 'x' has force nan)" for every muscle whose force is not finite at sim's state.
 std::string nonFiniteMuscles(const Simulation& sim) {
     std::string out;
@@ -101,7 +89,50 @@ std::string timeText(double t) {
     return s.str();
 }
 
+// "46 GiB", "512 MiB".
+std::string memoryText(double bytes) {
+    std::ostringstream s;
+    s.precision(3);
+    if (bytes >= 1024.0 * 1024 * 1024) s << bytes / (1024.0 * 1024 * 1024) << " GiB";
+    else s << bytes / (1024.0 * 1024) << " MiB";
+    return s.str();
+}
+
+// The number of output intervals in the run (a double: it may be far beyond any integer).
+double sampleIntervals(const SimulationSettings& s) {
+    return std::max(0.0, std::ceil(s.duration / s.outputInterval - 1e-9));
+}
+
 }  // namespace
+
+std::string Simulator::checkSettings(const Simulation& sim) const {
+    const SimulationSettings& set = settings_;
+    if (!(set.duration >= 0) || !std::isfinite(set.duration))
+        return "the duration must be a number >= 0";
+    if (!(set.outputInterval > 0) || !std::isfinite(set.outputInterval))
+        return "the output interval must be > 0";
+    if (!(set.accuracy > 0) || !(set.accuracy < 1))
+        return "the integrator accuracy must be between 0 and 1";
+    const double t0 = sim.time();
+    if (!std::isfinite(t0 + set.duration) || !(t0 + set.outputInterval > t0))
+        return "the output interval " + timeText(set.outputInterval) +
+               " s is below the resolution of the clock at t = " + timeText(t0) + " s";
+    // One sample per interval plus the initial state, each its own vectors on the heap.
+    const double samples = sampleIntervals(set) + 1;
+    const double perSample =
+        sizeof(Sample) + 4 * 16.0 +
+        8.0 * (2.0 * sim.dofCount() + 2.0 * sim.muscleCount());
+    if (samples * perSample <= set.maxSampleMemory) return {};
+    const double maxSamples = std::floor(set.maxSampleMemory / perSample) - 1;
+    std::ostringstream msg;
+    msg << "the run would record " << samples << " samples (" << timeText(set.duration)
+        << " s every " << timeText(set.outputInterval) << " s), about "
+        << memoryText(samples * perSample) << " of memory, more than the "
+        << memoryText(set.maxSampleMemory) << " a run may use: choose an output interval of "
+        << "at least " << timeText(set.duration / std::max(maxSamples, 1.0))
+        << " s or a shorter duration";
+    return msg.str();
+}
 
 SimulationSettings settingsFrom(const model::Parameters& p) {
     SimulationSettings s;
@@ -138,12 +169,8 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         return result;
     };
     const SimulationSettings& set = settings_;
-    if (!(set.duration >= 0) || !std::isfinite(set.duration))
-        return finish(RunStatus::Failed, "the duration must be a number >= 0");
-    if (!(set.outputInterval > 0) || !std::isfinite(set.outputInterval))
-        return finish(RunStatus::Failed, "the output interval must be > 0");
-    if (!(set.accuracy > 0) || !(set.accuracy < 1))
-        return finish(RunStatus::Failed, "the integrator accuracy must be between 0 and 1");
+    if (std::string problem = checkSettings(sim); !problem.empty())
+        return finish(RunStatus::Failed, problem);
     auto integ = makeIntegrator(set.integrator, sim.system());
     if (!integ) {
         std::string known;
@@ -151,9 +178,16 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         return finish(RunStatus::Failed, "unknown integrator '" + set.integrator + "' (" + known + ")");
     }
 
-    auto record = [&] {
-        result.samples.push_back(sample(sim));
-        if (onSample) onSample(result.samples.back());
+    // Empty, or why the sample could not be taken or handed on (an exception of Simbody's
+    // or of onSample ends the run as Failed instead of escaping).
+    auto record = [&]() -> std::string {
+        try {
+            result.samples.push_back(sample(sim));
+            if (onSample) onSample(result.samples.back());
+            return {};
+        } catch (const std::exception& e) {
+            return "no sample at t = " + timeText(sim.time()) + ": " + oneLine(e.what());
+        }
     };
     try {
         sim.system().realize(sim.state(), SimTK::Stage::Acceleration);
@@ -163,7 +197,7 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
     }
     if (auto bad = badState(sim); !bad.empty())
         return finish(RunStatus::Failed, "the initial state is unusable: " + bad);
-    record();
+    if (std::string e = record(); !e.empty()) return finish(RunStatus::Failed, e);
 
     integ->setAccuracy(set.accuracy);
     // Samples exactly on the trajectory (not interpolated) so they carry the requested
@@ -185,7 +219,7 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
     auto countSteps = [&] { result.steps = integ->getNumStepsTaken(); };
 
     long stepsAtLastSample = 0;
-    const long count = static_cast<long>(std::ceil(set.duration / set.outputInterval - 1e-9));
+    const long count = static_cast<long>(sampleIntervals(set));  // in range: checkSettings
     for (long k = 1; k <= count; ++k) {
         if (stop && stop->load()) {
             countSteps();
@@ -224,7 +258,6 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
             // Name the culprit, then go back to the last good state.
             const SimTK::State good = sim.state();
             syncTrajectory(sim.state(), next);
-        stepsAtLastSample = integ->getNumStepsTaken();
             std::string bad = badState(sim);
             if (bad.empty()) bad = "a state variable is not a number";
             sim.setState(good);
@@ -234,7 +267,10 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         }
         syncTrajectory(sim.state(), next);
         stepsAtLastSample = integ->getNumStepsTaken();
-        record();
+        if (std::string e = record(); !e.empty()) {
+            countSteps();
+            return finish(RunStatus::Failed, e);
+        }
     }
     countSteps();
     return finish(RunStatus::Completed, {});

@@ -10,6 +10,7 @@
 // for the seed's model) and keeps every position, velocity, synapse and the time.
 #include <Eigen/Core>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -35,8 +36,18 @@ struct MuscleState {
     Eigen::VectorXd momentArms;        // -dL_M/dq, one per unlocked DOF (state order)
 };
 
+// What the constructor throws for a model it cannot build (a body Simbody refuses, a muscle
+// without a curve): the message names the body, DOF or muscle; line is where it is in the
+// file. Build through makeSimulation (MakeSimulation.h), which turns it into a diagnostic.
+struct ModelError : std::invalid_argument {
+    ModelError(int where, const std::string& message)
+        : std::invalid_argument(message), line(where) {}
+    int line = 0;
+};
+
 class Simulation {
 public:
+    // Throws ModelError, or Simbody's exception; use makeSimulation.
     explicit Simulation(model::Model model);
     ~Simulation();
     Simulation(const Simulation&) = delete;

@@ -29,6 +29,9 @@ struct SimulationSettings {
     // Failed (too stiff, or blowing up) instead of grinding on.
     long maxStepsPerInterval = 100000;
     std::string integrator = model::integratorNames().front();  // one of integratorNames()
+    // The samples a run records must fit in this much memory (bytes); a longer run, or a
+    // finer output interval, is refused before it starts.
+    double maxSampleMemory = 2.0 * 1024 * 1024 * 1024;
 };
 
 // The model's own settings (<Parameters> SimulationDuration, OutputInterval,
@@ -56,6 +59,12 @@ public:
                          const std::function<void(const Sample&)>& onSample = {}) const;
 
     static Sample sample(const Simulation& sim);
+
+    // Empty when the settings can run on sim, else why not: a duration, interval or
+    // accuracy that is not a number in range, an interval below the time resolution, or
+    // more samples than fit in maxSampleMemory (with the memory they would need). run()
+    // checks this first, before allocating or looping.
+    std::string checkSettings(const Simulation& sim) const;
 
 private:
     SimulationSettings settings_;
