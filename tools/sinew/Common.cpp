@@ -1,7 +1,9 @@
 #include "Common.h"
 
+#include <nlohmann/json.hpp>
 #include <ostream>
 
+#include "sinew/dynamics/MakeSimulation.h"
 #include "sinew/model/DofSetting.h"
 #include "sinew/model/DocumentEdits.h"
 
@@ -44,6 +46,18 @@ std::optional<model::LoadedModel> loadForCommand(const std::string& path,
     if (!recompiled.ok()) return std::nullopt;
     loaded.compiled = std::move(recompiled);
     return loaded;
+}
+
+std::unique_ptr<dynamics::Simulation> simulationForCommand(const model::Model& model,
+                                                           std::ostream& err) {
+    model::Diagnostics diagnostics;
+    auto sim = dynamics::makeSimulation(model, diagnostics);
+    err << diagnostics.format();
+    return sim;
+}
+
+std::string jsonText(const nlohmann::json& j) {
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace sinew::cli

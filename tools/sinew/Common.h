@@ -2,10 +2,13 @@
 // Pieces every subcommand shares: loading a body file with its diagnostics shown and
 // `--set DOF=VALUE` applied (model/DofSetting.h).
 #include <iosfwd>
+#include <memory>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "sinew/dynamics/Simulation.h"
 #include "sinew/model/Compiler.h"
 
 namespace sinew::cli {
@@ -16,5 +19,15 @@ namespace sinew::cli {
 std::optional<model::LoadedModel> loadForCommand(const std::string& path,
                                                  const std::vector<std::string>& sets,
                                                  std::ostream& err, bool showWarnings = true);
+
+// Builds the Simulation of model (dynamics::makeSimulation: the checks `sinew check` runs
+// too); its errors go to err as file:line: error: message. Null when the model cannot be
+// simulated (then the command exits 1).
+std::unique_ptr<dynamics::Simulation> simulationForCommand(const model::Model& model,
+                                                           std::ostream& err);
+
+// The text of j for stdout, indented. Never throws: bytes that are not UTF-8 (a file name
+// given on the command line, say) come out as U+FFFD.
+std::string jsonText(const nlohmann::json& j);
 
 }  // namespace sinew::cli

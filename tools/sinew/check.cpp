@@ -1,17 +1,20 @@
-// sinew check FILE [--json]: does the body file compile? A summary and the diagnostics.
+// sinew check FILE [--json]: does the body file compile, and can it be simulated? A summary
+// and the diagnostics.
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "Command.h"
 #include "Common.h"
+#include "sinew/dynamics/MakeSimulation.h"
 
 namespace sinew::cli {
 namespace {
 
-nlohmann::json toJson(const model::LoadedModel& loaded) {
+nlohmann::json toJson(const model::LoadedModel& loaded, const model::Diagnostics& diagnostics,
+                      bool ok) {
     using nlohmann::json;
     json j;
-    j["ok"] = loaded.compiled.ok();
+    j["ok"] = ok;
     json bodies = json::array(), dofs = json::array(), muscles = json::array(),
          neurons = json::array(), splines = json::array(), diags = json::array();
     if (const auto& m = loaded.compiled.model) {
@@ -37,7 +40,7 @@ nlohmann::json toJson(const model::LoadedModel& loaded) {
         for (const auto& s : m->splines)
             splines.push_back({{"name", s.name}, {"points", s.curve.knots().size()}});
     }
-    for (const auto& d : loaded.compiled.diagnostics.items())
+    for (const auto& d : diagnostics.items())
         diags.push_back({{"severity", d.severity == model::Severity::Error ? "error" : "warning"},
                          {"file", d.file},
                          {"line", d.line},
@@ -85,17 +88,21 @@ std::function<int()> setup(CLI::App& app) {
     cmd->add_flag("--json", opts->json, "print one JSON object instead of text");
     return [opts]() {
         model::LoadedModel loaded = model::loadModel(opts->file);
+        // A model that compiles must also build and have a usable mass matrix: the same
+        // rules as every command that simulates it.
+        model::Diagnostics diagnostics = loaded.compiled.diagnostics;
+        const bool ok = loaded.compiled.ok() &&
+                        dynamics::makeSimulation(*loaded.compiled.model, diagnostics) != nullptr;
         if (opts->json) {
-            std::cout << toJson(loaded).dump(2) << "\n";
+            std::cout << jsonText(toJson(loaded, diagnostics, ok)) << "\n";
         } else {
-            std::cerr << loaded.compiled.diagnostics.format();
-            if (loaded.compiled.ok()) printSummary(*loaded.compiled.model, std::cout);
+            std::cerr << diagnostics.format();
+            if (ok) printSummary(*loaded.compiled.model, std::cout);
             else
-                std::cout << opts->file << ": " << loaded.compiled.diagnostics.errorCount()
-                          << " error(s), " << loaded.compiled.diagnostics.warningCount()
-                          << " warning(s)\n";
+                std::cout << opts->file << ": " << diagnostics.errorCount() << " error(s), "
+                          << diagnostics.warningCount() << " warning(s)\n";
         }
-        return loaded.compiled.ok() ? 0 : 1;
+        return ok ? 0 : 1;
     };
 }
 

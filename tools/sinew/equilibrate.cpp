@@ -86,13 +86,8 @@ int run(const EquilibrateOptions& o) {
         model::setNeuronEqCCost(*loaded->document, m.neurons[n].name, v);
     }
 
-    std::unique_ptr<dynamics::Simulation> sim;
-    try {
-        sim = std::make_unique<dynamics::Simulation>(m);
-    } catch (const std::exception& e) {
-        std::cerr << o.file << ": error: " << e.what() << "\n";
-        return 1;
-    }
+    const std::unique_ptr<dynamics::Simulation> sim = simulationForCommand(m, std::cerr);
+    if (!sim) return 1;
     analysis::EquilibrationOptions eo;
     eo.type = type;
     const analysis::EquilibrationResult result = analysis::equilibrate(*sim, eo);
@@ -114,7 +109,7 @@ int run(const EquilibrateOptions& o) {
         nlohmann::json j = analysis::toJson(result, stability ? &*stability : nullptr);
         j["file"] = o.file;
         j["output"] = saved.empty() ? nlohmann::json(nullptr) : nlohmann::json(saved);
-        std::cout << j.dump(2) << "\n";
+        std::cout << jsonText(j) << "\n";
     } else {
         std::cout << analysis::formatEquilibrationLog(result, stability ? &*stability : nullptr);
         if (!saved.empty()) std::cout << "saved " << saved << "\n";

@@ -148,15 +148,10 @@ std::function<int()> setup(CLI::App& app) {
     return [o]() {
         auto loaded = loadForCommand(o->file, o->sets, std::cerr);
         if (!loaded) return 1;
-        std::unique_ptr<dynamics::Simulation> sim;
-        try {
-            sim = std::make_unique<dynamics::Simulation>(*loaded->compiled.model);
-        } catch (const std::exception& e) {
-            std::cerr << o->file << ": error: cannot build the multibody system: " << e.what()
-                      << "\n";
-            return 1;
-        }
-        if (o->json) std::cout << toJson(*sim).dump(2) << "\n";
+        const std::unique_ptr<dynamics::Simulation> sim =
+            simulationForCommand(*loaded->compiled.model, std::cerr);
+        if (!sim) return 1;
+        if (o->json) std::cout << jsonText(toJson(*sim)) << "\n";
         else printText(*sim, std::cout);
         return 0;
     };

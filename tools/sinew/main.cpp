@@ -1,6 +1,7 @@
 // sinew: the command-line face of Sinew. Subcommands register themselves (Command.h).
 #include <algorithm>
 #include <iostream>
+#include <new>
 
 #include "Command.h"
 
@@ -33,7 +34,21 @@ int main(int argc, char** argv) {
         int code = app.exit(e);
         return code == 0 ? 0 : 2;
     }
-    for (auto& [sub, run] : runners)
-        if (sub->parsed()) return run();
+    // Nothing a library throws ends the program with an abort: it is an error message.
+    try {
+        for (auto& [sub, run] : runners)
+            if (sub->parsed()) return run();
+    } catch (const std::bad_alloc&) {
+        std::cerr << "sinew: error: out of memory\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "sinew: internal error: " << e.what()
+                  << "\n(this is a bug in Sinew; please report it with the file that caused it)\n";
+        return 1;
+    } catch (...) {
+        std::cerr << "sinew: internal error: an unknown exception\n"
+                     "(this is a bug in Sinew; please report it with the file that caused it)\n";
+        return 1;
+    }
     return 2;
 }

@@ -63,7 +63,10 @@ std::function<int()> setup(CLI::App& app) {
 
         auto loaded = loadForCommand(o->file, o->sets, std::cerr);
         if (!loaded) return 1;
-        dynamics::Simulation sim(*loaded->compiled.model);
+        const std::unique_ptr<dynamics::Simulation> simulation =
+            simulationForCommand(*loaded->compiled.model, std::cerr);
+        if (!simulation) return 1;
+        dynamics::Simulation& sim = *simulation;
         if (o->equilibrate) {
             const analysis::EquilibrationResult eq = analysis::equilibrate(sim);
             if (!eq.solved()) {

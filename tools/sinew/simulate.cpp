@@ -98,12 +98,12 @@ std::function<int()> setup(CLI::App& app) {
             settings.integrator = model::canonicalIntegratorName(o->integrator);
         if (maxSteps->count()) settings.maxStepsPerInterval = o->maxSteps;
 
-        std::unique_ptr<dynamics::Simulation> sim;
-        try {
-            sim = std::make_unique<dynamics::Simulation>(model);
-        } catch (const std::exception& e) {
-            std::cerr << o->file << ": error: cannot build the multibody system: " << e.what()
-                      << "\n";
+        const std::unique_ptr<dynamics::Simulation> sim = simulationForCommand(model, std::cerr);
+        if (!sim) return 1;
+        // Before anything is allocated or run: a length and interval that fit in memory.
+        if (std::string problem = dynamics::Simulator(settings).checkSettings(*sim);
+            !problem.empty()) {
+            std::cerr << o->file << ": error: " << problem << "\n";
             return 1;
         }
         // Progress on stderr, at most five times a second, for runs a person waits for.
@@ -161,7 +161,7 @@ std::function<int()> setup(CLI::App& app) {
                                {"velocity", sim->velocity(d)}});
             j["final"] = fin;
             j["output"] = o->out.empty() ? nlohmann::json(nullptr) : nlohmann::json(o->out);
-            std::cout << j.dump(2) << "\n";
+            std::cout << jsonText(j) << "\n";
         } else {
             std::cout << dynamics::formatRunSummary(o->file, result, settings, *sim) << "\n";
             if (!o->out.empty()) std::cout << "wrote " << o->out << "\n";

@@ -24,18 +24,14 @@ struct StabilityOptions {
 int run(const StabilityOptions& o) {
     auto loaded = loadForCommand(o.file, o.sets, std::cerr, !o.json);
     if (!loaded) return 1;
-    std::unique_ptr<dynamics::Simulation> sim;
-    try {
-        sim = std::make_unique<dynamics::Simulation>(*loaded->compiled.model);
-    } catch (const std::exception& e) {
-        std::cerr << o.file << ": error: " << e.what() << "\n";
-        return 1;
-    }
+    const std::unique_ptr<dynamics::Simulation> sim =
+        simulationForCommand(*loaded->compiled.model, std::cerr);
+    if (!sim) return 1;
     const analysis::StabilityReport report = analysis::analyzeStability(*sim);
     if (o.json) {
         nlohmann::json j = analysis::toJson(report);
         j["file"] = o.file;
-        std::cout << j.dump(2) << "\n";
+        std::cout << jsonText(j) << "\n";
     } else {
         std::cout << analysis::formatStability(report);
     }
