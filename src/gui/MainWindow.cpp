@@ -135,7 +135,13 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
     statusBar()->showMessage(tr("Ready"));
 }
 
-MainWindow::~MainWindow() { controller_->stop(); }
+MainWindow::~MainWindow() {
+    controller_->stop();
+    // The session and the controller are children, destroyed after this body: nothing they
+    // send on their way out may reach this half-destroyed window.
+    disconnect(session_, nullptr, this, nullptr);
+    disconnect(controller_, nullptr, this, nullptr);
+}
 
 void MainWindow::setPrompts(std::shared_ptr<UserPrompts> prompts) {
     prompts_ = prompts ? std::move(prompts) : std::make_shared<MessageBoxPrompts>();

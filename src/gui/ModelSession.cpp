@@ -5,6 +5,7 @@
 
 #include "DocumentSync.h"
 #include "SnapshotCommand.h"
+#include "sinew/dynamics/MakeSimulation.h"
 #include "sinew/model/Compiler.h"
 
 namespace sinew::gui {
@@ -46,7 +47,11 @@ ModelSession::ModelSession(QObject* parent) : QObject(parent) {
             [this](bool clean) { emit modifiedChanged(hasModel() && !clean); });
 }
 
-ModelSession::~ModelSession() = default;
+ModelSession::~ModelSession() {
+    // The undo stack is destroyed after this body and emits cleanChanged as it clears: that
+    // must not reach modifiedChanged, whose receivers (the main window) are being destroyed.
+    disconnect(&undo_, nullptr, this, nullptr);
+}
 
 QString ModelSession::filePath() const {
     return doc_ ? QString::fromStdString(doc_->path()) : QString();
@@ -71,12 +76,13 @@ bool ModelSession::open(const QString& path, const std::function<bool()>& mayRep
         emit logMessage(text);
         return false;
     }
-    std::unique_ptr<dynamics::Simulation> sim;
-    try {
-        sim = std::make_unique<dynamics::Simulation>(*loaded.compiled.model);
-    } catch (const std::exception& e) {
-        emit logMessage(tr("%1: error: the simulation cannot be built: %2; not opened")
-                            .arg(path, QString::fromUtf8(e.what())));
+    model::Diagnostics checks;
+    std::unique_ptr<dynamics::Simulation> sim =
+        dynamics::makeSimulation(*loaded.compiled.model, checks);
+    if (!sim) {
+        const QString stays = hasModel() ? tr(", %1 stays open").arg(displayName()) : QString();
+        emit logMessage(tr("%1\n%2: the model cannot be simulated; not opened%3")
+                            .arg(formatDiagnostics(checks), path, stays));
         return false;
     }
     if (mayReplace && !mayReplace()) return false;
@@ -154,11 +160,11 @@ bool ModelSession::rebuild(model::Diagnostics* diagnostics, QString* error) {
         if (error) *error = formatDiagnostics(compiled.diagnostics, /*errorsOnly=*/true);
         return false;
     }
-    std::unique_ptr<dynamics::Simulation> sim;
-    try {
-        sim = std::make_unique<dynamics::Simulation>(*compiled.model);
-    } catch (const std::exception& e) {
-        if (error) *error = tr("the simulation cannot be built: %1").arg(QString::fromUtf8(e.what()));
+    model::Diagnostics checks;
+    std::unique_ptr<dynamics::Simulation> sim = dynamics::makeSimulation(*compiled.model, checks);
+    if (!sim) {
+        if (diagnostics) diagnostics->append(checks);
+        if (error) *error = formatDiagnostics(checks, /*errorsOnly=*/true);
         return false;
     }
     model_ = std::move(compiled.model);

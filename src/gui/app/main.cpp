@@ -2,13 +2,44 @@
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QDir>
+#include <QMessageBox>
 #include <QTimer>
 #include <cstdio>
+#include <exception>
 
 #include "../MainWindow.h"
 #include "../ViewportWidget.h"
 
 namespace {
+
+// Qt cannot carry an exception through its event loop: one that escapes a slot or an event
+// handler (a library's, say) is caught here and reported, and the application goes on, so
+// unsaved edits are not lost with a crash.
+class GuardedApplication : public QApplication {
+public:
+    using QApplication::QApplication;
+    bool notify(QObject* receiver, QEvent* event) override {
+        try {
+            return QApplication::notify(receiver, event);
+        } catch (const std::exception& e) {
+            report(QString::fromUtf8(e.what()));
+        } catch (...) {
+            report(QStringLiteral("an unknown exception"));
+        }
+        return false;
+    }
+
+private:
+    static void report(const QString& what) {
+        std::fprintf(stderr, "sinew-gui: internal error: %s\n", qPrintable(what));
+        QTimer::singleShot(0, [what] {
+            QMessageBox::critical(nullptr, QStringLiteral("Sinew"),
+                                  QStringLiteral("Internal error: %1\n\nThis is a bug in Sinew; please "
+                                                 "report it. Save your work under a new name.")
+                                      .arg(what));
+        });
+    }
+};
 
 struct Options {
     QCommandLineOption set{QStringLiteral("set"),
@@ -62,7 +93,7 @@ int main(int argc, char** argv) {
             return 0;
         }
     }
-    QApplication app(argc, argv);
+    GuardedApplication app(argc, argv);
     setIdentity();
     QCommandLineParser parser;
     describe(parser, o);
