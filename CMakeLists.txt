@@ -65,6 +65,18 @@ find_package(Threads REQUIRED)
 
 set(SINEW_WARNINGS -Wall -Wextra -Wpedantic)
 
+# tools/sanitize.sh: AddressSanitizer and UndefinedBehaviorSanitizer on everything built here
+# (the run's UBSAN_OPTIONS make every report fatal); with clang also libFuzzer's coverage
+# instrumentation, so that tests/fuzz builds its fuzz targets against the same libraries.
+option(SINEW_SANITIZE "Build with -fsanitize=address,undefined (see tools/sanitize.sh)" OFF)
+if(SINEW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  endif()
+endif()
+
 enable_testing()
 add_subdirectory(src)
 add_subdirectory(tools)

@@ -17,7 +17,7 @@ function(sinew_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(area model dynamics analysis render cli gui bench chain)
+foreach(area model dynamics analysis render cli gui bench chain fuzz)
   file(GLOB _area_sources ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt AND _area_sources)
     add_subdirectory(${area})
