@@ -12,6 +12,7 @@ function(sinew_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
   target_compile_definitions(${name} PRIVATE
     SINEW_TEST_DATA="${SINEW_TEST_DATA}" SINEW_MODELS="${SINEW_MODELS}"
+    SINEW_DOCS="${PROJECT_SOURCE_DIR}/docs"
     SINEW_CLI="$<TARGET_FILE:sinew>")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)

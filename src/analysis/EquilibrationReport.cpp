@@ -187,7 +187,7 @@ nlohmann::json toJson(const EquilibrationResult& result, const StabilityReport* 
     nlohmann::json j;
     j["status"] = toString(result.status);
     j["message"] = result.message;
-    j["type"] = toString(result.type);
+    j["type"] = model::toString(result.type);
     j["warnings"] = result.warnings;
     auto states = [](const std::vector<StateRow>& rows) {
         nlohmann::json a = nlohmann::json::array();

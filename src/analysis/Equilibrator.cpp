@@ -58,23 +58,6 @@ const char* toString(EquilibrationStatus s) {
     return "failed";
 }
 
-const char* toString(model::EquilibrationType t) {
-    switch (t) {
-        case model::EquilibrationType::MinimumActivation: return "MinimumActivation";
-        case model::EquilibrationType::MinimumForce: return "MinimumForce";
-        case model::EquilibrationType::UserDefined: return "UserDefined";
-    }
-    return "MinimumActivation";
-}
-
-std::optional<model::EquilibrationType> parseEquilibrationType(const std::string& text) {
-    const std::string t = io::toLower(text);
-    if (t == "minimumactivation") return model::EquilibrationType::MinimumActivation;
-    if (t == "minimumforce") return model::EquilibrationType::MinimumForce;
-    if (t == "userdefined") return model::EquilibrationType::UserDefined;
-    return std::nullopt;
-}
-
 std::vector<StateRow> stateRows(const dynamics::Simulation& sim) {
     const int n = sim.dofCount();
     const Eigen::VectorXd a = sim.accelerations();

@@ -1,19 +1,11 @@
 #include "ElementValue.h"
 
 #include "sinew/io/Document.h"
+#include "sinew/model/Vocabulary.h"
 
 namespace sinew::gui {
 
 namespace {
-
-bool is(const tinyxml2::XMLElement* e, const char* tag) {
-    return io::equalsIgnoreCase(e->Name(), tag);
-}
-
-bool parentIs(const tinyxml2::XMLElement* e, const char* tag) {
-    const auto* p = e->Parent() ? e->Parent()->ToElement() : nullptr;
-    return p && is(p, tag);
-}
 
 bool hasChildElements(const tinyxml2::XMLElement* e) { return e->FirstChildElement() != nullptr; }
 
@@ -48,34 +40,37 @@ QString elementLabel(const tinyxml2::XMLElement* e) {
 ElementValue elementValue(const tinyxml2::XMLElement* e, const model::Model* model) {
     ElementValue v;
     v.text = simplifiedText(e);
-    if (hasChildElements(e) && v.text.isEmpty()) return v;  // a container
-    if (is(e, "EquilibrationType")) {
-        v.kind = ValueKind::Choice;
-        v.choices = {QStringLiteral("MinimumActivation"), QStringLiteral("MinimumForce"),
-                     QStringLiteral("UserDefined")};
+    const auto* parent = e->Parent() ? e->Parent()->ToElement() : nullptr;
+    const model::ElementSpec* spec = model::findElement(parent ? parent->Name() : "", e->Name());
+    if (!spec) {
+        // Not in the vocabulary: a container, or free text (a boolean when it reads as one).
+        if (hasChildElements(e) && v.text.isEmpty()) return v;
+        const QString lower = v.text.toLower();
+        v.kind = lower == QLatin1String("true") || lower == QLatin1String("false")
+                     ? ValueKind::Boolean : ValueKind::Text;
         return v;
     }
-    if (is(e, "Integrator") && parentIs(e, "Parameters")) {
-        v.kind = ValueKind::Choice;
-        for (const auto& n : model::integratorNames()) v.choices << QString::fromStdString(n);
-        return v;
+    switch (spec->content) {
+        case model::Content::Boolean: v.kind = ValueKind::Boolean; return v;
+        case model::Content::Choice:
+            v.kind = ValueKind::Choice;
+            for (const auto c : spec->choices) v.choices << QString::fromUtf8(c.data(), static_cast<int>(c.size()));
+            return v;
+        case model::Content::Reference:
+            // The names a reference may take, when the model compiled.
+            if (!model) break;
+            v.kind = ValueKind::Choice;
+            if (spec->refers == model::Refers::Neuron)
+                for (const auto& n : model->neurons) v.choices << QString::fromStdString(n.name);
+            else if (spec->refers == model::Refers::Spline)
+                for (const auto& s : model->splines) v.choices << QString::fromStdString(s.name);
+            else if (spec->refers == model::Refers::Body || spec->refers == model::Refers::BodyOrGround)
+                for (const auto& b : model->bodies) v.choices << QString::fromStdString(b.name);
+            return v;
+        case model::Content::Numbers: v.kind = ValueKind::Text; return v;
+        default: break;
     }
-    if (model && is(e, "MotorNeuron") && parentIs(e, "Muscle")) {
-        v.kind = ValueKind::Choice;
-        for (const auto& n : model->neurons) v.choices << QString::fromStdString(n.name);
-        return v;
-    }
-    if (model && parentIs(e, "FunctionReferences")) {
-        v.kind = ValueKind::Choice;
-        for (const auto& s : model->splines) v.choices << QString::fromStdString(s.name);
-        return v;
-    }
-    const QString lower = v.text.toLower();
-    if (is(e, "Locked") || lower == QLatin1String("true") || lower == QLatin1String("false")) {
-        v.kind = ValueKind::Boolean;
-        return v;
-    }
-    v.kind = ValueKind::Text;
+    v.kind = hasChildElements(e) && v.text.isEmpty() ? ValueKind::None : ValueKind::Text;
     return v;
 }
 

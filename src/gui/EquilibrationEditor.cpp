@@ -14,12 +14,11 @@
 #include "ModelSession.h"
 #include "sinew/analysis/Equilibrator.h"
 #include "sinew/model/DocumentEdits.h"
+#include "sinew/model/Vocabulary.h"
 
 namespace sinew::gui {
 
 namespace {
-
-const char* const kTypes[] = {"MinimumActivation", "MinimumForce", "UserDefined"};
 
 QString number(double v) { return QString::fromStdString(model::formatNumber(v)); }
 
@@ -45,7 +44,8 @@ EquilibrationEditor::EquilibrationEditor(ModelSession* session, QWidget* parent)
     top->addWidget(new QLabel(tr("EquilibrationType:"), box));
     type_ = new QComboBox(box);
     type_->setObjectName(QStringLiteral("EquilibrationType"));
-    for (const char* t : kTypes) type_->addItem(QString::fromLatin1(t));
+    for (const auto t : model::element("Parameters", "EquilibrationType").choices)
+        type_->addItem(QString::fromUtf8(t.data(), static_cast<int>(t.size())));
     type_->setToolTip(tr("MinimumActivation: Q = diag(1/UB²); MinimumForce: Q = I; "
                          "UserDefined: Q from each neuron's EqQCost"));
     top->addWidget(type_, 1);
@@ -140,7 +140,7 @@ void EquilibrationEditor::refresh() {
 
 void EquilibrationEditor::typeChosen(int index) {
     if (index < 0 || index >= 3) return;
-    const std::string type = kTypes[index];
+    const std::string type = model::toString(static_cast<model::EquilibrationType>(index));
     session_->applyEdit(tr("Set EquilibrationType"), [type](io::Document& doc) {
         model::setEquilibrationType(doc, type);
         return true;

@@ -676,7 +676,7 @@ bool MainWindow::equilibrate() {
         return false;
     }
     statusBar()->showMessage(tr("Equilibrated (%1): f = %2, max |acceleration| = %3")
-                                 .arg(QString::fromLatin1(analysis::toString(r.type)))
+                                 .arg(QString::fromLatin1(model::toString(r.type)))
                                  .arg(r.f, 0, 'g', 7)
                                  .arg(r.maxAccelerationAfter, 0, 'g', 3),
                              10000);

@@ -1,5 +1,6 @@
 #include "sinew/model/Compiler.h"
 #include "sinew/model/ClosestName.h"
+#include "sinew/model/Vocabulary.h"
 
 #include "sinew/io/Document.h"
 
@@ -7,8 +8,7 @@
 #include <charconv>
 #include <cmath>
 #include <map>
-#include <numbers>
-#include <set>
+#include <unordered_map>
 
 #include <Eigen/Eigenvalues>
 
@@ -33,11 +33,7 @@ bool parseNumbers(const std::string& text, std::vector<double>& out, std::string
         if (*first == '+') ++first;
         double v = 0;
         auto [ptr, ec] = std::from_chars(first, token.c_str() + token.size(), v);
-        if (ec != std::errc() || ptr != token.c_str() + token.size()) {
-            bad = token;
-            return false;
-        }
-        if (!std::isfinite(v)) {
+        if (ec != std::errc() || ptr != token.c_str() + token.size() || !std::isfinite(v)) {
             bad = token;
             return false;
         }
@@ -53,6 +49,44 @@ std::string shorten(const std::string& s) {
     if (t.size() > 40) t = t.substr(0, 37) + "...";
     return t;
 }
+
+std::string formatValue(double v) {
+    char buf[64];
+    auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
+
+std::string trimmed(std::string t) {
+    t.erase(0, t.find_first_not_of(" \t\r\n"));
+    t.erase(t.find_last_not_of(" \t\r\n") + 1);
+    return t;
+}
+
+const char* parentTag(const XMLElement* e) {
+    const auto* p = e->Parent() ? e->Parent()->ToElement() : nullptr;
+    return p ? p->Name() : "";
+}
+
+// A kind's names, for uniqueness (case-insensitive) and lookups in O(1).
+class NameIndex {
+public:
+    explicit NameIndex(const char* kind) : kind_(kind) {}
+    // Adds name with its index and line; false (and the earlier line) when taken.
+    bool add(const std::string& name, int index, int line, int* firstLine) {
+        auto [it, inserted] = map_.emplace(io::toLower(name), std::pair{index, line});
+        if (!inserted) *firstLine = it->second.second;
+        return inserted;
+    }
+    int find(const std::string& name) const {
+        auto it = map_.find(io::toLower(name));
+        return it == map_.end() ? -1 : it->second.first;
+    }
+    const char* kind() const { return kind_; }
+
+private:
+    const char* kind_;
+    std::unordered_map<std::string, std::pair<int, int>> map_;
+};
 
 class Compiler {
 public:
@@ -85,63 +119,95 @@ private:
     }
     static std::string where(const XMLElement* e) { return io::pathOf(e); }
 
-    void unknown(const XMLElement* e, const char* what = nullptr) {
-        std::string msg = std::string("unknown element <") + e->Name() + "> in " +
-                          where(e->Parent()->ToElement());
-        if (what) msg += std::string(" (") + what + ")";
-        msg += "; kept in the file, ignored by Sinew";
-        warning(e, msg);
-    }
-
-    // Warns once for every child of e whose tag is not in known.
-    void checkChildren(const XMLElement* e, std::initializer_list<const char*> known) {
+    // The vocabulary's rules for e's children: one warning per unknown child (its subtree
+    // is not reported again), one per repeat of a single element, one error per missing
+    // required element, one warning per known element Sinew does not use yet.
+    void checkChildren(const XMLElement* e) {
+        const auto specs = childrenOf(e->Name());
+        std::vector<int> seen(specs.size(), 0);
         for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
-            bool ok = false;
-            for (const char* k : known) ok = ok || equalsIgnoreCase(c->Name(), k);
-            if (!ok) unknown(c);
+            size_t k = 0;
+            while (k < specs.size() && !equalsIgnoreCase(std::string(specs[k]->tag), c->Name())) ++k;
+            if (k == specs.size()) {
+                warning(c, std::string("unknown element <") + c->Name() + "> in " + where(e) +
+                               "; kept in the file, ignored by Sinew");
+                continue;
+            }
+            const ElementSpec& s = *specs[k];
+            if (++seen[k] == 2 && s.occurs != Occurs::Repeated)
+                warning(c, std::string("<") + c->Name() + "> given more than once in " + where(e) +
+                               "; the first one is used");
+            if (s.content == Content::Unsupported && seen[k] == 1)
+                warning(c, std::string("<") + c->Name() + "> in " + where(e) +
+                               " is not supported yet; kept in the file, ignored");
+        }
+        for (size_t k = 0; k < specs.size(); ++k) {
+            if (!specs[k]->required() || seen[k]) continue;
+            std::string tag(specs[k]->tag);
+            for (const auto& a : specs[k]->attributes)
+                if (a.required && a.choices.size() == 1)
+                    tag += " " + std::string(a.name) + "=\"" + std::string(a.choices[0]) + "\"";
+            error(e, where(e) + ": missing required element <" + tag + ">");
         }
     }
 
-    // Element e must appear at most once in its parent; warn for repeats.
-    const XMLElement* single(const XMLElement* parent, const char* tag) {
-        auto list = io::children(parent, tag);
-        if (list.size() > 1)
-            for (size_t i = 1; i < list.size(); ++i)
-                warning(list[i], std::string("<") + list[i]->Name() + "> given more than once in " +
-                                     where(parent) + "; the first one is used");
-        return list.empty() ? nullptr : list.front();
+    // The first <tag> child (repeats were warned about by checkChildren).
+    static const XMLElement* single(const XMLElement* parent, const char* tag) {
+        return io::firstChild(parent, tag);
     }
 
+    static const ElementSpec& specOf(const XMLElement* e) { return element(parentTag(e), e->Name()); }
+
     // ---- values ------------------------------------------------------------------------
-    bool numbers(const XMLElement* e, size_t count, std::vector<double>& out) {
+    // e's numbers, checked against its vocabulary entry: count (or rows of columns),
+    // finiteness and range. False (with an error) when any is wrong.
+    bool numbers(const XMLElement* e, std::vector<double>& out) {
+        const ElementSpec& spec = specOf(e);
         std::string bad;
         if (!parseNumbers(io::textOf(e), out, bad)) {
             error(e, where(e) + ": '" + shorten(bad) + "' is not a finite number");
             return false;
         }
-        if (count && out.size() != count) {
-            error(e, where(e) + ": expected " + std::to_string(count) + " numbers, found " +
+        if (spec.count && out.size() != static_cast<size_t>(spec.count)) {
+            error(e, where(e) + ": expected " + std::to_string(spec.count) +
+                         (spec.count == 1 ? " number" : " numbers") + ", found " +
                          std::to_string(out.size()));
+            return false;
+        }
+        if (!spec.count && spec.columns > 1 && out.size() % spec.columns != 0) {
+            error(e, where(e) + ": expected rows of " + std::to_string(spec.columns) +
+                         " numbers, found " + std::to_string(out.size()) + " numbers");
+            return false;
+        }
+        for (size_t i = 0; i < out.size(); ++i) {
+            if (spec.range.contains(out[i])) continue;
+            std::string which(spec.tag);
+            if (out.size() > 1) which += " (number " + std::to_string(i + 1) + ")";
+            error(e, where(e) + ": " + which + " must be " + spec.range.describe() +
+                         (spec.unit.empty() ? "" : " " + std::string(spec.unit)) + ", got " +
+                         formatValue(out[i]));
             return false;
         }
         return true;
     }
     bool scalar(const XMLElement* e, double& out) {
         std::vector<double> v;
-        if (!numbers(e, 1, v)) return false;
+        if (!numbers(e, v)) return false;
         out = v[0];
         return true;
     }
     bool vector3(const XMLElement* e, Eigen::Vector3d& out) {
         std::vector<double> v;
-        if (!numbers(e, 3, v)) return false;
+        if (!numbers(e, v)) return false;
         out = Eigen::Vector3d(v[0], v[1], v[2]);
         return true;
     }
+    bool optionalScalar(const XMLElement* parent, const char* tag, double& out) {
+        const XMLElement* e = single(parent, tag);
+        return !e || scalar(e, out);
+    }
     bool boolean(const XMLElement* e, bool& out) {
-        std::string t = io::toLower(io::textOf(e));
-        t.erase(0, t.find_first_not_of(" \t\r\n"));
-        t.erase(t.find_last_not_of(" \t\r\n") + 1);
+        const std::string t = io::toLower(trimmed(io::textOf(e)));
         if (t == "true" || t == "1") out = true;
         else if (t == "false" || t == "0") out = false;
         else {
@@ -150,67 +216,85 @@ private:
         }
         return true;
     }
-    std::string trimmedText(const XMLElement* e) {
-        std::string t = io::textOf(e);
-        t.erase(0, t.find_first_not_of(" \t\r\n"));
-        t.erase(t.find_last_not_of(" \t\r\n") + 1);
-        return t;
+    // The canonical spelling of e's text among its choices; nullopt with an error.
+    std::optional<std::string_view> choice(const XMLElement* e) {
+        const ElementSpec& spec = specOf(e);
+        const std::string t = trimmed(io::textOf(e));
+        if (auto c = matchChoice(spec, t)) return c;
+        std::vector<std::string> names(spec.choices.begin(), spec.choices.end());
+        std::string msg = where(e) + ": unknown " + std::string(spec.tag) + " '" + shorten(t) +
+                          "' (expected " + listChoices(spec.choices) + ")";
+        if (const std::string hint = closestName(t, names); !hint.empty())
+            msg += "; did you mean '" + hint + "'?";
+        error(e, msg);
+        return std::nullopt;
     }
-    // Required positive (or non-negative) scalar child.
+    // A Type attribute with choices: the canonical spelling, or nullopt with an error.
+    std::optional<std::string_view> typeAttribute(const XMLElement* e, const char* what) {
+        const AttributeSpec* spec = specOf(e).attribute("Type");
+        const char* type = io::attribute(e, "Type");
+        if (!type) {
+            error(e, where(e) + ": missing Type attribute (expected " + listChoices(spec->choices) + ")");
+            return std::nullopt;
+        }
+        if (auto c = matchChoice(*spec, type)) return c;
+        error(e, where(e) + ": unknown " + what + " Type '" + shorten(type) + "' (" +
+                     (spec->choices.size() == 1 ? "supported: " : "expected ") +
+                     listChoices(spec->choices) + ")");
+        return std::nullopt;
+    }
+    // Required positive (or non-negative) scalar child: its absence was reported already.
     bool requiredScalar(const XMLElement* parent, const char* tag, double& out) {
         const XMLElement* e = single(parent, tag);
-        if (!e) {
-            error(parent, where(parent) + ": missing required element <" + tag + ">");
-            return false;
-        }
-        return scalar(e, out);
-    }
-    bool optionalScalar(const XMLElement* parent, const char* tag, double& out) {
-        const XMLElement* e = single(parent, tag);
-        return !e || scalar(e, out);
-    }
-    void mustBe(bool condition, const XMLElement* parent, const char* tag,
-                const std::string& rule, double value) {
-        if (condition) return;
-        const XMLElement* e = io::firstChild(parent, tag);
-        error(e ? e : parent, where(e ? e : parent) + ": " + tag + " must be " + rule +
-                                  ", got " + formatValue(value));
-    }
-    static std::string formatValue(double v) {
-        char buf[64];
-        auto r = std::to_chars(buf, buf + sizeof buf, v);
-        return std::string(buf, r.ptr);
+        return e && scalar(e, out);
     }
 
     // Name attribute, required and unique within its kind (case-insensitive).
-    std::string uniqueName(const XMLElement* e, const char* kind,
-                           std::map<std::string, int>& seen) {
+    std::string uniqueName(const XMLElement* e, NameIndex& names, int index) {
         std::string name = io::nameOf(e);
         if (name.empty()) {
-            error(e, where(e) + ": " + kind + " has no Name attribute");
+            error(e, where(e) + ": " + names.kind() + " has no Name attribute");
             return name;
         }
-        auto [it, inserted] = seen.emplace(io::toLower(name), e->GetLineNum());
-        if (!inserted)
-            error(e, std::string("duplicate ") + kind + " name '" + name +
+        int firstLine = 0;
+        if (!names.add(name, index, e->GetLineNum(), &firstLine))
+            error(e, std::string("duplicate ") + names.kind() + " name '" + name +
                          "' (names are case-insensitive; first defined on line " +
-                         std::to_string(it->second) + ")");
+                         std::to_string(firstLine) + ")");
         return name;
+    }
+
+    std::string referenceMessage(const XMLElement* e, const std::string& what,
+                                 const std::string& name, const std::vector<std::string>& names) {
+        std::string msg = where(e) + ": unknown " + what + " '" + shorten(name) + "'";
+        const std::string hint = closestName(name, names);
+        if (!hint.empty()) msg += "; did you mean '" + hint + "'?";
+        return msg;
+    }
+    template <class T>
+    static std::vector<std::string> namesOf(const std::vector<T>& items) {
+        std::vector<std::string> names;
+        names.reserve(items.size());
+        for (const auto& i : items) names.push_back(i.name);
+        return names;
+    }
+
+    // A Parent attribute naming a body or ground: the body's index, kGround, or -2 with an
+    // error when it names nothing.
+    int parentBody(const XMLElement* e, const std::string& parent) {
+        if (equalsIgnoreCase(parent, "ground")) return kGround;
+        const int b = bodyIndex_.find(parent);
+        if (b >= 0) return b;
+        std::vector<std::string> names{"ground"};
+        for (const auto& body : model_.bodies) names.push_back(body.name);
+        error(e, referenceMessage(e, "Parent body", parent, names));
+        return -2;
     }
 
     // ---- sections ----------------------------------------------------------------------
     void compileRoot(const XMLElement* root) {
         model_.file = file_;
-        for (auto* c = root->FirstChildElement(); c; c = c->NextSiblingElement()) {
-            const char* n = c->Name();
-            static const char* known[] = {"Functions", "View",      "Parameters",
-                                          "Bodies",    "Resources", "Environment",
-                                          "Muscles",   "Neurons",   "FeasibleForces",
-                                          "Internal",  "Dynamic"};
-            bool ok = false;
-            for (const char* k : known) ok = ok || equalsIgnoreCase(n, k);
-            if (!ok) unknown(c);
-        }
+        checkChildren(root);
         // Order matters for references: splines and bodies before muscles, neurons first.
         for (auto* s : io::children(root, "Functions")) compileFunctions(s);
         for (auto* s : io::children(root, "Parameters")) compileParameters(s);
@@ -219,44 +303,22 @@ private:
         resolveBodies();
         for (auto* s : io::children(root, "Neurons")) compileNeurons(s);
         for (auto* s : io::children(root, "Muscles")) compileMuscles(s);
-        for (auto* s : io::children(root, "FeasibleForces"))
-            warning(s, "<FeasibleForces> is not supported yet; kept in the file, ignored");
     }
 
     void compileFunctions(const XMLElement* section) {
-        for (auto* e = section->FirstChildElement(); e; e = e->NextSiblingElement()) {
-            if (!equalsIgnoreCase(e->Name(), "Spline")) {
-                unknown(e);
-                continue;
-            }
+        checkChildren(section);
+        for (auto* e : io::children(section, "Spline")) {
+            checkChildren(e);
             Spline s;
             s.line = e->GetLineNum();
-            s.name = uniqueName(e, "spline", splineNames_);
-            checkChildren(e, {"ConstraintA", "ConstraintB", "ControlPoints"});
-            const char* type = io::attribute(e, "Type");
-            if (!type) {
-                error(e, where(e) + ": missing Type attribute (expected NaturalCubic)");
-                continue;
-            }
-            if (!equalsIgnoreCase(type, "NaturalCubic")) {
-                error(e, where(e) + ": unknown spline Type '" + type + "' (supported: NaturalCubic)");
-                continue;
-            }
+            s.name = uniqueName(e, splineIndex_, static_cast<int>(model_.splines.size()));
+            if (!typeAttribute(e, "spline")) continue;
             double a = 0, b = 0;
             bool ok = optionalScalar(e, "ConstraintA", a);
             ok = optionalScalar(e, "ConstraintB", b) && ok;
             const XMLElement* cp = single(e, "ControlPoints");
-            if (!cp) {
-                error(e, where(e) + ": missing required element <ControlPoints>");
-                continue;
-            }
             std::vector<double> v;
-            if (!numbers(cp, 0, v) || !ok) continue;
-            if (v.size() % 2 != 0) {
-                error(cp, where(cp) + ": control points come in x y pairs, found " +
-                              std::to_string(v.size()) + " numbers");
-                continue;
-            }
+            if (!cp || !numbers(cp, v) || !ok) continue;
             std::vector<double> x, y;
             for (size_t i = 0; i < v.size(); i += 2) {
                 x.push_back(v[i]);
@@ -283,81 +345,43 @@ private:
     }
 
     void compileParameters(const XMLElement* section) {
+        checkChildren(section);
         Parameters& p = model_.parameters;
-        for (auto* e = section->FirstChildElement(); e; e = e->NextSiblingElement()) {
-            const char* n = e->Name();
-            if (equalsIgnoreCase(n, "EquilibrationType")) {
-                const std::string t = trimmedText(e);
-                if (equalsIgnoreCase(t, "MinimumActivation"))
-                    p.equilibrationType = EquilibrationType::MinimumActivation;
-                else if (equalsIgnoreCase(t, "MinimumForce"))
-                    p.equilibrationType = EquilibrationType::MinimumForce;
-                else if (equalsIgnoreCase(t, "UserDefined"))
-                    p.equilibrationType = EquilibrationType::UserDefined;
-                else
-                    error(e, where(e) + ": unknown EquilibrationType '" + shorten(t) +
-                                 "' (expected MinimumActivation, MinimumForce or UserDefined)");
-            } else if (equalsIgnoreCase(n, "MuscleSpecificTension")) {
-                positive(e, p.muscleSpecificTension);
-            } else if (equalsIgnoreCase(n, "SimulationDuration")) {
-                positive(e, p.simulationDuration);
-            } else if (equalsIgnoreCase(n, "IntegratorAccuracy")) {
-                positive(e, p.integratorAccuracy);
-            } else if (equalsIgnoreCase(n, "OutputInterval")) {
-                positive(e, p.outputInterval);
-            } else if (equalsIgnoreCase(n, "Integrator")) {
-                const std::string t = trimmedText(e);
-                const auto& names = integratorNames();
-                if (std::string canonical = canonicalIntegratorName(t); !canonical.empty()) {
-                    p.integrator = std::move(canonical);
-                } else {
-                    std::string msg = where(e) + ": unknown Integrator '" + shorten(t) + "' (expected ";
-                    for (size_t i = 0; i < names.size(); ++i)
-                        msg += (i ? (i + 1 == names.size() ? " or " : ", ") : "") + names[i];
-                    msg += ")";
-                    if (const std::string hint = closestName(t, names); !hint.empty())
-                        msg += "; did you mean '" + hint + "'?";
-                    error(e, msg);
-                }
-            } else {
-                unknown(e);
-            }
+        if (const XMLElement* e = single(section, "EquilibrationType"))
+            if (auto t = choice(e)) p.equilibrationType = *parseEquilibrationType(std::string(*t));
+        optionalScalar(section, "MuscleSpecificTension", p.muscleSpecificTension);
+        const bool duration = optionalScalar(section, "SimulationDuration", p.simulationDuration);
+        optionalScalar(section, "IntegratorAccuracy", p.integratorAccuracy);
+        const bool interval = optionalScalar(section, "OutputInterval", p.outputInterval);
+        if (const XMLElement* e = single(section, "Integrator"))
+            if (auto t = choice(e)) p.integrator = std::string(*t);
+        // A run records duration / interval + 1 samples: refuse what no memory holds.
+        const double samples = p.simulationDuration / p.outputInterval + 1;
+        if (duration && interval && samples > kMaxSamples) {
+            const XMLElement* e = single(section, "SimulationDuration");
+            error(e ? e : section,
+                  where(e ? e : section) + ": SimulationDuration / OutputInterval asks for " +
+                      formatValue(std::round(samples)) + " samples, more than the " +
+                      std::to_string(static_cast<long long>(kMaxSamples)) + " a run may record; lengthen OutputInterval "
+                      "or shorten SimulationDuration");
         }
-    }
-    void positive(const XMLElement* e, double& out) {
-        double v = 0;
-        if (!scalar(e, v)) return;
-        if (!(v > 0)) {
-            error(e, where(e) + ": must be > 0, got " + formatValue(v));
-            return;
-        }
-        out = v;
     }
 
     void compileEnvironment(const XMLElement* section) {
-        for (auto* e = section->FirstChildElement(); e; e = e->NextSiblingElement()) {
-            if (equalsIgnoreCase(e->Name(), "Gravity")) vector3(e, model_.gravity);
-            else if (equalsIgnoreCase(e->Name(), "Contacts") ||
-                     equalsIgnoreCase(e->Name(), "Perturbations"))
-                unknown(e, "not supported yet");
-            else unknown(e);
-        }
+        checkChildren(section);
+        if (const XMLElement* g = single(section, "Gravity")) vector3(g, model_.gravity);
     }
 
     // Bodies are read first, parents resolved after (a parent may follow its child).
     void collectBodies(const XMLElement* section) {
-        for (auto* e = section->FirstChildElement(); e; e = e->NextSiblingElement()) {
-            if (!equalsIgnoreCase(e->Name(), "RigidBody")) {
-                unknown(e);
-                continue;
-            }
+        checkChildren(section);
+        for (auto* e : io::children(section, "RigidBody")) {
+            checkChildren(e);
             RigidBody b;
             b.line = e->GetLineNum();
-            b.name = uniqueName(e, "body", bodyNames_);
+            b.name = uniqueName(e, bodyIndex_, static_cast<int>(model_.bodies.size()));
             if (equalsIgnoreCase(b.name, "ground"))
                 error(e, "'ground' is reserved for the fixed world frame; rename this body");
-            checkChildren(e, {"FrameLocation", "DegreeOfFreedom", "Mass", "Inertia",
-                              "CenterOfMass"});
             std::string parent = "ground";
             const XMLElement* parentElement = e;
             if (const XMLElement* fl = single(e, "FrameLocation")) {
@@ -365,16 +389,11 @@ private:
                 if (const char* p = io::attribute(fl, "Parent")) parent = p;
                 parentElement = fl;
             }
-            if (const XMLElement* m = single(e, "Mass")) {
-                if (scalar(m, b.mass) && !(b.mass > 0))
-                    error(m, where(m) + ": Mass must be > 0, got " + formatValue(b.mass));
-            } else {
-                error(e, where(e) + ": missing required element <Mass>");
-            }
+            if (const XMLElement* m = single(e, "Mass")) scalar(m, b.mass);
             if (const XMLElement* c = single(e, "CenterOfMass")) vector3(c, b.centerOfMass);
             if (const XMLElement* in = single(e, "Inertia")) {
                 std::vector<double> v;
-                if (numbers(in, 6, v)) {
+                if (numbers(in, v)) {
                     for (int i = 0; i < 6; ++i) b.inertia[i] = v[i];
                     checkInertia(in, b);
                 }
@@ -406,21 +425,12 @@ private:
     }
 
     void compileDof(const XMLElement* e, RigidBody& b) {
+        checkChildren(e);
         DegreeOfFreedom d;
         d.line = e->GetLineNum();
-        d.name = uniqueName(e, "degree of freedom", dofNames_);
-        checkChildren(e, {"Axis", "State", "Locked", "Posture"});
-        const char* type = io::attribute(e, "Type");
-        if (!type) {
-            error(e, where(e) + ": missing Type attribute (Translation or Rotation)");
-        } else if (equalsIgnoreCase(type, "Translation")) {
-            d.type = DofType::Translation;
-        } else if (equalsIgnoreCase(type, "Rotation")) {
-            d.type = DofType::Rotation;
-        } else {
-            error(e, where(e) + ": unknown DegreeOfFreedom Type '" + type +
-                         "' (expected Translation or Rotation)");
-        }
+        d.name = uniqueName(e, dofIndex_, 0);
+        if (auto type = typeAttribute(e, "DegreeOfFreedom"))
+            d.type = *type == "Translation" ? DofType::Translation : DofType::Rotation;
         if (const XMLElement* a = single(e, "Axis")) {
             if (vector3(a, d.axis)) {
                 if (d.axis.norm() < 1e-12)
@@ -428,23 +438,21 @@ private:
                 else
                     d.axis.normalize();
             }
-        } else {
-            error(e, where(e) + ": missing required element <Axis>");
         }
         if (const XMLElement* s = single(e, "State")) {
             std::vector<double> v;
-            if (numbers(s, 2, v)) {
+            if (numbers(s, v)) {
                 d.position = v[0];
                 d.velocity = v[1];
             }
         }
         if (const XMLElement* l = single(e, "Locked")) boolean(l, d.locked);
-        std::map<std::string, int> postureNames;
+        NameIndex postureNames("posture");
         for (auto* p : io::children(e, "Posture")) {
             Posture posture;
-            posture.name = uniqueName(p, "posture", postureNames);
+            posture.name = uniqueName(p, postureNames, 0);
             std::vector<double> v;
-            if (numbers(p, 2, v)) {
+            if (numbers(p, v)) {
                 posture.position = v[0];
                 posture.velocity = v[1];
             }
@@ -454,71 +462,65 @@ private:
     }
 
     void resolveBodies() {
-        std::vector<std::string> names;
-        for (const auto& b : model_.bodies) names.push_back(b.name);
-        for (size_t i = 0; i < model_.bodies.size(); ++i) {
+        const int n = static_cast<int>(model_.bodies.size());
+        for (int i = 0; i < n; ++i) {
             const auto& [parent, element] = parents_[i];
-            if (equalsIgnoreCase(parent, "ground")) continue;
-            const int p = model_.findBody(parent);
-            if (p < 0) {
-                error(element, referenceMessage(element, "Parent body", parent, names));
-                continue;
-            }
-            if (p == static_cast<int>(i)) {
+            const int p = parentBody(element, parent);
+            if (p == -2 || p == kGround) continue;
+            if (p == i) {
                 error(element, where(element) + ": body '" + model_.bodies[i].name +
                                    "' names itself as its parent");
                 continue;
             }
             model_.bodies[i].parent = p;
         }
-        // A cycle: walking up from some body never reaches ground.
-        std::set<int> reported;
-        for (size_t i = 0; i < model_.bodies.size(); ++i) {
-            std::vector<int> chain;
-            int b = static_cast<int>(i);
-            while (b != kGround && std::find(chain.begin(), chain.end(), b) == chain.end()) {
-                chain.push_back(b);
+        // A cycle: walking up from some body never reaches ground. Each body is walked over
+        // once (state: 0 unvisited, 1 on the current walk, 2 known to reach ground or a
+        // reported cycle), so this is linear in the number of bodies.
+        std::vector<char> state(n, 0);
+        std::vector<int> walk;
+        for (int i = 0; i < n; ++i) {
+            walk.clear();
+            int b = i;
+            while (b != kGround && state[b] == 0) {
+                state[b] = 1;
+                walk.push_back(b);
                 b = model_.bodies[b].parent;
             }
-            if (b == kGround) continue;
-            // b is on the cycle; report it once.
-            std::vector<int> cycle;
-            int c = b;
-            do {
-                cycle.push_back(c);
-                c = model_.bodies[c].parent;
-            } while (c != b);
-            const int first = *std::min_element(cycle.begin(), cycle.end());
-            if (!reported.insert(first).second) continue;
-            std::string path;
-            for (int k : cycle) path += model_.bodies[k].name + " -> ";
-            path += model_.bodies[cycle.front()].name;
-            error(parents_[first].second,
-                  "the body tree has a cycle (" + path + "); every chain of Parent "
-                  "bodies must end at ground");
-            // Break the cycle so later stages (muscle paths) never loop.
-            for (int k : cycle) model_.bodies[k].parent = kGround;
+            if (b != kGround && state[b] == 1) reportCycle(b);
+            for (int w : walk) state[w] = 2;
         }
     }
 
-    std::string referenceMessage(const XMLElement* e, const std::string& what,
-                                 const std::string& name, const std::vector<std::string>& names) {
-        std::string msg = where(e) + ": unknown " + what + " '" + name + "'";
-        const std::string hint = closestName(name, names);
-        if (!hint.empty()) msg += "; did you mean '" + hint + "'?";
-        return msg;
+    // b lies on a cycle of parents: report it once, at its lowest-numbered body, and break
+    // it so later stages (muscle paths, the topological order) never loop.
+    void reportCycle(int b) {
+        std::vector<int> cycle;
+        int c = b;
+        do {
+            cycle.push_back(c);
+            c = model_.bodies[c].parent;
+        } while (c != b);
+        std::rotate(cycle.begin(), std::min_element(cycle.begin(), cycle.end()), cycle.end());
+        std::string path;
+        const size_t shown = std::min<size_t>(cycle.size(), 8);
+        for (size_t k = 0; k < shown; ++k) path += model_.bodies[cycle[k]].name + " -> ";
+        if (shown < cycle.size())
+            path += "... (" + std::to_string(cycle.size() - shown) + " more) -> ";
+        path += model_.bodies[cycle.front()].name;
+        error(parents_[cycle.front()].second,
+              "the body tree has a cycle (" + path + "); every chain of Parent "
+              "bodies must end at ground");
+        for (int k : cycle) model_.bodies[k].parent = kGround;
     }
 
     void compileNeurons(const XMLElement* section) {
-        for (auto* e = section->FirstChildElement(); e; e = e->NextSiblingElement()) {
-            if (!equalsIgnoreCase(e->Name(), "Neuron")) {
-                unknown(e);
-                continue;
-            }
+        checkChildren(section);
+        for (auto* e : io::children(section, "Neuron")) {
+            checkChildren(e);
             Neuron n;
             n.line = e->GetLineNum();
-            n.name = uniqueName(e, "neuron", neuronNames_);
-            checkChildren(e, {"EqCCost", "EqQCost", "EqBounds", "OutputBounds", "Synapse"});
+            n.name = uniqueName(e, neuronIndex_, static_cast<int>(model_.neurons.size()));
             optionalScalar(e, "EqCCost", n.eqCCost);
             if (const XMLElement* q = single(e, "EqQCost")) {
                 double v = 0;
@@ -528,22 +530,23 @@ private:
             bounds(e, "OutputBounds", n.outputLower, n.outputUpper);
             for (auto* s : io::children(e, "Synapse")) {
                 const char* type = io::attribute(s, "Type");
-                if (type && equalsIgnoreCase(type, "constant")) {
-                    std::vector<double> v;
-                    if (numbers(s, 0, v)) {
-                        if (v.empty()) {
-                            error(s, where(s) + ": a constant synapse needs a value");
-                        } else if (n.hasConstantSynapse) {
-                            warning(s, where(s) + ": more than one constant synapse; their values are added");
-                            n.synapse += v[0];
-                        } else {
-                            n.synapse = v[0];
-                            n.hasConstantSynapse = true;
-                        }
-                    }
+                const AttributeSpec* spec = specOf(s).attribute("Type");
+                if (!type || !matchChoice(*spec, type)) {
+                    warning(s, where(s) + ": synapse Type '" + shorten(type ? type : "") +
+                                   "' is not simulated yet (only " + listChoices(spec->choices) +
+                                   "); it contributes 0");
+                    continue;
+                }
+                std::vector<double> v;
+                if (!numbers(s, v)) continue;
+                if (v.empty()) {
+                    error(s, where(s) + ": a constant synapse needs a value");
+                } else if (n.hasConstantSynapse) {
+                    warning(s, where(s) + ": more than one constant synapse; their values are added");
+                    n.synapse += v[0];
                 } else {
-                    warning(s, where(s) + ": synapse Type '" + (type ? type : "") +
-                                   "' is not simulated yet (only constant); it contributes 0");
+                    n.synapse = v[0];
+                    n.hasConstantSynapse = true;
                 }
             }
             model_.neurons.push_back(std::move(n));
@@ -554,7 +557,7 @@ private:
         const XMLElement* e = single(parent, tag);
         if (!e) return;
         std::vector<double> v;
-        if (!numbers(e, 2, v)) return;
+        if (!numbers(e, v)) return;
         if (v[0] > v[1]) {
             error(e, where(e) + ": the lower bound " + formatValue(v[0]) +
                          " exceeds the upper bound " + formatValue(v[1]));
@@ -565,102 +568,66 @@ private:
     }
 
     void compileMuscles(const XMLElement* section) {
-        std::vector<std::string> neuronNames, splineNames, bodyNames{"ground"};
-        for (const auto& n : model_.neurons) neuronNames.push_back(n.name);
-        for (const auto& s : model_.splines) splineNames.push_back(s.name);
-        for (const auto& b : model_.bodies) bodyNames.push_back(b.name);
-        std::map<int, std::string> neuronOwner;
-        for (auto* e = section->FirstChildElement(); e; e = e->NextSiblingElement()) {
-            if (!equalsIgnoreCase(e->Name(), "Muscle")) {
-                unknown(e);
-                continue;
-            }
+        checkChildren(section);
+        std::vector<std::string> muscleOfNeuron(model_.neurons.size());
+        for (auto* e : io::children(section, "Muscle")) {
+            checkChildren(e);
             Muscle m;
             m.line = e->GetLineNum();
-            m.name = uniqueName(e, "muscle", muscleNames_);
-            checkChildren(e, {"MotorNeuron", "MaxForce", "Model"});
+            m.name = uniqueName(e, muscleIndex_, static_cast<int>(model_.muscles.size()));
             // MotorNeuron: text, or a Name attribute.
             if (const XMLElement* mn = single(e, "MotorNeuron")) {
-                std::string name = trimmedText(mn);
+                std::string name = trimmed(io::textOf(mn));
                 if (name.empty()) name = io::nameOf(mn);
                 if (name.empty()) {
                     error(mn, where(mn) + ": <MotorNeuron> names no neuron");
                 } else {
-                    m.neuron = model_.findNeuron(name);
+                    m.neuron = neuronIndex_.find(name);
                     if (m.neuron < 0) {
-                        error(mn, referenceMessage(mn, "MotorNeuron", name, neuronNames));
-                    } else if (auto it = neuronOwner.find(m.neuron); it != neuronOwner.end()) {
+                        error(mn, referenceMessage(mn, "MotorNeuron", name, namesOf(model_.neurons)));
+                    } else if (!muscleOfNeuron[m.neuron].empty()) {
                         error(mn, where(mn) + ": neuron '" + name + "' already drives muscle '" +
-                                      it->second + "'; each muscle needs its own motor neuron");
+                                      muscleOfNeuron[m.neuron] + "'; each muscle needs its own motor neuron");
                     } else {
-                        neuronOwner[m.neuron] = m.name;
+                        muscleOfNeuron[m.neuron] = m.name;
                     }
                 }
-            } else {
-                error(e, where(e) + ": missing required element <MotorNeuron>");
             }
-            if (requiredScalar(e, "MaxForce", m.params.maxForce))
-                mustBe(m.params.maxForce >= 0, e, "MaxForce", ">= 0", m.params.maxForce);
+            requiredScalar(e, "MaxForce", m.params.maxForce);
             const XMLElement* mod = single(e, "Model");
-            if (!mod) {
-                error(e, where(e) + ": missing required element <Model Type=\"Zajac\">");
-                continue;
-            }
-            const char* type = io::attribute(mod, "Type");
-            if (!type || !equalsIgnoreCase(type, "Zajac")) {
-                error(mod, where(mod) + ": unknown muscle Model Type '" + (type ? type : "") +
-                               "' (supported: Zajac)");
-                continue;
-            }
-            compileZajac(mod, m, splineNames, bodyNames);
+            if (!mod || !typeAttribute(mod, "muscle Model")) continue;
+            compileZajac(mod, m);
             model_.muscles.push_back(std::move(m));
         }
     }
 
-    void compileZajac(const XMLElement* mod, Muscle& m, const std::vector<std::string>& splineNames,
-                      const std::vector<std::string>& bodyNames) {
-        checkChildren(mod, {"TendonSlackLength", "OptimalFiberLength", "PennationAngle",
-                            "PassiveDamping", "Timescale", "FunctionReferences", "MusclePath"});
+    void compileZajac(const XMLElement* mod, Muscle& m) {
+        checkChildren(mod);
         ZajacParameters& p = m.params;
-        if (requiredScalar(mod, "TendonSlackLength", p.tendonSlackLength))
-            mustBe(p.tendonSlackLength >= 0, mod, "TendonSlackLength", ">= 0", p.tendonSlackLength);
-        if (requiredScalar(mod, "OptimalFiberLength", p.optimalFiberLength))
-            mustBe(p.optimalFiberLength > 0, mod, "OptimalFiberLength", "> 0", p.optimalFiberLength);
-        if (optionalScalar(mod, "PennationAngle", p.pennationAngle))
-            mustBe(p.pennationAngle >= 0 && p.pennationAngle < std::numbers::pi / 2, mod,
-                   "PennationAngle", "in [0, pi/2) radians", p.pennationAngle);
-        if (optionalScalar(mod, "PassiveDamping", p.passiveDamping))
-            mustBe(p.passiveDamping >= 0, mod, "PassiveDamping", ">= 0", p.passiveDamping);
-        if (requiredScalar(mod, "Timescale", p.timescale))
-            mustBe(p.timescale > 0, mod, "Timescale", "> 0", p.timescale);
+        requiredScalar(mod, "TendonSlackLength", p.tendonSlackLength);
+        requiredScalar(mod, "OptimalFiberLength", p.optimalFiberLength);
+        optionalScalar(mod, "PennationAngle", p.pennationAngle);
+        optionalScalar(mod, "PassiveDamping", p.passiveDamping);
+        requiredScalar(mod, "Timescale", p.timescale);
 
-        const XMLElement* refs = single(mod, "FunctionReferences");
-        if (!refs) {
-            error(mod, where(mod) + ": missing required element <FunctionReferences>");
-        } else {
-            checkChildren(refs, {"ActiveForceLength", "PassiveForceLength", "ActiveForceVelocity"});
-            m.activeForceLength = splineReference(refs, "ActiveForceLength", splineNames);
-            m.passiveForceLength = splineReference(refs, "PassiveForceLength", splineNames);
-            m.forceVelocity = splineReference(refs, "ActiveForceVelocity", splineNames);
+        if (const XMLElement* refs = single(mod, "FunctionReferences")) {
+            checkChildren(refs);
+            m.activeForceLength = splineReference(refs, "ActiveForceLength");
+            m.passiveForceLength = splineReference(refs, "PassiveForceLength");
+            m.forceVelocity = splineReference(refs, "ActiveForceVelocity");
         }
 
         const XMLElement* path = single(mod, "MusclePath");
-        if (!path) {
-            error(mod, where(mod) + ": missing required element <MusclePath>");
-            return;
-        }
-        checkChildren(path, {"Point"});
+        if (!path) return;
+        checkChildren(path);
         for (auto* pt : io::children(path, "Point")) {
             PathPoint point;
             point.line = pt->GetLineNum();
             const char* parent = io::attribute(pt, "Parent");
             if (!parent) {
                 error(pt, where(pt) + ": a path point needs a Parent body");
-            } else if (equalsIgnoreCase(parent, "ground")) {
-                point.body = kGround;
             } else {
-                point.body = model_.findBody(parent);
-                if (point.body < 0) error(pt, referenceMessage(pt, "Parent body", parent, bodyNames));
+                point.body = parentBody(pt, parent);
             }
             vector3(pt, point.location);
             m.path.push_back(point);
@@ -670,16 +637,12 @@ private:
                             std::to_string(m.path.size()));
     }
 
-    int splineReference(const XMLElement* refs, const char* tag,
-                        const std::vector<std::string>& splineNames) {
+    int splineReference(const XMLElement* refs, const char* tag) {
         const XMLElement* e = single(refs, tag);
-        if (!e) {
-            error(refs, where(refs) + ": missing required element <" + tag + ">");
-            return -1;
-        }
-        const std::string name = trimmedText(e);
-        const int s = model_.findSpline(name);
-        if (s < 0) error(e, referenceMessage(e, "spline", name, splineNames));
+        if (!e) return -1;
+        const std::string name = trimmed(io::textOf(e));
+        const int s = splineIndex_.find(name);
+        if (s < 0) error(e, referenceMessage(e, "spline", name, namesOf(model_.splines)));
         return s;
     }
 
@@ -688,7 +651,8 @@ private:
     Diagnostics diags_;
     Model model_;
     std::vector<std::pair<std::string, const XMLElement*>> parents_;
-    std::map<std::string, int> bodyNames_, dofNames_, splineNames_, muscleNames_, neuronNames_;
+    NameIndex bodyIndex_{"body"}, dofIndex_{"degree of freedom"}, splineIndex_{"spline"},
+        muscleIndex_{"muscle"}, neuronIndex_{"neuron"};
 };
 
 }  // namespace

@@ -1,8 +1,7 @@
 #include "sinew/model/Model.h"
 
-#include <functional>
-
 #include "sinew/io/Document.h"
+#include "sinew/model/Vocabulary.h"
 
 namespace sinew::model {
 
@@ -44,17 +43,45 @@ std::optional<Model::DofRef> Model::findDof(const std::string& name) const {
 }
 
 std::vector<int> Model::topologicalOrder() const {
-    // The compiler has rejected cycles, so a depth-first walk from ground terminates.
-    std::vector<int> order;
+    // The compiler has rejected cycles, so every walk up the parents reaches ground. Each
+    // body's unplaced ancestors are placed from the top down (no recursion: chains may be
+    // thousands of bodies deep).
+    std::vector<int> order, up;
     std::vector<bool> placed(bodies.size(), false);
-    std::function<void(int)> place = [&](int b) {
-        if (placed[b]) return;
-        if (bodies[b].parent != kGround) place(bodies[b].parent);
-        placed[b] = true;
-        order.push_back(b);
-    };
-    for (size_t b = 0; b < bodies.size(); ++b) place(static_cast<int>(b));
+    for (size_t i = 0; i < bodies.size(); ++i) {
+        up.clear();
+        for (int b = static_cast<int>(i); b != kGround && !placed[b]; b = bodies[b].parent)
+            up.push_back(b);
+        for (auto it = up.rbegin(); it != up.rend(); ++it) {
+            placed[*it] = true;
+            order.push_back(*it);
+        }
+    }
     return order;
+}
+
+const std::vector<std::string>& integratorNames() {
+    static const std::vector<std::string> names = [] {
+        const auto& choices = element("Parameters", "Integrator").choices;
+        return std::vector<std::string>(choices.begin(), choices.end());
+    }();
+    return names;
+}
+
+const char* toString(EquilibrationType t) {
+    return element("Parameters", "EquilibrationType").choices.at(static_cast<size_t>(t)).data();
+}
+
+std::optional<EquilibrationType> parseEquilibrationType(const std::string& text) {
+    const auto& choices = element("Parameters", "EquilibrationType").choices;
+    for (size_t i = 0; i < choices.size(); ++i)
+        if (io::equalsIgnoreCase(std::string(choices[i]), text))
+            return static_cast<EquilibrationType>(i);
+    return std::nullopt;
+}
+
+std::string equilibrationTypeList() {
+    return listChoices(element("Parameters", "EquilibrationType").choices);
 }
 
 std::string canonicalIntegratorName(const std::string& name) {

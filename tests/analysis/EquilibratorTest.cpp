@@ -331,11 +331,11 @@ TEST(Equilibrator, NoMusclesIsAClearMessage) {
 }
 
 TEST(Equilibrator, ParsesTypesCaseInsensitively) {
-    EXPECT_EQ(parseEquilibrationType("minimumforce"), model::EquilibrationType::MinimumForce);
-    EXPECT_EQ(parseEquilibrationType("MINIMUMACTIVATION"),
+    EXPECT_EQ(model::parseEquilibrationType("minimumforce"), model::EquilibrationType::MinimumForce);
+    EXPECT_EQ(model::parseEquilibrationType("MINIMUMACTIVATION"),
               model::EquilibrationType::MinimumActivation);
-    EXPECT_EQ(parseEquilibrationType("UserDefined"), model::EquilibrationType::UserDefined);
-    EXPECT_FALSE(parseEquilibrationType("Minimum").has_value());
+    EXPECT_EQ(model::parseEquilibrationType("UserDefined"), model::EquilibrationType::UserDefined);
+    EXPECT_FALSE(model::parseEquilibrationType("Minimum").has_value());
 }
 
 TEST(EquilibratorScale, HundredLinkChainIsSolved) {

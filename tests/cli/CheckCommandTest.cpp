@@ -67,7 +67,7 @@ TEST(CheckCommand, ErrorsGiveFileLineAndExitOne) {
     }
     auto r = runSinew("check " + bad.string());
     EXPECT_EQ(r.exitCode, 1);
-    EXPECT_NE(r.out.find(bad.string() + ":4: error: NeuromechanicFile/Bodies/RigidBody[a]/Mass: Mass must be > 0, got -2"),
+    EXPECT_NE(r.out.find(bad.string() + ":4: error: NeuromechanicFile/Bodies/RigidBody[a]/Mass: Mass must be > 0 and <= 1e9 kg, got -2"),
               std::string::npos) << r.out;
     r = runSinew("check --json " + bad.string(), Stderr::Discard);
     EXPECT_EQ(r.exitCode, 1);

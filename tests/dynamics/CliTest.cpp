@@ -166,23 +166,21 @@ TEST(SimulateCli, NmcoOutputKeepsTheModelAndChecks) {
     EXPECT_EQ(rec2.rows.size(), 6u);
 }
 
-TEST(SimulateCli, BlowUpFailsWithAMessageAndKeepsTheSamples) {
+// A force that used to blow the integration up (MaxForce 1e30 N) is refused before the run,
+// by the same range check as `sinew check`; the blow-up handling itself (a NaN or a runaway
+// ends the run as Failed and keeps the good samples) is tested on the Simulator.
+TEST(SimulateCli, AbsurdForceIsRefusedBeforeTheRun) {
     const std::string out = tempDir() + "/runaway.csv";
     const CliResult r = sinewCli("simulate " + data("runaway_pendulum.nmcb") + " -o " + out);
     EXPECT_EQ(r.exitCode, 1) << r.out << r.err;
-    EXPECT_NE(r.err.find("blew up"), std::string::npos) << r.err;
-    EXPECT_NE(r.out.find("failed"), std::string::npos) << r.out;
-    dynamics::Recording rec;
-    std::string error;
-    ASSERT_TRUE(dynamics::readCsv(out, rec, &error)) << error;
-    EXPECT_GE(rec.rows.size(), 5u);  // slack for ~0.08 s: the samples before the kick
-    for (const auto& row : rec.rows)
-        for (double v : row) EXPECT_TRUE(std::isfinite(v));
-    const CliResult j = sinewCli("simulate " + data("runaway_pendulum.nmcb") + " --json");
-    EXPECT_EQ(j.exitCode, 1);
-    const json parsed = json::parse(j.out);
-    EXPECT_EQ(parsed["status"], "failed");
-    EXPECT_FALSE(parsed["message"].get<std::string>().empty());
+    EXPECT_NE(r.err.find("runaway_pendulum.nmcb:154: error: NeuromechanicFile/Muscles/Muscle[Pump]/"
+                         "MaxForce: MaxForce must be >= 0 and <= 1e8 N, got 1e+30"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+    const CliResult c = sinewCli("check " + data("runaway_pendulum.nmcb"));
+    EXPECT_EQ(c.exitCode, 1);
+    EXPECT_NE((c.out + c.err).find("MaxForce must be >= 0 and <= 1e8 N"), std::string::npos) << c.out << c.err;
 }
 
 TEST(SimulateCli, UsageAndFileErrors) {

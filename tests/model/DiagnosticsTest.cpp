@@ -189,8 +189,8 @@ TEST(Diagnostics, NonNumericAndNonFiniteNumbers) {
 }
 
 TEST(Diagnostics, MassMustBePositive) {
-    expectError(replaced(kBase, "<Mass>2</Mass>", "<Mass>0</Mass>"), "Mass must be > 0, got 0");
-    expectError(replaced(kBase, "<Mass>2</Mass>", "<Mass>-1</Mass>"), "Mass must be > 0, got -1");
+    expectError(replaced(kBase, "<Mass>2</Mass>", "<Mass>0</Mass>"), "Mass must be > 0 and <= 1e9 kg, got 0");
+    expectError(replaced(kBase, "<Mass>2</Mass>", "<Mass>-1</Mass>"), "Mass must be > 0 and <= 1e9 kg, got -1");
 }
 
 TEST(Diagnostics, SplineKnotsMustIncrease) {
@@ -202,7 +202,7 @@ TEST(Diagnostics, SplineKnotsMustIncrease) {
                 "at least 2 control points");
     expectError(replaced(kBase, "<ControlPoints>0 0 1 1 2 0</ControlPoints>",
                          "<ControlPoints>0 0 1</ControlPoints>"),
-                "x y pairs");
+                "expected rows of 2 numbers, found 3 numbers");
 }
 
 TEST(Diagnostics, UnknownModelAndDofTypes) {

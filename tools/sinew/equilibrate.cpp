@@ -58,10 +58,10 @@ bool parseNumber(const std::string& text, double& v) {
 int run(const EquilibrateOptions& o) {
     std::optional<model::EquilibrationType> type;
     if (!o.type.empty()) {
-        type = analysis::parseEquilibrationType(o.type);
+        type = model::parseEquilibrationType(o.type);
         if (!type) {
             std::cerr << "error: --type " << o.type
-                      << ": expected MinimumActivation, MinimumForce or UserDefined\n";
+                      << ": expected " << model::equilibrationTypeList() << "\n";
             return 2;
         }
     }
@@ -105,7 +105,7 @@ int run(const EquilibrateOptions& o) {
             saveError = "not saved: the equilibration did not succeed";
         } else {
             analysis::writeEquilibrium(result, *loaded->document);
-            if (type) model::setEquilibrationType(*loaded->document, analysis::toString(*type));
+            if (type) model::setEquilibrationType(*loaded->document, model::toString(*type));
             if (loaded->document->saveFile(o.out, &saveError)) saved = o.out, saveError.clear();
         }
     }

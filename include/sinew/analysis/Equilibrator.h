@@ -35,9 +35,6 @@ enum class EquilibrationStatus {
 };
 const char* toString(EquilibrationStatus s);  // "solved", "infeasible", ...
 
-const char* toString(model::EquilibrationType t);  // "MinimumActivation", ...
-// Case-insensitive "MinimumActivation" / "MinimumForce" / "UserDefined".
-std::optional<model::EquilibrationType> parseEquilibrationType(const std::string& text);
 
 // One row of the log's states table: velocities (index 1..N) then accelerations
 // (N+1..2N) of every DOF in state order.

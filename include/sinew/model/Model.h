@@ -83,16 +83,17 @@ struct Neuron {
     int line = 0;
 };
 
+// In the order of Parameters/EquilibrationType's choices in the vocabulary (Vocabulary.h).
 enum class EquilibrationType { MinimumActivation, MinimumForce, UserDefined };
+const char* toString(EquilibrationType t);  // "MinimumActivation", ...
+// Any case: "minimumforce" is MinimumForce; nullopt when it names none.
+std::optional<EquilibrationType> parseEquilibrationType(const std::string& text);
+// "MinimumActivation, MinimumForce or UserDefined", for messages.
+std::string equilibrationTypeList();
 
-// The integrators a simulation can use (Simbody's), as Parameters/Integrator names them;
-// the first is the default.
-inline const std::vector<std::string>& integratorNames() {
-    static const std::vector<std::string> names{"RungeKuttaMerson", "RungeKutta3",
-                                                "RungeKuttaFeldberg", "CPodes", "Verlet",
-                                                "SemiExplicitEuler2"};
-    return names;
-}
+// The integrators a simulation can use (Simbody's), as Parameters/Integrator names them
+// (the vocabulary's choices); the first is the default.
+const std::vector<std::string>& integratorNames();
 // The integratorNames() entry that name spells, ignoring case; "" when it is none of them.
 std::string canonicalIntegratorName(const std::string& name);
 
