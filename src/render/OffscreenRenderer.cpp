@@ -106,14 +106,25 @@ struct Surface {
         return context != nullptr;
     }
 
+    // Binds the context to a buffer of at least w x h; drawing uses its lower-left w x h
+    // corner (drawRegion's viewport and scissor). Mesa's OSMesa keeps the framebuffer of every
+    // size a context was ever bound at (about a frame's worth per change: the GUI's fast and
+    // full-quality frames alternated, 20 MB per simulation run), so the buffer never shrinks
+    // and grows in powers of two: a handful of sizes over a process's life.
     bool makeCurrent(int w, int h, std::string& error) {
-        const std::size_t need = static_cast<std::size_t>(w) * h * 4;
+        auto grown = [](int have, int want) {
+            int n = std::max(have, 1);
+            while (n < want) n *= 2;
+            return n;
+        };
+        const int bw = grown(bufferWidth, w), bh = grown(bufferHeight, h);
+        const std::size_t need = static_cast<std::size_t>(bw) * bh * 4;
         if (buffer.size() < need) buffer.resize(need);
-        if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, w, h)) {
-            error = "OSMesaMakeCurrent failed for a " + std::to_string(w) + "x" + std::to_string(h) + " buffer";
+        if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, bw, bh)) {
+            error = "OSMesaMakeCurrent failed for a " + std::to_string(bw) + "x" + std::to_string(bh) + " buffer";
             return false;
         }
-        bufferWidth = w, bufferHeight = h;
+        bufferWidth = bw, bufferHeight = bh;
         if (!initialised) initialise();
         return true;
     }
@@ -204,6 +215,8 @@ struct Surface {
         const double l = -right + 2 * right * x0 / fullW, r = -right + 2 * right * (x0 + w) / fullW;
         const double b = -top + 2 * top * y0 / fullH, t = -top + 2 * top * (y0 + h) / fullH;
         glViewport(0, 0, w, h);
+        glScissor(0, 0, w, h);  // the buffer may be larger (makeCurrent): clear only this corner
+        glEnable(GL_SCISSOR_TEST);
         glDisable(GL_DITHER);
         glDisable(GL_BLEND);
         glDisable(GL_CULL_FACE);
