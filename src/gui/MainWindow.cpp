@@ -33,6 +33,7 @@
 #include "SimulationController.h"
 #include "UserPrompts.h"
 #include "ViewportWidget.h"
+#include "WindowShortcuts.h"
 #include "sinew/analysis/EquilibrationReport.h"
 #include "sinew/analysis/Equilibrator.h"
 #include "sinew/analysis/Stability.h"
@@ -76,6 +77,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
     createActions();
     createMenus();
     createToolBar();
+    new WindowShortcuts(this);  // the actions' shortcuts work wherever the focus is
     progress_ = new QProgressBar(this);
     progress_->setRange(0, 1000);
     progress_->setMaximumWidth(180);
