@@ -77,7 +77,10 @@ JointEditor::JointEditor(ModelSession* session, QWidget* parent)
     connect(showLocked_, &QCheckBox::toggled, this, &JointEditor::refresh);
     connect(store_, &QPushButton::clicked, this, [this] { storePosture(postures_->currentText()); });
     connect(recall_, &QPushButton::clicked, this, [this] { recallPosture(postures_->currentText()); });
-    connect(session_, &ModelSession::modelReplaced, this, &JointEditor::rebuildRows);
+    connect(session_, &ModelSession::modelReplaced, this, [this] {
+        postures_->setCurrentText({});  // another file: the last one's posture name does not apply
+        rebuildRows();
+    });
     connect(session_, &ModelSession::documentChanged, this, [this](bool structural) {
         if (structural) refreshPostures();
         refresh();
@@ -227,6 +230,15 @@ void JointEditor::setLocked(int row, bool locked) {
                             return model::setDofLocked(doc, name, locked);
                         });
     refresh();
+}
+
+void JointEditor::focusFirstDof() {
+    for (const Row& r : rows_)
+        if (r.spin->isVisibleTo(this) && r.spin->isEnabled()) {
+            r.spin->setFocus(Qt::ShortcutFocusReason);
+            r.spin->selectAll();
+            return;
+        }
 }
 
 void JointEditor::zeroAll() {

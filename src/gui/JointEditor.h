@@ -36,6 +36,8 @@ public:
     QPushButton* storeButton() const { return store_; }
     QPushButton* recallButton() const { return recall_; }
 
+    // Puts the keyboard focus in the first unlocked DOF's spin box, its text selected.
+    void focusFirstDof();
     void zeroAll();
     bool storePosture(const QString& name);
     bool recallPosture(const QString& name);

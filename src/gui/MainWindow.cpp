@@ -12,9 +12,12 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressBar>
+#include <QPushButton>
 #include <QSettings>
 #include <QSlider>
 #include <QStatusBar>
+#include <QTableWidget>
+#include <QLineEdit>
 #include <QToolBar>
 #include <QUndoView>
 #include <cmath>
@@ -22,6 +25,7 @@
 
 #include "EquilibrationEditor.h"
 #include "FrameRenderer.h"
+#include "InspectorDock.h"
 #include "JointEditor.h"
 #include "LogDock.h"
 #include "PlotDock.h"
@@ -100,26 +104,37 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
         prompts_->showError(this, tr("Edit Refused"),
                             tr("%1 was refused; the old value is kept.\n\n%2").arg(label, why));
     });
-    connect(controller_, &SimulationController::timeChanged, this, &MainWindow::updateTime);
+    connect(controller_, &SimulationController::timeChanged, this, [this] {
+        updateTime();
+        showSimulationStatus(false);
+    });
     connect(controller_, &SimulationController::samplesChanged, this, &MainWindow::updateActions);
     connect(controller_, &SimulationController::sampleShown, this, &MainWindow::updateTimeline);
     connect(controller_, &SimulationController::stateChanged, this, [this] {
         updateActions();
-        const bool running = controller_->isRunning();
-        progress_->setVisible(running);
-        if (running) statusBar()->showMessage(tr("Simulating…"));
-        else if (controller_->state() != SimulationController::State::Idle)
-            statusBar()->showMessage(tr("Simulation at t = %1 s").arg(controller_->time(), 0, 'f', 3), 5000);
+        progress_->setVisible(controller_->isRunning());
+        showSimulationStatus(true);
+    });
+    connect(controller_, &SimulationController::runStoppedByEdit, this, [this](double at, int samples) {
+        statusBar()->showMessage(tr("The edit stopped the run at t = %1 s (its %2 samples stay on the "
+                                    "timeline); showing the file's state, t = %3 s")
+                                     .arg(at, 0, 'f', 3)
+                                     .arg(samples)
+                                     .arg(controller_->time(), 0, 'f', 3),
+                                 10000);
     });
     connect(controller_, &SimulationController::progress, this,
             [this](double f) { progress_->setValue(static_cast<int>(std::lround(f * 1000))); });
     connect(tree_, &ModelTreeDock::objectSelected, viewport_, &ViewportWidget::setHighlight);
+    connect(tree_, &ModelTreeDock::objectSelected, inspector_, &InspectorDock::setObject);
     connect(viewport_, &ViewportWidget::objectPicked, tree_, &ModelTreeDock::selectObject);
     connect(log_, &LogDock::elementPathActivated, this, [this](const QString& path) {
         tree_->show();
         tree_->selectPath(path);
     });
     connect(equilibration_, &EquilibrationEditor::equilibrateRequested, this, &MainWindow::equilibrate);
+    // Zero All puts the model upright again: show all of it (after the edit, which redraws).
+    connect(joints_->zeroAllButton(), &QPushButton::clicked, viewport_, &ViewportWidget::frameAll);
 
     if (!prefs_->loadMessage().isEmpty())
         log_->append(tr("warning: %1: %2").arg(prefs_->path(), prefs_->loadMessage()));
@@ -162,6 +177,8 @@ QAction* MainWindow::addAction(QMenu* menu, const QString& name, const QString& 
 void MainWindow::createDocks() {
     tree_ = new ModelTreeDock(session_, this);
     addDockWidget(Qt::LeftDockWidgetArea, tree_);
+    inspector_ = new InspectorDock(session_, this);
+    splitDockWidget(tree_, inspector_, Qt::Vertical);
     joints_ = new JointEditor(session_, this);
     addDockWidget(Qt::RightDockWidgetArea, joints_);
     equilibration_ = new EquilibrationEditor(session_, this);
@@ -184,6 +201,7 @@ void MainWindow::createDocks() {
     resizeDocks({tree_, joints_}, {330, 480}, Qt::Horizontal);
     resizeDocks({joints_, equilibration_}, {205, 365}, Qt::Vertical);
     resizeDocks({log_}, {260}, Qt::Vertical);
+    resizeDocks({tree_, inspector_}, {480, 270}, Qt::Vertical);
 }
 
 void MainWindow::createActions() {
@@ -228,15 +246,27 @@ void MainWindow::createMenus() {
     edit->addAction(action(QStringLiteral("Undo")));
     edit->addAction(action(QStringLiteral("Redo")));
     edit->addSeparator();
-    QAction* dofs = joints_->toggleViewAction();
-    dofs->setText(tr("&Degrees of Freedom"));
-    dofs->setObjectName(QStringLiteral("DegreesOfFreedom"));
-    dofs->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_D));
-    edit->addAction(dofs);
-    QAction* eq = equilibration_->toggleViewAction();
-    eq->setText(tr("&Equilibration Editor"));
-    eq->setObjectName(QStringLiteral("EquilibrationEditor"));
-    edit->addAction(eq);
+    // Each shows its dock (View holds the toggles) and puts the keyboard focus in it.
+    QAction* dofs = addAction(edit, QStringLiteral("DegreesOfFreedom"), tr("&Degrees of Freedom"),
+                              QKeySequence(Qt::CTRL | Qt::Key_D));
+    connect(dofs, &QAction::triggered, this, [this] {
+        joints_->show();
+        joints_->raise();
+        joints_->focusFirstDof();
+    });
+    QAction* eq = addAction(edit, QStringLiteral("EquilibrationEditor"), tr("&Equilibration Editor"));
+    connect(eq, &QAction::triggered, this, [this] {
+        equilibration_->show();
+        equilibration_->raise();
+        equilibration_->table()->setFocus(Qt::ShortcutFocusReason);
+    });
+    QAction* find = addAction(edit, QStringLiteral("FindInTree"), tr("&Find in Model Tree"), QKeySequence::Find);
+    connect(find, &QAction::triggered, this, [this] {
+        tree_->show();
+        tree_->raise();
+        tree_->searchBox()->setFocus(Qt::ShortcutFocusReason);
+        tree_->searchBox()->selectAll();
+    });
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
     const std::pair<const char*, QString> views[] = {
@@ -249,9 +279,16 @@ void MainWindow::createMenus() {
         connect(a, &QAction::triggered, this, [this, n] { viewport_->setNamedView(n); });
         modelActions_ << a;
     }
+    QAction* frame = addAction(view, QStringLiteral("FrameAll"), tr("Frame &All"),
+                               QKeySequence(Qt::CTRL | Qt::Key_0));
+    frame->setIcon(style()->standardIcon(QStyle::SP_TitleBarMaxButton));
+    frame->setToolTip(tr("Frame the whole model from the current direction (Ctrl+0, or F in the view)"));
+    connect(frame, &QAction::triggered, viewport_, &ViewportWidget::frameAll);
+    modelActions_ << frame;
     view->addSeparator();
-    for (QDockWidget* d : {static_cast<QDockWidget*>(tree_), static_cast<QDockWidget*>(log_),
-                           static_cast<QDockWidget*>(plots_), history_})
+    for (QDockWidget* d : {static_cast<QDockWidget*>(tree_), static_cast<QDockWidget*>(inspector_),
+                           static_cast<QDockWidget*>(joints_), static_cast<QDockWidget*>(equilibration_),
+                           static_cast<QDockWidget*>(log_), static_cast<QDockWidget*>(plots_), history_})
         view->addAction(d->toggleViewAction());
 
     QMenu* sim = menuBar()->addMenu(tr("&Simulation"));
@@ -269,6 +306,7 @@ void MainWindow::createMenus() {
     reset->setIcon(style()->standardIcon(QStyle::SP_MediaSkipBackward));
     reset->setToolTip(tr("Back to the state before the run (Ctrl+R)"));
     connect(reset, &QAction::triggered, controller_, &SimulationController::reset);
+    connect(reset, &QAction::triggered, viewport_, &ViewportWidget::frameAll);  // after the reset
     QAction* replay = addAction(sim, QStringLiteral("Replay"), tr("Re&play Samples"),
                                 QKeySequence(Qt::SHIFT | Qt::Key_F5));
     replay->setIcon(style()->standardIcon(QStyle::SP_MediaSeekBackward));
@@ -336,6 +374,7 @@ void MainWindow::createToolBar() {
     bar->addAction(action(QStringLiteral("RealTime")));
     bar->addSeparator();
     bar->addAction(action(QStringLiteral("Equilibrate")));
+    bar->addAction(action(QStringLiteral("FrameAll")));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -372,6 +411,32 @@ void MainWindow::updateTime() {
         integrator_->setCurrentText(QString::fromStdString(m->parameters.integrator));
     if (!controller_->isRunning())
         action(QStringLiteral("ExportResults"))->setEnabled(session_->hasModel() && !controller_->samples().empty());
+}
+
+void MainWindow::showSimulationStatus(bool stateChanged) {
+    // The simulation's message names the time the toolbar shows and follows it; a message
+    // shown since (another action's) is left alone.
+    const bool ours = !simulationStatus_.isEmpty() && statusBar()->currentMessage() == simulationStatus_;
+    if (!stateChanged && !ours) return;
+    const QString t = QString::number(controller_->time(), 'f', 3);
+    QString text;
+    switch (controller_->state()) {
+        case SimulationController::State::Running: text = tr("Simulating…"); break;
+        case SimulationController::State::Paused: text = tr("Simulation paused; showing t = %1 s").arg(t); break;
+        case SimulationController::State::Finished:
+            text = controller_->lastStatus() == dynamics::RunStatus::Failed
+                       ? tr("Simulation failed (see the log); showing t = %1 s").arg(t)
+                       : tr("Simulation finished; showing t = %1 s").arg(t);
+            break;
+        case SimulationController::State::Idle: break;
+    }
+    if (text.isEmpty()) {
+        if (ours) statusBar()->clearMessage();
+        simulationStatus_.clear();
+    } else if (text != statusBar()->currentMessage()) {
+        statusBar()->showMessage(text);
+        simulationStatus_ = text;
+    }
 }
 
 void MainWindow::updateTimeline() {
@@ -637,7 +702,19 @@ bool MainWindow::applyDofSetting(const QString& text, QString* error) {
 
 bool MainWindow::equilibrate() {
     if (!session_->hasModel()) return false;
-    controller_->stop();  // equilibrate where a running simulation is
+    if (controller_->isRunning()) {  // which posture: ask
+        using Choice = UserPrompts::RunningEquilibrateChoice;
+        const Choice choice =
+            prompts_->askEquilibrateDuringRun(this, controller_->runStartTime(), controller_->time());
+        if (choice == Choice::Cancel) return false;
+        controller_->stop();
+        if (choice == Choice::StartPosture && !controller_->showRunStart()) {
+            log_->append(tr("error: the posture the run started from is not among its samples; nothing "
+                            "was equilibrated"));
+            return false;
+        }
+    }
+    controller_->stop();  // equilibrate the state shown
     dynamics::Simulation* sim = session_->simulation();
     if (!sim) return false;
     const bool writeState = !session_->atDocumentState();

@@ -18,6 +18,7 @@ class QSlider;
 namespace sinew::gui {
 
 class EquilibrationEditor;
+class InspectorDock;
 class JointEditor;
 class LogDock;
 class PlotDock;
@@ -44,6 +45,7 @@ public:
     PreferencesStore* preferences() const { return prefs_; }
     SimulationController* simulation() const { return controller_; }
     ModelTreeDock* modelTree() const { return tree_; }
+    InspectorDock* inspector() const { return inspector_; }
     ViewportWidget* viewport() const { return viewport_; }
     LogDock* log() const { return log_; }
     PlotDock* plots() const { return plots_; }
@@ -88,6 +90,8 @@ private:
     void updateActions();
     void updateTime();
     void updateTimeline();
+    // The status bar's message for the simulation's state and the time shown.
+    void showSimulationStatus(bool stateChanged);
     void updateRecentMenu();
     void addRecentFile(const QString& path);
     // Asks about unsaved changes; false when the user cancelled.
@@ -110,6 +114,7 @@ private:
     std::shared_ptr<UserPrompts> prompts_;
     ViewportWidget* viewport_;
     ModelTreeDock* tree_;
+    InspectorDock* inspector_;
     LogDock* log_;
     PlotDock* plots_;
     JointEditor* joints_;
@@ -122,6 +127,7 @@ private:
     QSlider* timeline_ = nullptr;
     QProgressBar* progress_ = nullptr;
     QList<QAction*> modelActions_;  // enabled only while a model is open
+    QString simulationStatus_;      // the status bar's simulation message, while shown
 };
 
 }  // namespace sinew::gui

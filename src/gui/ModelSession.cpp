@@ -83,6 +83,7 @@ bool ModelSession::open(const QString& path, const std::function<bool()>& mayRep
     emit aboutToChange();
     // The old Document lives until every view has seen modelReplaced (they hold elements).
     const std::unique_ptr<io::Document> old = std::exchange(doc_, std::move(loaded.document));
+    ++generation_;
     model_ = std::move(loaded.compiled.model);
     sim_ = std::move(sim);
     current_ = takeSnapshot();
@@ -130,9 +131,11 @@ void ModelSession::close() {
     sim_.reset();
     model_.reset();
     const std::unique_ptr<io::Document> old = std::move(doc_);  // until modelReplaced is seen
+    ++generation_;
     current_.reset();
     snapshot_ = {};
     positions_.clear();
+    velocities_.clear();
     atDocumentState_ = true;
     emit simulationRebuilt();
     emit modelReplaced();
@@ -251,9 +254,11 @@ void ModelSession::returnSimulation(std::unique_ptr<dynamics::Simulation> sim) {
 }
 
 void ModelSession::showLiveState(const dynamics::Snapshot& snapshot,
-                                 const std::vector<double>& positions) {
+                                 const std::vector<double>& positions,
+                                 const std::vector<double>& velocities) {
     snapshot_ = snapshot;
     positions_ = positions;
+    velocities_ = velocities;
     emit stateChanged();
 }
 
@@ -276,7 +281,11 @@ void ModelSession::refreshSnapshot() {
     if (!sim_) return;
     snapshot_ = sim_->snapshot();
     positions_.resize(sim_->dofCount());
-    for (int i = 0; i < sim_->dofCount(); ++i) positions_[i] = sim_->position(i);
+    velocities_.resize(sim_->dofCount());
+    for (int i = 0; i < sim_->dofCount(); ++i) {
+        positions_[i] = sim_->position(i);
+        velocities_[i] = sim_->velocity(i);
+    }
 }
 
 }  // namespace sinew::gui

@@ -38,6 +38,9 @@ public:
     QString displayName() const;
     QUndoStack* undoStack() { return &undo_; }
     bool isModified() const { return hasModel() && !undo_.isClean(); }
+    // Changes whenever a file is opened or closed (not on edits): what was computed for the
+    // model before (samples, plots) belongs to another one when it differs.
+    quint64 modelGeneration() const { return generation_; }
 
     // Loads and compiles path. A file that fails shows its diagnostics in the log and leaves
     // the current model open (returns false). `mayReplace` (optional) is asked once the file
@@ -70,7 +73,8 @@ public:
     std::unique_ptr<dynamics::Simulation> borrowSimulation();
     void returnSimulation(std::unique_ptr<dynamics::Simulation> sim);
     bool simulationBorrowed() const { return hasModel() && !sim_; }
-    void showLiveState(const dynamics::Snapshot& snapshot, const std::vector<double>& positions);
+    void showLiveState(const dynamics::Snapshot& snapshot, const std::vector<double>& positions,
+                       const std::vector<double>& velocities);
     // Rebuilds the Simulation from the Model: the Document's state (reset).
     void resetSimulation();
     // False once the Simulation has moved away from the state the Document holds.
@@ -81,6 +85,7 @@ public:
     // What the 3-D view draws and the joint editor shows, in DOF state order.
     const dynamics::Snapshot& snapshot() const { return snapshot_; }
     const std::vector<double>& positions() const { return positions_; }
+    const std::vector<double>& velocities() const { return velocities_; }
     double time() const { return snapshot_.time; }
 
 signals:
@@ -121,8 +126,9 @@ private:
     std::unique_ptr<dynamics::Simulation> sim_;
     QUndoStack undo_;
     dynamics::Snapshot snapshot_;
-    std::vector<double> positions_;
+    std::vector<double> positions_, velocities_;
     bool atDocumentState_ = true;
+    quint64 generation_ = 0;
 };
 
 // Diagnostics as the CLI prints them: one "file:line: severity: message" per line.

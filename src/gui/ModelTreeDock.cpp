@@ -3,8 +3,10 @@
 #include <QHeaderView>
 #include <QLineEdit>
 #include <QSortFilterProxyModel>
+#include <QTimer>
 #include <QTreeView>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <functional>
 
 #include "ModelSession.h"
@@ -74,9 +76,14 @@ ModelTreeDock::ModelTreeDock(ModelSession* session, QWidget* parent)
                            QAbstractItemView::SelectedClicked);
     view_->setAlternatingRowColors(true);
     view_->setUniformRowHeights(true);
+    view_->header()->setSectionResizeMode(QHeaderView::Interactive);  // the user may resize
     view_->header()->setStretchLastSection(true);
     view_->setColumnWidth(ModelTreeModel::ElementColumn, 185);
     view_->setColumnWidth(ModelTreeModel::ValueColumn, 130);
+    connect(view_, &QTreeView::expanded, this, &ModelTreeDock::scheduleFit);
+    connect(view_, &QTreeView::collapsed, this, &ModelTreeDock::scheduleFit);
+    connect(model_, &QAbstractItemModel::modelReset, this, &ModelTreeDock::scheduleFit);
+    connect(model_, &QAbstractItemModel::dataChanged, this, &ModelTreeDock::scheduleFit);
     layout->addWidget(view_);
     setWidget(box);
 
@@ -92,6 +99,7 @@ ModelTreeDock::ModelTreeDock(ModelSession* session, QWidget* parent)
     connect(model_, &QAbstractItemModel::modelAboutToBeReset, this, &ModelTreeDock::saveExpansion);
     connect(model_, &QAbstractItemModel::modelReset, this, &ModelTreeDock::restoreExpansion);
     connect(session_, &ModelSession::modelReplaced, this, [this] {
+        search_->clear();  // another file: the last one's search does not apply
         expanded_.clear();
         current_.clear();
         lastObject_.clear();
@@ -100,6 +108,24 @@ ModelTreeDock::ModelTreeDock(ModelSession* session, QWidget* parent)
         view_->expand(proxy_->mapFromSource(model_->indexForPath(QStringLiteral("NeuromechanicFile/Parameters"))));
         emit objectSelected({});
     });
+}
+
+void ModelTreeDock::scheduleFit() {
+    if (fitScheduled_) return;
+    fitScheduled_ = true;
+    QTimer::singleShot(0, this, &ModelTreeDock::fitColumns);
+}
+
+void ModelTreeDock::fitColumns() {
+    fitScheduled_ = false;
+    const QAbstractItemView* view = view_;  // (sizeHintForColumn is public there)
+    const int element = view->sizeHintForColumn(ModelTreeModel::ElementColumn);
+    if (element > view_->columnWidth(ModelTreeModel::ElementColumn))
+        view_->setColumnWidth(ModelTreeModel::ElementColumn, element);
+    const int value = std::min(view->sizeHintForColumn(ModelTreeModel::ValueColumn),
+                               std::max(130, view_->viewport()->width() / 3));
+    if (value > view_->columnWidth(ModelTreeModel::ValueColumn))
+        view_->setColumnWidth(ModelTreeModel::ValueColumn, value);
 }
 
 void ModelTreeDock::filterChanged(const QString& text) {

@@ -35,6 +35,10 @@ signals:
     void objectSelected(const QString& name);
 
 private:
+    // Widens the Element column to its contents (never narrower than the user made it),
+    // and the Value column up to a third of the view, once the rows shown changed.
+    void fitColumns();
+    void scheduleFit();
     void filterChanged(const QString& text);
     void select(const QModelIndex& sourceIndex);
     void saveExpansion();
@@ -46,6 +50,7 @@ private:
     QTreeView* view_;
     QLineEdit* search_;
     QString lastObject_;
+    bool fitScheduled_ = false;
     // Expanded rows (as row chains in the source model) across a model reset.
     std::vector<std::vector<int>> expanded_;
     std::vector<int> current_;

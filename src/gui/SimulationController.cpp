@@ -34,7 +34,7 @@ QString runSummary(const QString& file, const dynamics::SimulationResult& result
 SimulationController::SimulationController(ModelSession* session, QObject* parent)
     : QObject(parent), session_(session) {
     // Any change of Document or Simulation first stops a run (direct: before the change).
-    connect(session_, &ModelSession::aboutToChange, this, &SimulationController::stop,
+    connect(session_, &ModelSession::aboutToChange, this, &SimulationController::onAboutToChange,
             Qt::DirectConnection);
     connect(session_, &ModelSession::simulationRebuilt, this,
             &SimulationController::onSimulationRebuilt);
@@ -68,15 +68,74 @@ void SimulationController::setState(State s) {
     emit stateChanged(s);
 }
 
-void SimulationController::onSimulationRebuilt() {
-    stopReplay();
+void SimulationController::onAboutToChange() {
+    const bool running = isRunning();
+    stop();
+    if (running) interruptedAt_ = time();
+}
+
+bool SimulationController::samplesFit() const {
+    const dynamics::Simulation* sim = session_->simulation();
+    if (!sim) return false;
+    for (const dynamics::Sample& s : samples_)
+        if (s.positions.size() != sim->dofCount() || s.velocities.size() != sim->dofCount() ||
+            s.forces.size() != sim->muscleCount() || s.activations.size() != sim->muscleCount())
+            return false;
+    return true;
+}
+
+void SimulationController::clearSamples() {
     samples_.clear();
     shown_ = -1;
+}
+
+void SimulationController::onSimulationRebuilt() {
+    // A new Model (an edit, undo, reset) at the Document's state. The samples stay while
+    // they belong to this file and fit its DOFs and muscles.
+    stopReplay();
+    const bool sameFile = generation_ == session_->modelGeneration();
+    generation_ = session_->modelGeneration();
+    if (!sameFile) {
+        clearSamples();
+    } else if (!samples_.empty() && !samplesFit()) {
+        emit logMessage(tr("the %1 samples on the timeline do not fit the edited model (its degrees "
+                           "of freedom or muscles changed); they are dropped")
+                            .arg(samples_.size()));
+        clearSamples();
+    }
+    shown_ = -1;  // the Document's state is none of them
     target_ = 0;
     setState(State::Idle);
     emit samplesChanged();
+    emit sampleShown(shown_);
     emit timeChanged(time());
     emit progress(0);
+    if (interruptedAt_ >= 0 && sameFile && session_->hasModel()) {
+        const int n = static_cast<int>(samples_.size());
+        emit logMessage(tr("the edit stopped the run at t = %1 s; its %2 samples stay on the timeline "
+                           "until the next run (Reset clears them); the model is at the file's state, "
+                           "t = %3 s")
+                            .arg(interruptedAt_)
+                            .arg(n)
+                            .arg(time()));
+        emit runStoppedByEdit(interruptedAt_, n);
+    }
+    interruptedAt_ = -1;
+}
+
+bool SimulationController::showRunStart() {
+    stop();
+    if (runFromDocument_) {
+        if (session_->atDocumentState()) return true;
+        session_->resetSimulation();  // keeps the samples (simulationRebuilt)
+        return session_->atDocumentState();
+    }
+    for (int i = 0; i < static_cast<int>(samples_.size()); ++i)
+        if (std::abs(samples_[i].time - runOrigin_) < 1e-12) {
+            showSample(i);
+            return shown_ == i;
+        }
+    return false;
 }
 
 bool SimulationController::loadDocumentRecording() {
@@ -185,7 +244,7 @@ void SimulationController::dropSamplesAfterShown() {
     if (n > 0 && shown_ < 0) {  // the state is none of them: a new run starts a new record
         emit logMessage(tr("the %1 samples shown before are dropped: the run starts from another state")
                             .arg(n));
-        samples_.clear();
+        clearSamples();
         emit samplesChanged();
         return;
     }
@@ -212,10 +271,16 @@ void SimulationController::pause() {
 }
 
 void SimulationController::start(double duration, bool paced) {
+    const bool atDocument = session_->atDocumentState();
     std::unique_ptr<dynamics::Simulation> sim = session_->borrowSimulation();
     if (!sim) return;
+    if (state_ != State::Paused) {  // a new run, not one continued after Pause
+        runFromDocument_ = atDocument;
+        runOrigin_ = sim->time();
+    }
     dropSamplesAfterShown();
     running_ = std::move(sim);
+    interruptedAt_ = -1;
     dynamics::SimulationSettings s = settings();
     s.duration = duration;
     runSettings_ = s;
@@ -267,7 +332,7 @@ void SimulationController::deliver() {
     for (const Pending& p : batch) addSample(p.sample);
     showLatestSample();
     const Pending& last = batch.back();
-    session_->showLiveState(last.snapshot, toVector(last.sample.positions));
+    session_->showLiveState(last.snapshot, toVector(last.sample.positions), toVector(last.sample.velocities));
     emit timeChanged(last.sample.time);
     const double span = runEnd_ - runStart_;
     emit progress(span > 0 ? std::clamp((last.sample.time - runStart_) / span, 0.0, 1.0) : 1.0);
@@ -324,6 +389,7 @@ void SimulationController::step() {
 void SimulationController::reset() {
     stopReplay();
     stop();
+    clearSamples();
     if (session_->atDocumentState())
         onSimulationRebuilt();
     else

@@ -7,7 +7,9 @@
 // The samples (those of the runs since the last reset, or those of an opened file's
 // <Dynamic> element) can be shown one by one (the timeline) or replayed: showing a sample
 // puts the Simulation in that sample's state, so every tool (F6, stability, screenshots)
-// works on what is shown, and a run from there drops the samples after it.
+// works on what is shown, and a run from there drops the samples after it. An edit of the
+// model stops a run and puts the model at the Document's state, but the samples stay (while
+// they fit the model) until Reset or the next run from another state.
 #include <QObject>
 #include <QString>
 #include <atomic>
@@ -60,6 +62,11 @@ public:
     // Takes the samples of the Document's <Dynamic> element (an .nmco file), when it has
     // one that fits the model; says in the log what it did. False when there were none.
     bool loadDocumentRecording();
+    // Simulated time the current (or last) run started from (before any Pause).
+    double runStartTime() const { return runOrigin_; }
+    // Puts the model back in the state the last run started from (stopping it): the
+    // Document's state when it started there, else that sample. False when there is none.
+    bool showRunStart();
 
 public slots:
     void run();
@@ -86,6 +93,9 @@ signals:
     // samples() changed (a run added some, a reset cleared them, a file brought some).
     void samplesChanged();
     void sampleShown(int index);
+    // An edit stopped a run at simulated time `time`; its `samples` stay on the timeline and
+    // the model is at the Document's state.
+    void runStoppedByEdit(double time, int samples);
 
 private:
     struct Pending {
@@ -98,6 +108,10 @@ private:
     void finish();             // GUI thread: the worker is done
     void setState(State s);
     void onSimulationRebuilt();
+    void onAboutToChange();
+    // The samples as the Simulation of the session can show them (sizes match).
+    bool samplesFit() const;
+    void clearSamples();
     void replayTick();
     void addSample(const dynamics::Sample& sample);  // a run's, in time order
     void showLatestSample();  // the state shown is the last sample (after a run's batch)
@@ -110,6 +124,10 @@ private:
     std::vector<dynamics::Sample> samples_;
     dynamics::RunStatus lastStatus_ = dynamics::RunStatus::Completed;
     int shown_ = -1;
+    quint64 generation_ = 0;       // ModelSession::modelGeneration() the samples belong to
+    double interruptedAt_ = -1;    // >= 0: a change of the model stopped the run there
+    bool runFromDocument_ = false;  // the last run started at the Document's state
+    double runOrigin_ = 0;          // and at this simulated time
 
     // The replay in progress.
     QTimer* replayTimer_ = nullptr;

@@ -1,5 +1,6 @@
 #include "ViewportWidget.h"
 
+#include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QTimer>
@@ -99,6 +100,27 @@ void ViewportWidget::requestFrame() {
     renderer_->request(std::move(r));
     if (fast) refine_->start();
 }
+
+void ViewportWidget::frameAll() {
+    if (!session_->hasModel()) return;
+    if (!viewName_.isEmpty()) {
+        setNamedView(viewName_);
+        return;
+    }
+    render::frameModel(scene_, camera_, aspect());
+    cameraSet_ = true;
+    requestFrame();
+}
+
+double ViewportWidget::framingDistance() const {
+    render::Camera framed = camera_;
+    render::frameModel(scene_, framed, aspect());
+    return framed.distance;
+}
+
+double ViewportWidget::minimumDistance() const { return kZoomIn * framingDistance(); }
+
+double ViewportWidget::maximumDistance() const { return kZoomOut * framingDistance(); }
 
 void ViewportWidget::setCamera(const render::Camera& camera) {
     camera_ = camera;
@@ -223,10 +245,23 @@ void ViewportWidget::mouseReleaseEvent(QMouseEvent* event) {
     dragged_ = false;
 }
 
+void ViewportWidget::keyPressEvent(QKeyEvent* event) {
+    if (event->key() == Qt::Key_F && event->modifiers() == Qt::NoModifier) {  // as in 3-D editors
+        frameAll();
+        event->accept();
+        return;
+    }
+    QWidget::keyPressEvent(event);
+}
+
 void ViewportWidget::wheelEvent(QWheelEvent* event) {
     if (!session_->hasModel()) return;
     const double notches = event->angleDelta().y() / 120.0;
-    camera_.distance = std::clamp(camera_.distance * std::pow(0.88, notches), 1e-4, 1e6);
+    const double d = camera_.distance * std::pow(0.88, notches);
+    const double lo = minimumDistance(), hi = maximumDistance();
+    // Towards the range only: a camera outside it (a model that grew) is not thrown back.
+    camera_.distance = notches > 0 ? std::max(d, std::min(lo, camera_.distance))
+                                   : std::min(d, std::max(hi, camera_.distance));
     viewName_.clear();
     interacting_ = true;
     requestFrame();

@@ -50,9 +50,18 @@ public:
     // The body or muscle at a widget position, "" for none.
     QString objectAt(const QPoint& position) const;
 
+    // The zoom's range (camera distances, m) around the distance that frames the whole model
+    // from the current direction: the model never shrinks to a dot, the camera never goes
+    // inside it.
+    double minimumDistance() const;
+    double maximumDistance() const;
+    static constexpr double kZoomIn = 0.2, kZoomOut = 8;  // of the framing distance
+
 public slots:
     // "default", "front", "side", "top"; false for an unknown name.
     bool setNamedView(const QString& name);
+    // Frames the whole model from the current direction (View -> Frame All, also on Reset).
+    void frameAll();
     void setHighlight(const QString& objectName);
     // Builds the scene again and asks for a frame.
     void redraw();
@@ -72,11 +81,13 @@ protected:
     void mouseMoveEvent(QMouseEvent* event) override;
     void mouseReleaseEvent(QMouseEvent* event) override;
     void wheelEvent(QWheelEvent* event) override;
+    void keyPressEvent(QKeyEvent* event) override;
 
 private:
     void requestFrame();
     void onModelReplaced();
     double aspect() const;
+    double framingDistance() const;
 
     ModelSession* session_;
     PreferencesStore* prefs_;

@@ -55,6 +55,9 @@ bool WindowShortcuts::fieldNeedsKey(const QWidget* focus, const QKeyEvent* key) 
     if (!line && !text && !plain) return false;  // not a text field
     const bool readOnly = line ? line->isReadOnly() : text ? text->isReadOnly() : plain->isReadOnly();
 
+    const Qt::KeyboardModifiers mods = key->modifiers() & ~(Qt::ShiftModifier | Qt::KeypadModifier);
+    if (mods == Qt::NoModifier && !key->text().isEmpty() && key->text().front().isPrint())
+        return !readOnly;  // typing (a one-letter shortcut such as F never takes a letter)
     const bool undo = key->matches(QKeySequence::Undo), redo = key->matches(QKeySequence::Redo);
     if (undo || redo) {
         if (readOnly) return false;

@@ -23,12 +23,13 @@ endfunction()
 sinew_gui_test(ModelTreeTest
   opensTenMuscleModel editEquilibrationTypeThenUndo renameCarriesReferencesAndUndoes
   doubleClickExpandsInsteadOfRenaming attributesEditReparentsAndRefusesACycle invalidValueIsRefused booleanIsCheckBox
-  searchFilters selectionHighlightsAndPickSelects)
+  searchFilters selectionHighlightsAndPickSelects namesAreReadableAndTheInspectorIsLive)
 sinew_gui_test(EquilibrateTest
   jointAnglesThenF6ThenHoldsStill seedTablesReproduced equilibrationEditorSetsCosts postureStoreAndRecall lockFromJointEditor)
-sinew_gui_test(SimulationTest runPauseReset stepAdvancesOneInterval integratorFromTheToolbar editStopsARun)
+sinew_gui_test(SimulationTest runPauseReset stepAdvancesOneInterval integratorFromTheToolbar editStopsARun
+  equilibrateDuringARunAsksWhichPosture)
 sinew_gui_test(RenderingTest musclePreferenceChangesPixels preferencesCancelRestores
-  cameraOrbitPanZoomAndNamedViews screenshotMatchesSinewRender)
+  cameraOrbitPanZoomAndNamedViews zoomIsLimitedAndTheModelIsFramedAgain screenshotMatchesSinewRender)
 sinew_gui_test(FilesTest
   brokenFileKeepsCurrentModel unsavedChangesAreAskedAbout saveKeepsEditsAndIsAtomic
   simulationResultsExportAndReopen recentFilesRemembered commandLineHelp)
@@ -37,3 +38,24 @@ sinew_gui_test(TimelineTest scrubReplayAndRunOn nmcoOpensWithItsSamples runFromA
 sinew_gui_test(PlotTest curvesFollowTheSamples eigenvaluesOfTheLastStabilityAnalysis lockedDofsAreNotPlotted)
 sinew_gui_test(MemoryTest twentyRunsHoldTheMemoryOfTwo)
 sinew_gui_test(ShortcutTest undoAndRedoAfterEnterInASpinBox typedTextKeepsItsOwnUndo windowShortcutsFromTheSearchBoxAndTheTree fieldsKeepTheirEditingKeys)
+
+# End to end: the real sinew-gui on an X server (Xvfb) with a window manager (openbox),
+# driven by the keyboard (xdotool): the tutorial's posture, F6, Ctrl+S against
+# `sinew equilibrate`, shortcuts from text fields, and twenty runs that must not grow memory.
+foreach(_program Xvfb:xvfb openbox:openbox xdotool:xdotool xprop:x11-utils python3:python3)
+  string(REPLACE ":" ";" _program "${_program}")
+  list(GET _program 0 _name)
+  list(GET _program 1 _debian)
+  string(TOUPPER "SINEW_${_name}" _var)
+  find_program(${_var} ${_name})
+  if(NOT ${_var})
+    sinew_missing("${_name} (the GUI's end-to-end test)" ${_debian})
+  endif()
+endforeach()
+add_test(NAME gui.EndToEnd.tutorialWithTheKeyboard
+         COMMAND ${SINEW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/EndToEnd.py
+                 --gui $<TARGET_FILE:sinew-gui> --cli $<TARGET_FILE:sinew>
+                 --model ${SINEW_MODELS}/three_link_pendulum_muscles.nmcb
+                 --xvfb ${SINEW_XVFB} --wm ${SINEW_OPENBOX} --xdotool ${SINEW_XDOTOOL}
+                 --xprop ${SINEW_XPROP} --work ${CMAKE_CURRENT_BINARY_DIR}/EndToEnd)
+set_tests_properties(gui.EndToEnd.tutorialWithTheKeyboard PROPERTIES TIMEOUT 300)

@@ -28,6 +28,12 @@ public:
     void showError(QWidget*, const QString& title, const QString& text) override {
         errors << title + ": " + text;
     }
+    RunningEquilibrateChoice equilibrateAnswer = RunningEquilibrateChoice::Cancel;
+    int equilibrateQuestions = 0;
+    RunningEquilibrateChoice askEquilibrateDuringRun(QWidget*, double, double) override {
+        ++equilibrateQuestions;
+        return equilibrateAnswer;
+    }
 };
 
 // Points SINEW_PREFERENCES and the settings folder at a fresh temporary folder (call first,

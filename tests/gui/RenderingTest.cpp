@@ -21,6 +21,7 @@
 #include "ModelSession.h"
 #include "PreferencesDialog.h"
 #include "PreferencesStore.h"
+#include "SimulationController.h"
 #include "ViewportWidget.h"
 #include "sinew/render/Png.h"
 
@@ -150,6 +151,71 @@ private slots:
         QCOMPARE(v->viewName(), QStringLiteral("front"));
         QCOMPARE(v->camera().azimuthDegrees, 0.0);
         QCOMPARE(v->camera().elevationDegrees, 0.0);
+        QVERIFY(waitSettled(v));
+    }
+
+    void zoomIsLimitedAndTheModelIsFramedAgain() {
+        TestWindow w = openWindow();
+        ViewportWidget* v = w->viewport();
+        QVERIFY(waitSettled(v));
+        const QSize size = v->frameSize();
+        // The whole model is in the picture: every corner of its bounds projects inside.
+        auto framed = [&] {
+            const auto& s = v->scene();
+            for (int c = 0; c < 8; ++c) {
+                const Eigen::Vector3d p(c & 1 ? s.modelMax.x() : s.modelMin.x(), c & 2 ? s.modelMax.y() : s.modelMin.y(),
+                                        c & 4 ? s.modelMax.z() : s.modelMin.z());
+                const Eigen::Vector3d q = v->camera().project(p, size.width(), size.height());
+                if (q.z() <= 0 || q.x() < 0 || q.y() < 0 || q.x() > size.width() || q.y() > size.height()) return false;
+            }
+            return true;
+        };
+        QVERIFY(framed());  // on open
+        const QPoint centre = v->rect().center();
+        auto wheel = [&](int clicks) {
+            for (int i = 0; i < std::abs(clicks); ++i) {
+                QWheelEvent e(QPointF(centre), v->mapToGlobal(QPointF(centre)), QPoint(), QPoint(0, clicks > 0 ? 120 : -120),
+                              Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+                QApplication::sendEvent(v, &e);
+            }
+        };
+        // 100 clicks in stop at the limit, outside the model; 100 out stop while it is visible.
+        const double fit = v->camera().distance;
+        wheel(100);
+        QVERIFY(std::abs(v->camera().distance - v->minimumDistance()) < 1e-9);
+        QVERIFY(v->camera().distance > 0.1 * fit);
+        const auto& s = v->scene();
+        const double radius = 0.5 * (s.modelMax - s.modelMin).norm();
+        QVERIFY2(v->camera().distance > 0.5 * radius, "the camera is inside the model");
+        wheel(-100);
+        QVERIFY(std::abs(v->camera().distance - v->maximumDistance()) < 1e-9);
+        QVERIFY(v->camera().distance < 10 * fit);
+        // View -> Frame All (Ctrl+0) from anywhere, keeping the direction.
+        QTest::mousePress(v, Qt::RightButton, {}, centre);
+        QTest::mouseMove(v, centre + QPoint(300, 200));
+        QTest::mouseRelease(v, Qt::RightButton, {}, centre + QPoint(300, 200));
+        QTest::mousePress(v, Qt::LeftButton, {}, centre);
+        QTest::mouseMove(v, centre + QPoint(60, 10));
+        QTest::mouseRelease(v, Qt::LeftButton, {}, centre + QPoint(60, 10));
+        const double azimuth = v->camera().azimuthDegrees;
+        wheel(30);
+        w->action("FrameAll")->trigger();
+        QVERIFY(framed());
+        QCOMPARE(v->camera().azimuthDegrees, azimuth);
+        // Reset frames the model too, after a fall.
+        for (const char* set : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"}) QVERIFY(w->applyDofSetting(set));
+        w->action("RealTime")->setChecked(false);
+        w->action("Run")->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(w->simulation()->state(), SimulationController::State::Finished, 60000);
+        wheel(40);
+        QVERIFY(!framed());
+        w->action("Reset")->trigger();
+        QVERIFY(framed());
+        // F in the view does the same.
+        wheel(40);
+        v->setFocus();
+        QTest::keyClick(v, Qt::Key_F);
+        QVERIFY(framed());
         QVERIFY(waitSettled(v));
     }
 

@@ -5,6 +5,7 @@
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QSignalSpy>
+#include <QStatusBar>
 #include <QTest>
 #include <cmath>
 
@@ -134,17 +135,90 @@ private slots:
         QVERIFY(w->applyDofSetting("link1rz=30deg"));
         w->action("Run")->trigger();
         QTRY_VERIFY_WITH_TIMEOUT(c->time() > 0.05, 20000);
-        // Editing the model while it runs stops the run and starts again from the Document.
+        // Editing the model while it runs stops the run and shows the Document's state; the
+        // run's samples stay on the timeline until the next run.
         QVERIFY(w->applyDofSetting("link1rz=5deg"));
         QVERIFY(!c->isRunning());
         QCOMPARE(c->state(), SimulationController::State::Idle);
         QCOMPARE(c->time(), 0.0);
         const int index = w->session()->simulation()->findDof("link1rz");
         QCOMPARE(w->session()->positions()[index], 5 * kDegree);
+        const std::size_t kept = c->samples().size();
+        QVERIFY(kept >= 5);
+        QCOMPARE(c->shownSample(), -1);
+        QVERIFY(w->timeline()->isEnabled());
+        QVERIFY(w->action("Replay")->isEnabled());
+        QVERIFY(w->log()->text().contains(QStringLiteral("its %1 samples stay on the timeline").arg(kept)));
+        // The status bar and the toolbar tell the same time.
+        QCOMPARE(w->timeLabel()->text().trimmed(), QStringLiteral("t = 0.000 s"));
+        QVERIFY2(w->statusBar()->currentMessage().contains(QStringLiteral("showing the file's state, t = 0.000 s")),
+                 qPrintable(w->statusBar()->currentMessage()));
+        // An undo keeps them too; the timeline still shows any of them.
+        w->action("Undo")->trigger();
+        QCOMPARE(c->samples().size(), kept);
+        w->timeline()->setValue(3);
+        QCOMPARE(c->shownSample(), 3);
+        QCOMPARE(c->time(), c->samples()[3].time);
+        QVERIFY(w->statusBar()->currentMessage().contains(QStringLiteral("t = %1 s").arg(c->time(), 0, 'f', 3)));
+        w->action("Redo")->trigger();
+        QCOMPARE(c->samples().size(), kept);
+        // A run from the Document's state starts a new record.
+        w->action("RealTime")->setChecked(false);
+        w->durationBox()->setValue(0.05);
+        w->action("Run")->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(c->state(), SimulationController::State::Finished, 20000);
+        QCOMPARE(c->samples().size(), std::size_t(6));
+        QCOMPARE(c->samples().front().positions[index], 5 * kDegree);
+        w->action("RealTime")->setChecked(true);
+        w->durationBox()->setValue(1.0);
+        w->action("Reset")->trigger();
+        QVERIFY(c->samples().empty());
         // Closing the window while running is safe too.
         w->action("Run")->trigger();
         QTRY_VERIFY_WITH_TIMEOUT(c->time() > 0.02, 20000);
         w.window.reset();
+    }
+
+    void equilibrateDuringARunAsksWhichPosture() {
+        TestWindow w = openWindow();
+        SimulationController* c = w->simulation();
+        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"}) QVERIFY(w->applyDofSetting(s));
+        const auto* m0 = w->session()->model();
+        const double before = m0->neurons[0].synapse;
+        w->durationBox()->setValue(3.0);
+        w->action("Run")->trigger();
+        QTRY_VERIFY_WITH_TIMEOUT(c->time() > 0.05, 20000);
+        // Cancel: nothing happens, the run goes on.
+        w.prompts->equilibrateAnswer = UserPrompts::RunningEquilibrateChoice::Cancel;
+        w->action("Equilibrate")->trigger();
+        QCOMPARE(w.prompts->equilibrateQuestions, 1);
+        QVERIFY(c->isRunning());
+        // The posture it started from: the Document's 20 degrees, equilibrated; the run's
+        // samples stay.
+        w.prompts->equilibrateAnswer = UserPrompts::RunningEquilibrateChoice::StartPosture;
+        w->log()->clear();
+        w->action("Equilibrate")->trigger();
+        QCOMPARE(w.prompts->equilibrateQuestions, 2);
+        QVERIFY(!c->isRunning());
+        QVERIFY(w->log()->text().contains(QStringLiteral("Attempting to set muscles and neurons to equilibrium")));
+        const auto* m = w->session()->model();
+        for (const char* dof : {"link1rz", "link2rz", "link3rz"})
+            QCOMPARE(m->dof(*m->findDof(dof)).position, 20 * kDegree);
+        QVERIFY(std::abs(m->neurons[0].synapse - before) > 1e-6 || std::abs(m->neurons[2].synapse - 0.11) > 1e-6);
+        QVERIFY(c->samples().size() >= 5);
+        QCOMPARE(QString(w->action("Undo")->text()).remove('&'), QStringLiteral("Undo Equilibrate"));
+
+        // The current posture: where the run is when asked.
+        w->action("Undo")->trigger();
+        w->action("Reset")->trigger();
+        w->action("Run")->trigger();
+        QTRY_VERIFY_WITH_TIMEOUT(c->time() > 0.05, 20000);
+        w.prompts->equilibrateAnswer = UserPrompts::RunningEquilibrateChoice::CurrentPosture;
+        w->action("Equilibrate")->trigger();
+        QVERIFY(!c->isRunning());
+        m = w->session()->model();
+        const double link1 = m->dof(*m->findDof("link1rz")).position;
+        QVERIFY2(std::abs(link1 - 20 * kDegree) > 1e-4, qPrintable(QString::number(link1)));
     }
 };
 
