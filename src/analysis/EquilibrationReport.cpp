@@ -149,7 +149,15 @@ std::string formatEquilibrationLog(const EquilibrationResult& result,
     const bool posed = result.status == EquilibrationStatus::Solved ||
                        result.status == EquilibrationStatus::Infeasible ||
                        result.status == EquilibrationStatus::Failed;
-    if (posed && result.Aeq.size() + result.beq.size() > 0) out += formatQuadraticProgram(result);
+    if (posed && result.Aeq.size() + result.beq.size() > 0) {
+        out += formatQuadraticProgram(result);
+        // What the numbers are (the seed's block does not say): one line after it.
+        std::string columns;
+        for (const auto& d : result.dofs) columns += (columns.empty() ? "" : " ") + d;
+        out += "Units: C, LB, UB and X are muscle forces (N), f is in N^2; AEQ' is acceleration per "
+               "unit force, BEQ and AEQ*X-BEQ are accelerations (rad/s^2, m/s^2 for a translation), "
+               "one column per unlocked DOF: " + columns + "\n";
+    }
     if (!result.solved()) {
         out += result.message + "\n";
         return out;

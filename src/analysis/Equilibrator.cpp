@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <iomanip>
 #include <sstream>
 
 #include "sinew/dynamics/Simulation.h"
@@ -269,21 +270,36 @@ EquilibrationResult equilibrate(dynamics::Simulation& sim, const EquilibrationOp
         for (int r : rows) result.unbalancedDofs.push_back(result.dofs[r]);
         if (sol.status == QpStatus::Infeasible) {
             result.status = EquilibrationStatus::Infeasible;
+            // The same story as the log's table: the torque (generalised force) the muscles
+            // lack where they lack it, and the accelerations that leaves at every DOF (the
+            // AEQ*X-BEQ row, coupled through the mass matrix), each with its unit.
+            const std::vector<int> free = sim.unlockedDofs();
+            auto rounded = [](double v) { return std::abs(v) < 5e-6 ? 0.0 : v; };  // as printed: no -0.00000
+            auto rotation = [&](int row) { return row < static_cast<int>(free.size()) && sim.isRotation(free[row]); };
             std::ostringstream msg;
-            msg << "Infeasible: the muscles cannot hold this posture within their EqBounds. ";
+            msg << std::fixed << std::setprecision(5);
+            msg << "Infeasible: the muscles cannot hold this posture within their EqBounds.";
             if (!result.unbalancedDofs.empty()) {
-                msg << (result.unbalancedDofs.size() == 1 ? "This DOF cannot" : "These DOFs cannot")
+                msg << (result.unbalancedDofs.size() == 1 ? " This DOF cannot" : " These DOFs cannot")
                     << " be balanced:";
                 for (size_t k = 0; k < rows.size(); ++k) {
                     const int row = *std::next(rows.begin(), static_cast<long>(k));
                     msg << (k ? ", " : " ") << result.dofs[row];
                     if (sol.closestResidual.size() > row)
                         msg << " (short by " << std::abs(sol.closestResidual[row])
-                            << (sim.isRotation(sim.unlockedDofs()[row]) ? " N m" : " N") << ")";
+                            << (rotation(row) ? " N m of torque" : " N of force") << ")";
                 }
-                msg << ". ";
+                msg << ".";
             }
-            msg << "Nothing was changed.";
+            if (result.residual.size() == static_cast<Eigen::Index>(result.dofs.size())) {
+                msg << " At the closest the muscles come, the accelerations left (the log's AEQ*X-BEQ row) are";
+                for (size_t row = 0; row < result.dofs.size(); ++row)
+                    msg << (row ? ", " : " ") << result.dofs[row] << " "
+                        << rounded(result.residual[static_cast<Eigen::Index>(row)])
+                        << (rotation(static_cast<int>(row)) ? " rad/s^2" : " m/s^2");
+                msg << ".";
+            }
+            msg << " Nothing was changed.";
             result.message = msg.str();
         } else {
             result.status = sol.status == QpStatus::Invalid ? EquilibrationStatus::InvalidProblem

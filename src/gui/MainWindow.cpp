@@ -733,11 +733,14 @@ bool MainWindow::equilibrate() {
         analysis::formatEquilibrationLog(r, out.stability ? &*out.stability : nullptr)));
     if (out.stability) plots_->setStability(*out.stability);
     if (!r.solved()) {
-        statusBar()->showMessage(tr("Equilibration %1: %2")
-                                     .arg(QString::fromLatin1(analysis::toString(r.status)),
-                                          QString::fromStdString(r.message)),
-                                 10000);
+        // The message starts with its own verdict ("Infeasible: ..."): said once, and shown
+        // where it cannot be missed.
+        const QString message = QString::fromStdString(r.message);
+        statusBar()->showMessage(tr("Not equilibrated. %1").arg(message.section('.', 0, 0)), 10000);
         log_->show();
+        log_->raise();
+        prompts_->showError(this, tr("Equilibrate"),
+                            tr("%1\n\nThe log shows the quadratic program, with the units of its rows.").arg(message));
         return false;
     }
     // The positions the equilibrium holds go into the Document too when a run moved them.

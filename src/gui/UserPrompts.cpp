@@ -3,6 +3,7 @@
 #include <QCoreApplication>
 #include <QMessageBox>
 #include <QPushButton>
+#include <cstdio>
 
 namespace sinew::gui {
 
@@ -42,6 +43,10 @@ UserPrompts::RunningEquilibrateChoice MessageBoxPrompts::askEquilibrateDuringRun
     if (box.clickedButton() == start) return RunningEquilibrateChoice::StartPosture;
     if (box.clickedButton() == current) return RunningEquilibrateChoice::CurrentPosture;
     return RunningEquilibrateChoice::Cancel;
+}
+
+void ConsolePrompts::showError(QWidget*, const QString& title, const QString& text) {
+    std::fprintf(stderr, "sinew-gui: %s: %s\n", qPrintable(title), qPrintable(text));
 }
 
 }  // namespace sinew::gui

@@ -31,4 +31,15 @@ public:
                                                      double now) override;
 };
 
+// For runs without a user (sinew-gui --screenshot): errors go to stderr, questions get the
+// answer that changes nothing (Discard for a model about to be thrown away, Cancel).
+class ConsolePrompts : public UserPrompts {
+public:
+    SaveChoice askSaveChanges(QWidget*, const QString&) override { return SaveChoice::Discard; }
+    void showError(QWidget* parent, const QString& title, const QString& text) override;
+    RunningEquilibrateChoice askEquilibrateDuringRun(QWidget*, double, double) override {
+        return RunningEquilibrateChoice::Cancel;
+    }
+};
+
 }  // namespace sinew::gui

@@ -5,6 +5,8 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QPushButton>
+#include <QRegularExpression>
+#include <QStatusBar>
 #include <QTableWidget>
 #include <QTest>
 #include <QToolBar>
@@ -20,6 +22,7 @@
 #include "SimulationController.h"
 #include "sinew/analysis/Stability.h"
 #include "sinew/dynamics/Simulation.h"
+#include "sinew/io/Document.h"
 
 using namespace sinew::gui;
 using namespace sinew::gui::testing;
@@ -147,6 +150,42 @@ private slots:
         // The Output column shows the new activations.
         const double out = t->item(e->findNeuron("NeuronLink1B"), EquilibrationEditor::ActivationColumn)->text().toDouble();
         QCOMPARE(out, std::round(w->session()->model()->neurons[e->findNeuron("NeuronLink1B")].synapse * 1000) / 1000);
+    }
+
+    void infeasibleSaysWhyInTheTablesUnits() {
+        TestWindow w = openWindow();
+        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"}) QVERIFY(w->applyDofSetting(s));
+        // Muscles far too weak to hold the posture.
+        QVERIFY(w->session()->applyEdit(QStringLiteral("Weaken"), [](sinew::io::Document& doc) {
+            for (auto* muscles : sinew::io::children(doc.root(), "Muscles"))
+                for (auto* muscle : sinew::io::children(muscles, "Muscle"))
+                    sinew::io::setText(sinew::io::firstChild(muscle, "MaxForce"), "0.01");
+            return true;
+        }));
+        w->log()->clear();
+        QVERIFY(!w->equilibrate());
+        const QString log = w->log()->text();
+        // The message is shown to the user, not only logged.
+        QCOMPARE(w.prompts->errors.size(), 1);
+        const QString shown = w.prompts->errors.front();
+        QVERIFY2(shown.contains(QStringLiteral("cannot be balanced")), qPrintable(shown));
+        QVERIFY(shown.contains(QStringLiteral(" N m of torque")));
+        QVERIFY(log.contains(QStringLiteral("Units: C, LB, UB and X are muscle forces (N)")));
+        QVERIFY(log.contains(QStringLiteral("one column per unlocked DOF: link1rz link2rz link3rz")));
+        // The accelerations the message names are the printed AEQ*X-BEQ row, digit for digit.
+        const QStringList lines = log.split('\n');
+        const int at = lines.indexOf(QStringLiteral("------------ AEQ*X-BEQ ------------"));
+        QVERIFY(at >= 0);
+        const QStringList table = lines[at + 1].split(' ', Qt::SkipEmptyParts);
+        QCOMPARE(table.size(), 3);
+        const QRegularExpression acc(QStringLiteral("(link\\drz) (-?\\d+\\.\\d{5}) rad/s\\^2"));
+        QStringList said;
+        for (auto it = acc.globalMatch(shown); it.hasNext();) said << it.next().captured(2);
+        QCOMPARE(said, table);
+        // The status bar says it once.
+        const QString status = w->statusBar()->currentMessage();
+        QVERIFY2(status.startsWith(QStringLiteral("Not equilibrated. Infeasible: the muscles cannot hold")), qPrintable(status));
+        QVERIFY(!status.contains(QStringLiteral("nfeasible: Infeasible")));
     }
 
     void equilibrationEditorSetsCosts() {

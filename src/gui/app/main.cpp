@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "../MainWindow.h"
+#include "../UserPrompts.h"
 #include "../ViewportWidget.h"
 
 namespace {
@@ -83,6 +84,7 @@ int main(int argc, char** argv) {
     sinew::gui::MainWindowOptions options;
     options.preferencesPath = parser.value(preferences);
     options.restoreWindowState = !parser.isSet(screenshot);
+    if (parser.isSet(screenshot)) options.prompts = std::make_shared<sinew::gui::ConsolePrompts>();  // no one to ask
     sinew::gui::MainWindow window(options);
     if (parser.isSet(size)) {
         const QStringList wh = parser.value(size).split('x');
