@@ -85,8 +85,22 @@ bool SimulationController::samplesFit() const {
 }
 
 void SimulationController::clearSamples() {
+    if (samples_.size() > 1 && !fromDocument_) {  // (a file's own samples stay in the file)
+        pastRuns_.push_front({std::move(samples_), recordDofs_, recordMuscles_});
+        while (static_cast<int>(pastRuns_.size()) > kPastRuns) pastRuns_.pop_back();
+        emit pastRunsChanged();
+    }
     samples_.clear();
     shown_ = -1;
+}
+
+void SimulationController::recordNames() {
+    recordDofs_.clear();
+    recordMuscles_.clear();
+    const model::Model* m = session_->model();
+    if (!m) return;
+    for (const auto& ref : m->dofOrder()) recordDofs_.push_back(m->dof(ref).name);  // state order
+    for (const auto& mu : m->muscles) recordMuscles_.push_back(mu.name);
 }
 
 void SimulationController::onSimulationRebuilt() {
@@ -95,8 +109,12 @@ void SimulationController::onSimulationRebuilt() {
     stopReplay();
     const bool sameFile = generation_ == session_->modelGeneration();
     generation_ = session_->modelGeneration();
-    if (!sameFile) {
-        clearSamples();
+    if (!sameFile) {  // another file: nothing of the last one's applies
+        samples_.clear();
+        if (!pastRuns_.empty()) {
+            pastRuns_.clear();
+            emit pastRunsChanged();
+        }
     } else if (!samples_.empty() && !samplesFit()) {
         emit logMessage(tr("the %1 samples on the timeline do not fit the edited model (its degrees "
                            "of freedom or muscles changed); they are dropped")
@@ -158,7 +176,9 @@ bool SimulationController::loadDocumentRecording() {
         return false;
     }
     if (samples.empty()) return false;
+    recordNames();
     samples_ = std::move(samples);
+    fromDocument_ = true;
     shown_ = -1;
     // The Document's state is where the recorded run started: show that sample.
     const double t = time();
@@ -279,6 +299,8 @@ void SimulationController::start(double duration, bool paced) {
         runOrigin_ = sim->time();
     }
     dropSamplesAfterShown();
+    if (samples_.empty()) recordNames();
+    fromDocument_ = false;
     running_ = std::move(sim);
     interruptedAt_ = -1;
     dynamics::SimulationSettings s = settings();
@@ -369,6 +391,8 @@ void SimulationController::step() {
     dynamics::Simulation* sim = session_->simulation();
     if (!sim) return;
     dropSamplesAfterShown();
+    if (samples_.empty()) recordNames();
+    fromDocument_ = false;
     const double t = time();
     if (state_ == State::Idle || state_ == State::Finished || target_ <= t + 1e-12)
         target_ = t + duration();

@@ -13,6 +13,7 @@
 #include <QObject>
 #include <QString>
 #include <atomic>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -62,6 +63,15 @@ public:
     // Takes the samples of the Document's <Dynamic> element (an .nmco file), when it has
     // one that fits the model; says in the log what it did. False when there were none.
     bool loadDocumentRecording();
+    // The records before the current one (each the samples of the runs between two resets),
+    // newest first, at most kPastRuns, with the names of the DOFs and muscles their columns
+    // hold (plots overlay them for comparison). Another file clears them.
+    struct PastRun {
+        std::vector<dynamics::Sample> samples;
+        std::vector<std::string> dofs, muscles;
+    };
+    static constexpr int kPastRuns = 3;
+    const std::deque<PastRun>& pastRuns() const { return pastRuns_; }
     // Simulated time the current (or last) run started from (before any Pause).
     double runStartTime() const { return runOrigin_; }
     // Puts the model back in the state the last run started from (stopping it): the
@@ -96,6 +106,7 @@ signals:
     // An edit stopped a run at simulated time `time`; its `samples` stay on the timeline and
     // the model is at the Document's state.
     void runStoppedByEdit(double time, int samples);
+    void pastRunsChanged();
 
 private:
     struct Pending {
@@ -111,7 +122,9 @@ private:
     void onAboutToChange();
     // The samples as the Simulation of the session can show them (sizes match).
     bool samplesFit() const;
+    // Ends the current record: kept among the past runs when it has more than one sample.
     void clearSamples();
+    void recordNames();  // the names of the columns samples_ is about to hold
     void replayTick();
     void addSample(const dynamics::Sample& sample);  // a run's, in time order
     void showLatestSample();  // the state shown is the last sample (after a run's batch)
@@ -124,6 +137,9 @@ private:
     std::vector<dynamics::Sample> samples_;
     dynamics::RunStatus lastStatus_ = dynamics::RunStatus::Completed;
     int shown_ = -1;
+    std::vector<std::string> recordDofs_, recordMuscles_;  // samples_' columns
+    std::deque<PastRun> pastRuns_;
+    bool fromDocument_ = false;  // samples_ are the Document's <Dynamic> ones, unextended
     quint64 generation_ = 0;       // ModelSession::modelGeneration() the samples belong to
     double interruptedAt_ = -1;    // >= 0: a change of the model stopped the run there
     bool runFromDocument_ = false;  // the last run started at the Document's state

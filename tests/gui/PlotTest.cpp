@@ -6,6 +6,9 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLineSeries>
+#include <QListWidget>
+#include <QCheckBox>
+#include <QApplication>
 #include <QScatterSeries>
 #include <QSlider>
 #include <QDir>
@@ -85,7 +88,9 @@ private slots:
         QString error;
         QVERIFY2(plots->saveImage(dir.filePath("forces.png"), &error), qPrintable(error));
         const QImage picture(dir.filePath("forces.png"));
-        QCOMPARE(picture.size(), view->size() * view->devicePixelRatio());
+        // The plot and its legend beside it.
+        QCOMPARE(picture.height(), qRound(view->height() * view->devicePixelRatio()));
+        QVERIFY(picture.width() > view->width() * view->devicePixelRatio());
         QVERIFY(picture.pixelColor(picture.width() / 2, picture.height() / 2) != picture.pixelColor(2, 2) ||
                 picture.pixelColor(picture.width() / 3, picture.height() / 3) != picture.pixelColor(2, 2));
         QVERIFY(!plots->saveImage(dir.filePath("no/such/folder/x.png"), &error));
@@ -125,6 +130,158 @@ private slots:
         plots->setQuantity(PlotDock::Quantity::Positions);
         QCOMPARE(plots->curves().size(), 3);
         QVERIFY(plots->eigenvalueSeries().isEmpty());
+    }
+
+    void coloursLegendTicksAndLabels() {
+        TestWindow w = openWindow();
+        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"}) QVERIFY(w->applyDofSetting(s));
+        PlotDock* plots = w->plots();
+        plots->show();
+        plots->raise();
+        SimulationController* c = w->simulation();
+        w->durationBox()->setValue(0.5);
+        w->action("RealTime")->setChecked(false);
+        w->action("Run")->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(c->state(), SimulationController::State::Finished, 60000);
+        plots->setQuantity(PlotDock::Quantity::Forces);
+        // Ten muscles: ten entries, ten colours far apart.
+        QCOMPARE(plots->curves().size(), 10);
+        QCOMPARE(plots->legend()->count(), 10);
+        for (int i = 0; i < 10; ++i) {
+            QCOMPARE(plots->legend()->item(i)->text(), plots->curves()[i]->name());
+            QCOMPARE(plots->legend()->item(i)->checkState(), Qt::Checked);
+            QCOMPARE(plots->curves()[i]->pen().color(), PlotDock::curveColor(i));
+            for (int j = 0; j < i; ++j) {
+                const QColor a = PlotDock::curveColor(i), b = PlotDock::curveColor(j);
+                const int d = std::abs(a.red() - b.red()) + std::abs(a.green() - b.green()) + std::abs(a.blue() - b.blue());
+                QVERIFY2(d > 60, qPrintable(QStringLiteral("colours %1 and %2 are alike").arg(i).arg(j)));
+            }
+        }
+        for (int i = 10; i < PlotDock::kMaxCurves; ++i)
+            for (int j = 0; j < i; ++j) QVERIFY(PlotDock::curveColor(i) != PlotDock::curveColor(j));
+        // Round ticks, an axis that starts at 0 for forces, ends on ticks.
+        auto nice = [](double step) {
+            const double m = std::pow(10.0, std::floor(std::log10(step)));
+            const double f = step / m;
+            return std::abs(f - 1) < 1e-9 || std::abs(f - 2) < 1e-9 || std::abs(f - 5) < 1e-9 || std::abs(f - 10) < 1e-9;
+        };
+        QValueAxis* y = plots->verticalAxis();
+        QCOMPARE(y->tickType(), QValueAxis::TicksDynamic);
+        QVERIFY(nice(y->tickInterval()));
+        QVERIFY(y->min() >= 0);
+        const double ticks = (y->max() - y->min()) / y->tickInterval();
+        QVERIFY(std::abs(ticks - std::round(ticks)) < 1e-6);
+        QVERIFY(std::abs(y->min() / y->tickInterval() - std::round(y->min() / y->tickInterval())) < 1e-6);
+        QVERIFY(nice(plots->horizontalAxis()->tickInterval()));
+        double highest = 0;
+        int top = 0;
+        for (int i = 0; i < 10; ++i)
+            for (const QPointF& p : plots->curves()[i]->points())
+                if (p.y() > highest) highest = p.y(), top = i;
+        QVERIFY(y->max() >= highest && y->max() < highest + 2 * y->tickInterval());
+        // The legend switches a curve off (the axis follows the others) and on again.
+        QListWidgetItem* item = plots->legend()->item(top);
+        item->setCheckState(Qt::Unchecked);
+        QVERIFY(!plots->curves()[top]->isVisible());
+        QVERIFY(y->max() < highest || highest == 0);
+        // Rebuilding (another quantity and back) keeps the choice.
+        plots->setQuantity(PlotDock::Quantity::Activations);
+        plots->setQuantity(PlotDock::Quantity::Forces);
+        QVERIFY(!plots->curves()[top]->isVisible());
+        QCOMPARE(plots->legend()->item(top)->checkState(), Qt::Unchecked);
+        plots->legend()->item(top)->setCheckState(Qt::Checked);
+        QVERIFY(plots->curves()[top]->isVisible());
+        // Axis titles fit beside and below the plot.
+        for (auto q : {PlotDock::Quantity::Positions, PlotDock::Quantity::Velocities, PlotDock::Quantity::Forces,
+                       PlotDock::Quantity::Activations}) {
+            plots->setQuantity(q);
+            QApplication::processEvents();
+            const QFontMetrics fy(y->titleFont());
+            QVERIFY2(fy.horizontalAdvance(y->titleText()) <= plots->chart()->plotArea().height(),
+                     qPrintable(QStringLiteral("'%1' is %2 px, the plot %3 px high")
+                                    .arg(y->titleText())
+                                    .arg(fy.horizontalAdvance(y->titleText()))
+                                    .arg(plots->chart()->plotArea().height())));
+        }
+        QCOMPARE(y->titleText(), QStringLiteral("activation"));
+        plots->setQuantity(PlotDock::Quantity::Positions);
+        QCOMPARE(y->titleText(), QStringLiteral("angle (°)"));
+    }
+
+    void againstAJointAngle() {
+        TestWindow w = openWindow();
+        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"}) QVERIFY(w->applyDofSetting(s));
+        PlotDock* plots = w->plots();
+        plots->show();
+        plots->raise();
+        SimulationController* c = w->simulation();
+        w->durationBox()->setValue(0.3);
+        w->action("RealTime")->setChecked(false);
+        w->action("Run")->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(c->state(), SimulationController::State::Finished, 60000);
+        QVERIFY(!plots->setAbscissa(QStringLiteral("base1tx")));  // locked: not a choice
+        QVERIFY(plots->setAbscissa(QStringLiteral("link1rz")));
+        QCOMPARE(plots->abscissaBox()->currentText(), QStringLiteral("link1rz"));
+        QCOMPARE(plots->horizontalAxis()->titleText(), QStringLiteral("link1rz (°)"));
+        plots->setQuantity(PlotDock::Quantity::Forces);
+        const auto& samples = c->samples();
+        const int link1 = w->session()->simulation()->findDof("link1rz");
+        QLineSeries* curve = plots->curves()[3];
+        QCOMPARE(curve->count(), static_cast<int>(samples.size()));
+        for (int i = 0; i < curve->count(); ++i) {
+            QVERIFY(std::abs(curve->at(i).x() - samples[i].positions[link1] * 180 / M_PI) < 1e-9);
+            QCOMPARE(curve->at(i).y(), samples[i].forces[3]);
+        }
+        // A click on a point shows that sample.
+        QApplication::processEvents();
+        const QPointF at = plots->chart()->mapToPosition(curve->at(17), curve);
+        QCOMPARE(plots->sampleNearestPoint(at), 17);
+        QTest::mouseClick(plots->chartView()->viewport(), Qt::LeftButton, {}, at.toPoint());
+        QTRY_COMPARE(c->shownSample(), 17);
+        QCOMPARE(plots->cursorTime(), samples[17].time);
+        QVERIFY(plots->setAbscissa({}));
+        QCOMPARE(plots->horizontalAxis()->titleText(), QStringLiteral("time (s)"));
+    }
+
+    void previousRunsAreOverlaid() {
+        TestWindow w = openWindow();
+        PlotDock* plots = w->plots();
+        SimulationController* c = w->simulation();
+        w->durationBox()->setValue(0.2);
+        w->action("RealTime")->setChecked(false);
+        std::vector<std::vector<sinew::dynamics::Sample>> runs;
+        for (const char* angle : {"10deg", "20deg", "30deg", "40deg"}) {
+            w->action("Reset")->trigger();
+            QVERIFY(w->applyDofSetting(QStringLiteral("link1rz=") + angle));
+            w->action("Run")->trigger();
+            QTRY_COMPARE_WITH_TIMEOUT(c->state(), SimulationController::State::Finished, 60000);
+            runs.push_back(c->samples());
+        }
+        // The current run drawn solid, the three before it dashed behind, newest first.
+        QCOMPARE(int(c->pastRuns().size()), SimulationController::kPastRuns);
+        QCOMPARE(plots->curves().size(), 3);
+        QCOMPARE(plots->overlays().size(), 3 * 3);
+        const int link1 = w->session()->simulation()->findDof("link1rz");
+        QLineSeries* newest = nullptr;
+        for (QLineSeries* s : plots->overlays())
+            if (s->name() == QStringLiteral("link1rz (run −1)")) newest = s;
+        QVERIFY(newest);
+        QCOMPARE(newest->pen().style(), Qt::DashLine);
+        QCOMPARE(newest->count(), static_cast<int>(runs[2].size()));
+        QVERIFY(std::abs(newest->at(0).y() - 30.0) < 1e-9);
+        QVERIFY(std::abs(newest->at(5).y() - runs[2][5].positions[link1] * 180 / M_PI) < 1e-9);
+        QCOMPARE(newest->pen().color().rgb(), PlotDock::curveColor(0).rgb());
+        // A hidden curve hides its overlays; the box hides them all.
+        plots->setCurveVisible(QStringLiteral("link2rz"), false);
+        QCOMPARE(plots->overlays().size(), 2 * 3);
+        plots->overlayBox()->setChecked(false);
+        QVERIFY(plots->overlays().isEmpty());
+        plots->overlayBox()->setChecked(true);
+        QCOMPARE(plots->overlays().size(), 2 * 3);
+        // Another file: no past runs.
+        QVERIFY(w->openFile(modelPath("three_link_pendulum.nmcb")));
+        QVERIFY(c->pastRuns().empty());
+        QVERIFY(plots->overlays().isEmpty());
     }
 
     void lockedDofsAreNotPlotted() {
