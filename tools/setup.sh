@@ -16,8 +16,9 @@ export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update
 # Groups, in order: toolchain; the libraries of the product; Qt; tests and benchmarks;
 # the GUI's end-to-end tests (X server, window manager, keyboard); the fuzz target and
-# sanitizers (clang, libFuzzer); the Python module and its sweeps on Dask; MuJoCo (the
-# benchmark's peer) and Boost.Odeint (integrators).
+# sanitizers (clang, libFuzzer); the layout check (clang-format, tools/format-check.sh); the
+# Python module and its sweeps on Dask; MuJoCo (the benchmark's peer) and Boost.Odeint
+# (integrators).
 $SUDO apt-get install -y --no-install-recommends \
   build-essential cmake pkg-config ccache git python3 \
   libeigen3-dev libsimbody-dev coinor-libipopt-dev libosmesa6-dev libtinyxml2-dev libpng-dev \
@@ -25,7 +26,7 @@ $SUDO apt-get install -y --no-install-recommends \
   qt6-base-dev qt6-charts-dev libqt6opengl6-dev \
   libgtest-dev libbenchmark-dev \
   xvfb xauth openbox xdotool x11-utils \
-  clang-14 libclang-rt-14-dev \
+  clang-14 libclang-rt-14-dev clang-format \
   pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed \
   libmujoco-dev libboost-dev
 if [ -z "${SINEW_SETUP_ONLY:-}" ]; then ./tools/build.sh; fi

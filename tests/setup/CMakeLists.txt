@@ -15,3 +15,12 @@ add_test(NAME setup.checkNamesAPackageMissingFromTheList
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckWithout.cmake)
 set_tests_properties(setup.checkNamesAPackageMissingFromTheList PROPERTIES
   PASS_REGULAR_EXPRESSION "MISSING libqt6opengl6-dev: not installed by")
+# tools/format-check.sh checks the lines a change touches and nothing else (a scratch
+# repository; needs git and clang-format, both in tools/setup.sh).
+find_program(SINEW_BASH bash REQUIRED)
+add_test(NAME setup.formatCheckChecksChangedLinesOnly
+         COMMAND ${SINEW_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/format-check-test.sh
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(setup.formatCheckChecksChangedLinesOnly PROPERTIES
+  PASS_REGULAR_EXPRESSION "format-check: checks changed lines only"
+  FAIL_REGULAR_EXPRESSION "FAILED")
