@@ -65,6 +65,12 @@ find_package(Threads REQUIRED)
 
 set(SINEW_WARNINGS -Wall -Wextra -Wpedantic)
 
+# The version, written once (project() above): sinew/Version.h generated into the build
+# folder, for the programs that print it (link sinew_version).
+configure_file(include/sinew/Version.h.in ${PROJECT_BINARY_DIR}/include/sinew/Version.h @ONLY)
+add_library(sinew_version INTERFACE)
+target_include_directories(sinew_version INTERFACE ${PROJECT_BINARY_DIR}/include)
+
 enable_testing()
 add_subdirectory(src)
 add_subdirectory(tools)

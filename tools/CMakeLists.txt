@@ -2,7 +2,8 @@
 file(GLOB _cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sinew/*.cpp)
 add_executable(sinew ${_cli_sources})
 target_compile_options(sinew PRIVATE ${SINEW_WARNINGS})
-target_link_libraries(sinew PRIVATE sinew_model CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(sinew PRIVATE sinew_model sinew_version CLI11::CLI11
+  nlohmann_json::nlohmann_json)
 foreach(layer physiology dynamics analysis render)
   if(TARGET sinew_${layer})
     target_link_libraries(sinew PRIVATE sinew_${layer})

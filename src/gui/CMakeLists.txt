@@ -8,3 +8,5 @@ target_link_libraries(sinew_gui
 add_executable(sinew-gui app/main.cpp)
 target_compile_options(sinew-gui PRIVATE ${SINEW_WARNINGS})
 target_link_libraries(sinew-gui PRIVATE sinew_gui)
+# --version and Help -> About show the version CMake generates (sinew/Version.h).
+target_link_libraries(sinew-gui PRIVATE sinew_version)

@@ -1,2 +1,11 @@
 sinew_test(cli_tests nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests sinew)
+
+# Both programs print the version project() gives (generated into sinew/Version.h).
+string(REPLACE "." "\\." _version_regex "${PROJECT_VERSION}")
+add_test(NAME cli.versionIsTheProjectVersion COMMAND sinew --version)
+set_tests_properties(cli.versionIsTheProjectVersion PROPERTIES
+  PASS_REGULAR_EXPRESSION "^sinew ${_version_regex}\n?$")
+add_test(NAME cli.guiVersionIsTheProjectVersion COMMAND sinew-gui --version)
+set_tests_properties(cli.guiVersionIsTheProjectVersion PROPERTIES
+  PASS_REGULAR_EXPRESSION "^sinew-gui ${_version_regex}\n?$" ENVIRONMENT "QT_QPA_PLATFORM=offscreen")

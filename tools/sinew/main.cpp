@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "Command.h"
+#include "sinew/Version.h"
 
 namespace sinew::cli {
 std::vector<Command>& commandRegistry() {
@@ -16,7 +17,7 @@ int main(int argc, char** argv) {
     CLI::App app{"Sinew: a neuromechanical simulator for Neuromechanic body files (.nmcb)",
                  "sinew"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", "sinew 0.1.0");
+    app.set_version_flag("--version", std::string("sinew ") + sinew::kVersion);
     auto& registry = commandRegistry();
     std::sort(registry.begin(), registry.end(),
               [](const Command& a, const Command& b) { return a.order < b.order; });

@@ -7,6 +7,7 @@
 
 #include "../MainWindow.h"
 #include "../ViewportWidget.h"
+#include "sinew/Version.h"
 
 namespace {
 
@@ -43,7 +44,7 @@ void describe(QCommandLineParser& parser, const Options& o) {
 void setIdentity() {
     QCoreApplication::setOrganizationName(QStringLiteral("Sinew"));
     QCoreApplication::setApplicationName(QStringLiteral("sinew-gui"));
-    QCoreApplication::setApplicationVersion(QStringLiteral("0.1.0"));
+    QCoreApplication::setApplicationVersion(QString::fromLatin1(sinew::kVersion));
 }
 
 }  // namespace
