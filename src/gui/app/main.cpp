@@ -8,6 +8,7 @@
 #include "../MainWindow.h"
 #include "../UserPrompts.h"
 #include "../ViewportWidget.h"
+#include "sinew/Version.h"
 
 namespace {
 
@@ -44,7 +45,7 @@ void describe(QCommandLineParser& parser, const Options& o) {
 void setIdentity() {
     QCoreApplication::setOrganizationName(QStringLiteral("Sinew"));
     QCoreApplication::setApplicationName(QStringLiteral("sinew-gui"));
-    QCoreApplication::setApplicationVersion(QStringLiteral("0.1.0"));
+    QCoreApplication::setApplicationVersion(QString::fromLatin1(sinew::kVersion));
 }
 
 }  // namespace
