@@ -1,6 +1,8 @@
 # Set-up: tools/setup.sh installs every Debian package this build read (tools/check-packages.py),
 # and the check really catches a missing one (qt6-charts-dev only recommends
 # libqt6opengl6-dev, which Qt Charts' CMake files need: issue 11).
+# Debian's python3 (a fresh machine has no other), even where another one comes first in PATH.
+find_program(SINEW_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(SINEW_PYTHON3 python3 REQUIRED)
 set(_check ${PROJECT_SOURCE_DIR}/tools/check-packages.py)
 add_test(NAME setup.everyPackageTheBuildReadIsInstalled
