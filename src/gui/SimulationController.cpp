@@ -34,7 +34,7 @@ QString runSummary(const QString& file, const dynamics::SimulationResult& result
 SimulationController::SimulationController(ModelSession* session, QObject* parent)
     : QObject(parent), session_(session) {
     // Any change of Document or Simulation first stops a run (direct: before the change).
-    connect(session_, &ModelSession::aboutToChange, this, &SimulationController::stop,
+    connect(session_, &ModelSession::aboutToChange, this, &SimulationController::onAboutToChange,
             Qt::DirectConnection);
     connect(session_, &ModelSession::simulationRebuilt, this,
             &SimulationController::onSimulationRebuilt);
@@ -68,15 +68,92 @@ void SimulationController::setState(State s) {
     emit stateChanged(s);
 }
 
-void SimulationController::onSimulationRebuilt() {
-    stopReplay();
+void SimulationController::onAboutToChange() {
+    const bool running = isRunning();
+    stop();
+    if (running) interruptedAt_ = time();
+}
+
+bool SimulationController::samplesFit() const {
+    const dynamics::Simulation* sim = session_->simulation();
+    if (!sim) return false;
+    for (const dynamics::Sample& s : samples_)
+        if (s.positions.size() != sim->dofCount() || s.velocities.size() != sim->dofCount() ||
+            s.forces.size() != sim->muscleCount() || s.activations.size() != sim->muscleCount())
+            return false;
+    return true;
+}
+
+void SimulationController::clearSamples() {
+    if (samples_.size() > 1 && !fromDocument_) {  // (a file's own samples stay in the file)
+        pastRuns_.push_front({std::move(samples_), recordDofs_, recordMuscles_});
+        while (static_cast<int>(pastRuns_.size()) > kPastRuns) pastRuns_.pop_back();
+        emit pastRunsChanged();
+    }
     samples_.clear();
     shown_ = -1;
+}
+
+void SimulationController::recordNames() {
+    recordDofs_.clear();
+    recordMuscles_.clear();
+    const model::Model* m = session_->model();
+    if (!m) return;
+    for (const auto& ref : m->dofOrder()) recordDofs_.push_back(m->dof(ref).name);  // state order
+    for (const auto& mu : m->muscles) recordMuscles_.push_back(mu.name);
+}
+
+void SimulationController::onSimulationRebuilt() {
+    // A new Model (an edit, undo, reset) at the Document's state. The samples stay while
+    // they belong to this file and fit its DOFs and muscles.
+    stopReplay();
+    const bool sameFile = generation_ == session_->modelGeneration();
+    generation_ = session_->modelGeneration();
+    if (!sameFile) {  // another file: nothing of the last one's applies
+        samples_.clear();
+        if (!pastRuns_.empty()) {
+            pastRuns_.clear();
+            emit pastRunsChanged();
+        }
+    } else if (!samples_.empty() && !samplesFit()) {
+        emit logMessage(tr("the %1 samples on the timeline do not fit the edited model (its degrees "
+                           "of freedom or muscles changed); they are dropped")
+                            .arg(samples_.size()));
+        clearSamples();
+    }
+    shown_ = -1;  // the Document's state is none of them
     target_ = 0;
     setState(State::Idle);
     emit samplesChanged();
+    emit sampleShown(shown_);
     emit timeChanged(time());
     emit progress(0);
+    if (interruptedAt_ >= 0 && sameFile && session_->hasModel()) {
+        const int n = static_cast<int>(samples_.size());
+        emit logMessage(tr("the edit stopped the run at t = %1 s; its %2 samples stay on the timeline "
+                           "until the next run (Reset clears them); the model is at the file's state, "
+                           "t = %3 s")
+                            .arg(interruptedAt_)
+                            .arg(n)
+                            .arg(time()));
+        emit runStoppedByEdit(interruptedAt_, n);
+    }
+    interruptedAt_ = -1;
+}
+
+bool SimulationController::showRunStart() {
+    stop();
+    if (runFromDocument_) {
+        if (session_->atDocumentState()) return true;
+        session_->resetSimulation();  // keeps the samples (simulationRebuilt)
+        return session_->atDocumentState();
+    }
+    for (int i = 0; i < static_cast<int>(samples_.size()); ++i)
+        if (std::abs(samples_[i].time - runOrigin_) < 1e-12) {
+            showSample(i);
+            return shown_ == i;
+        }
+    return false;
 }
 
 bool SimulationController::loadDocumentRecording() {
@@ -99,7 +176,9 @@ bool SimulationController::loadDocumentRecording() {
         return false;
     }
     if (samples.empty()) return false;
+    recordNames();
     samples_ = std::move(samples);
+    fromDocument_ = true;
     shown_ = -1;
     // The Document's state is where the recorded run started: show that sample.
     const double t = time();
@@ -185,7 +264,7 @@ void SimulationController::dropSamplesAfterShown() {
     if (n > 0 && shown_ < 0) {  // the state is none of them: a new run starts a new record
         emit logMessage(tr("the %1 samples shown before are dropped: the run starts from another state")
                             .arg(n));
-        samples_.clear();
+        clearSamples();
         emit samplesChanged();
         return;
     }
@@ -212,10 +291,18 @@ void SimulationController::pause() {
 }
 
 void SimulationController::start(double duration, bool paced) {
+    const bool atDocument = session_->atDocumentState();
     std::unique_ptr<dynamics::Simulation> sim = session_->borrowSimulation();
     if (!sim) return;
+    if (state_ != State::Paused) {  // a new run, not one continued after Pause
+        runFromDocument_ = atDocument;
+        runOrigin_ = sim->time();
+    }
     dropSamplesAfterShown();
+    if (samples_.empty()) recordNames();
+    fromDocument_ = false;
     running_ = std::move(sim);
+    interruptedAt_ = -1;
     dynamics::SimulationSettings s = settings();
     s.duration = duration;
     runSettings_ = s;
@@ -267,7 +354,7 @@ void SimulationController::deliver() {
     for (const Pending& p : batch) addSample(p.sample);
     showLatestSample();
     const Pending& last = batch.back();
-    session_->showLiveState(last.snapshot, toVector(last.sample.positions));
+    session_->showLiveState(last.snapshot, toVector(last.sample.positions), toVector(last.sample.velocities));
     emit timeChanged(last.sample.time);
     const double span = runEnd_ - runStart_;
     emit progress(span > 0 ? std::clamp((last.sample.time - runStart_) / span, 0.0, 1.0) : 1.0);
@@ -304,6 +391,8 @@ void SimulationController::step() {
     dynamics::Simulation* sim = session_->simulation();
     if (!sim) return;
     dropSamplesAfterShown();
+    if (samples_.empty()) recordNames();
+    fromDocument_ = false;
     const double t = time();
     if (state_ == State::Idle || state_ == State::Finished || target_ <= t + 1e-12)
         target_ = t + duration();
@@ -324,6 +413,7 @@ void SimulationController::step() {
 void SimulationController::reset() {
     stopReplay();
     stop();
+    clearSamples();
     if (session_->atDocumentState())
         onSimulationRebuilt();
     else

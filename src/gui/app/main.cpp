@@ -8,7 +8,9 @@
 #include <exception>
 
 #include "../MainWindow.h"
+#include "../UserPrompts.h"
 #include "../ViewportWidget.h"
+#include "sinew/Version.h"
 
 namespace {
 
@@ -74,7 +76,7 @@ void describe(QCommandLineParser& parser, const Options& o) {
 void setIdentity() {
     QCoreApplication::setOrganizationName(QStringLiteral("Sinew"));
     QCoreApplication::setApplicationName(QStringLiteral("sinew-gui"));
-    QCoreApplication::setApplicationVersion(QStringLiteral("0.1.0"));
+    QCoreApplication::setApplicationVersion(QString::fromLatin1(sinew::kVersion));
 }
 
 }  // namespace
@@ -114,6 +116,7 @@ int main(int argc, char** argv) {
     sinew::gui::MainWindowOptions options;
     options.preferencesPath = parser.value(preferences);
     options.restoreWindowState = !parser.isSet(screenshot);
+    if (parser.isSet(screenshot)) options.prompts = std::make_shared<sinew::gui::ConsolePrompts>();  // no one to ask
     sinew::gui::MainWindow window(options);
     if (parser.isSet(size)) {
         const QStringList wh = parser.value(size).split('x');
