@@ -48,6 +48,8 @@ EquilibrationEditor::EquilibrationEditor(ModelSession* session, QWidget* parent)
     for (const char* t : kTypes) type_->addItem(QString::fromLatin1(t));
     type_->setToolTip(tr("MinimumActivation: Q = diag(1/UB²); MinimumForce: Q = I; "
                          "UserDefined: Q from each neuron's EqQCost"));
+    type_->setMinimumContentsLength(6);  // narrow docks stay possible
+    type_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
     top->addWidget(type_, 1);
     equilibrate_ = new QPushButton(tr("Equilibrate"), box);
     equilibrate_->setObjectName(QStringLiteral("EquilibrateButton"));

@@ -62,7 +62,8 @@ JointEditor::JointEditor(ModelSession* session, QWidget* parent)
     postures_->setEditable(true);
     postures_->setInsertPolicy(QComboBox::NoInsert);
     postures_->setToolTip(tr("A named posture: pick one to recall, or type a new name to store"));
-    postures_->setMinimumContentsLength(10);
+    postures_->setMinimumContentsLength(5);  // narrow docks stay possible
+    postures_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
     postureRow->addWidget(postures_, 1);
     store_ = new QPushButton(tr("Store"), box);
     store_->setToolTip(tr("Store the positions shown as this posture in every DOF (Posture elements)"));

@@ -18,6 +18,7 @@
 #include <QStatusBar>
 #include <QTableWidget>
 #include <QLineEdit>
+#include <QTimer>
 #include <QToolBar>
 #include <QUndoView>
 #include <cmath>
@@ -140,6 +141,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
         log_->append(tr("warning: %1: %2").arg(prefs_->path(), prefs_->loadMessage()));
 
     resize(1400, 900);
+    resetLayout();
     if (options.restoreWindowState) {
         QSettings settings;
         restoreGeometry(settings.value(QStringLiteral("geometry")).toByteArray());
@@ -176,32 +178,122 @@ QAction* MainWindow::addAction(QMenu* menu, const QString& name, const QString& 
 
 void MainWindow::createDocks() {
     tree_ = new ModelTreeDock(session_, this);
-    addDockWidget(Qt::LeftDockWidgetArea, tree_);
     inspector_ = new InspectorDock(session_, this);
-    splitDockWidget(tree_, inspector_, Qt::Vertical);
     joints_ = new JointEditor(session_, this);
-    addDockWidget(Qt::RightDockWidgetArea, joints_);
     equilibration_ = new EquilibrationEditor(session_, this);
-    addDockWidget(Qt::RightDockWidgetArea, equilibration_);
     log_ = new LogDock(this);
-    addDockWidget(Qt::BottomDockWidgetArea, log_);
     plots_ = new PlotDock(session_, controller_, this);
-    addDockWidget(Qt::BottomDockWidgetArea, plots_);
-    tabifyDockWidget(log_, plots_);
-    log_->raise();
     history_ = new QDockWidget(tr("History"), this);
     history_->setObjectName(QStringLiteral("HistoryDock"));
     auto* undoView = new QUndoView(session_->undoStack(), history_);
     undoView->setEmptyLabel(tr("<opened>"));
     history_->setWidget(undoView);
-    addDockWidget(Qt::LeftDockWidgetArea, history_);
+}
+
+void MainWindow::resetLayout() {
+    // The tree above the inspector (the history a tab beside the tree) on the left, the
+    // joints above the equilibration editor on the right, the log and the plots as tabs
+    // below, the two toolbars at the top; the docks at their default sizes.
+    for (QDockWidget* d : docks()) {
+        d->setFloating(false);
+        removeDockWidget(d);
+    }
+    const std::pair<QDockWidget*, Qt::DockWidgetArea> areas[] = {
+        {tree_, Qt::LeftDockWidgetArea},          {inspector_, Qt::LeftDockWidgetArea},
+        {history_, Qt::LeftDockWidgetArea},       {joints_, Qt::RightDockWidgetArea},
+        {equilibration_, Qt::RightDockWidgetArea}, {log_, Qt::BottomDockWidgetArea},
+        {plots_, Qt::BottomDockWidgetArea}};
+    for (const auto& [dock, area] : areas) addDockWidget(area, dock);
+    splitDockWidget(tree_, inspector_, Qt::Vertical);
     tabifyDockWidget(tree_, history_);
+    splitDockWidget(joints_, equilibration_, Qt::Vertical);
+    tabifyDockWidget(log_, plots_);
+    for (QDockWidget* d : docks()) d->setVisible(d != history_);
     tree_->raise();
-    history_->hide();
-    resizeDocks({tree_, joints_}, {330, 480}, Qt::Horizontal);
-    resizeDocks({joints_, equilibration_}, {205, 365}, Qt::Vertical);
-    resizeDocks({log_}, {260}, Qt::Vertical);
+    log_->raise();
+    for (QToolBar* bar : {simulationBar_, timelineBar_}) removeToolBar(bar);
+    addToolBar(Qt::TopToolBarArea, simulationBar_);
+    addToolBarBreak(Qt::TopToolBarArea);
+    addToolBar(Qt::TopToolBarArea, timelineBar_);
+    for (QToolBar* bar : {simulationBar_, timelineBar_}) bar->show();
+    preferred_ = DockSizes{};
     resizeDocks({tree_, inspector_}, {480, 270}, Qt::Vertical);
+    resizeDocks({joints_, equilibration_}, {205, 365}, Qt::Vertical);
+    applyLayoutPolicy();
+}
+
+QList<QDockWidget*> MainWindow::docks() const {
+    return {tree_, inspector_, history_, joints_, equilibration_, log_, plots_};
+}
+
+QDockWidget* MainWindow::dockIn(Qt::DockWidgetArea area) const {
+    for (QDockWidget* d : docks())
+        if (d->isVisible() && !d->isFloating() && dockWidgetArea(d) == area) return d;
+    return nullptr;
+}
+
+void MainWindow::applyLayoutPolicy() {
+    // The 3-D view keeps at least 40% of the width and 45% of the height between the
+    // toolbars and the status bar: the docks give way (down to their minimum sizes), and
+    // come back to their preferred sizes when there is room again.
+    layoutPending_ = false;
+    QDockWidget* left = dockIn(Qt::LeftDockWidgetArea);
+    QDockWidget* right = dockIn(Qt::RightDockWidgetArea);
+    QDockWidget* bottom = dockIn(Qt::BottomDockWidgetArea);
+    double l = left ? preferred_.left : 0, r = right ? preferred_.right : 0;
+    const double sides = 0.6 * width() - 16;  // (the separators take a few pixels)
+    if (l + r > sides) {
+        const double k = sides / (l + r);
+        l *= k, r *= k;
+        // A side held at its minimum leaves the other less.
+        const double lMin = left ? left->minimumSizeHint().width() : 0;
+        const double rMin = right ? right->minimumSizeHint().width() : 0;
+        if (r < rMin) r = rMin, l = std::max(lMin, sides - r);
+        if (l < lMin) l = lMin, r = std::max(rMin, sides - l);
+    }
+    QList<QDockWidget*> across;
+    QList<int> widths;
+    if (left) across << left, widths << static_cast<int>(l);
+    if (right) across << right, widths << static_cast<int>(r);
+    applying_ = true;
+    if (!across.isEmpty()) resizeDocks(across, widths, Qt::Horizontal);
+    if (bottom) {
+        const int room = centralWidget()->height() + bottom->height();
+        resizeDocks({bottom}, {static_cast<int>(std::min<double>(preferred_.bottom, 0.55 * room))}, Qt::Vertical);
+    }
+    applying_ = false;
+    QTimer::singleShot(0, this, [this] { applied_ = currentDockSizes(); });  // once laid out
+    // Narrow windows: icons only, so the toolbar fits.
+    simulationBar_->setToolButtonStyle(width() < 1180 ? Qt::ToolButtonIconOnly : Qt::ToolButtonTextBesideIcon);
+}
+
+MainWindow::DockSizes MainWindow::currentDockSizes() const {
+    DockSizes s = preferred_;
+    if (QDockWidget* d = dockIn(Qt::LeftDockWidgetArea)) s.left = d->width();
+    if (QDockWidget* d = dockIn(Qt::RightDockWidgetArea)) s.right = d->width();
+    if (QDockWidget* d = dockIn(Qt::BottomDockWidgetArea)) s.bottom = d->height();
+    return s;
+}
+
+void MainWindow::resizeEvent(QResizeEvent* event) {
+    QMainWindow::resizeEvent(event);
+    if (layoutPending_) return;
+    layoutPending_ = true;  // after the main window's own layout has placed the docks
+    QTimer::singleShot(0, this, &MainWindow::applyLayoutPolicy);
+}
+
+bool MainWindow::event(QEvent* event) {
+    const bool handled = QMainWindow::event(event);
+    // A separator dragged by the user (the main window's own mouse events): what they
+    // made is what they prefer.
+    if (event->type() == QEvent::MouseButtonRelease && !applying_) {
+        const DockSizes now = currentDockSizes();
+        if (now.left != applied_.left || now.right != applied_.right || now.bottom != applied_.bottom) {
+            preferred_ = now;
+            applied_ = now;
+        }
+    }
+    return handled;
 }
 
 void MainWindow::createActions() {
@@ -286,10 +378,10 @@ void MainWindow::createMenus() {
     connect(frame, &QAction::triggered, viewport_, &ViewportWidget::frameAll);
     modelActions_ << frame;
     view->addSeparator();
-    for (QDockWidget* d : {static_cast<QDockWidget*>(tree_), static_cast<QDockWidget*>(inspector_),
-                           static_cast<QDockWidget*>(joints_), static_cast<QDockWidget*>(equilibration_),
-                           static_cast<QDockWidget*>(log_), static_cast<QDockWidget*>(plots_), history_})
-        view->addAction(d->toggleViewAction());
+    for (QDockWidget* d : docks()) view->addAction(d->toggleViewAction());
+    view->addSeparator();
+    connect(addAction(view, QStringLiteral("ResetLayout"), tr("&Reset Layout")), &QAction::triggered, this,
+            &MainWindow::resetLayout);
 
     QMenu* sim = menuBar()->addMenu(tr("&Simulation"));
     QAction* run = addAction(sim, QStringLiteral("Run"), tr("&Run"), QKeySequence(Qt::Key_F5));
@@ -322,6 +414,8 @@ void MainWindow::createMenus() {
     QMenu* tools = menuBar()->addMenu(tr("&Tools"));
     QAction* equilibrate = addAction(tools, QStringLiteral("Equilibrate"), tr("&Equilibrate"),
                                      QKeySequence(Qt::Key_F6));
+    equilibrate->setIcon(style()->standardIcon(QStyle::SP_DialogApplyButton));
+    equilibrate->setToolTip(tr("Equilibrate the posture shown (F6)"));
     connect(equilibrate, &QAction::triggered, this, &MainWindow::equilibrate);
     QAction* stability = addAction(tools, QStringLiteral("Stability"), tr("&Stability Analysis"),
                                    QKeySequence(Qt::SHIFT | Qt::Key_F6));
@@ -334,7 +428,7 @@ void MainWindow::createMenus() {
 }
 
 void MainWindow::createToolBar() {
-    QToolBar* bar = addToolBar(tr("Simulation"));
+    QToolBar* bar = simulationBar_ = addToolBar(tr("Simulation"));
     bar->setObjectName(QStringLiteral("SimulationToolBar"));
     bar->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
     for (const char* name : {"Run", "Pause", "Step", "Reset"}) bar->addAction(action(QString::fromLatin1(name)));
@@ -357,6 +451,13 @@ void MainWindow::createToolBar() {
     bar->addWidget(integrator_);
     connect(integrator_, &QComboBox::activated, this, &MainWindow::integratorEdited);
     bar->addSeparator();
+    bar->addAction(action(QStringLiteral("Equilibrate")));
+    bar->addAction(action(QStringLiteral("FrameAll")));
+
+    // The timeline on a row of its own, across the window: never pushed out of sight.
+    bar = timelineBar_ = new QToolBar(tr("Timeline"), this);
+    bar->setObjectName(QStringLiteral("TimelineToolBar"));
+    bar->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
     time_ = new QLabel(bar);
     time_->setObjectName(QStringLiteral("SimulatedTime"));
     time_->setMinimumWidth(110);
@@ -365,6 +466,7 @@ void MainWindow::createToolBar() {
     timeline_ = new QSlider(Qt::Horizontal, bar);
     timeline_->setObjectName(QStringLiteral("Timeline"));
     timeline_->setMinimumWidth(200);
+    timeline_->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
     timeline_->setToolTip(tr("The samples of the runs since the last reset (or of the opened "
                              "file): drag to show one"));
     bar->addWidget(timeline_);
@@ -372,9 +474,6 @@ void MainWindow::createToolBar() {
     connect(timeline_, &QSlider::sliderPressed, controller_, &SimulationController::stopReplay);
     bar->addAction(action(QStringLiteral("Replay")));
     bar->addAction(action(QStringLiteral("RealTime")));
-    bar->addSeparator();
-    bar->addAction(action(QStringLiteral("Equilibrate")));
-    bar->addAction(action(QStringLiteral("FrameAll")));
 }
 
 // ---------------------------------------------------------------------------------------

@@ -14,6 +14,8 @@ class QLabel;
 class QMenu;
 class QProgressBar;
 class QSlider;
+class QToolBar;
+class QDockWidget;
 
 namespace sinew::gui {
 
@@ -78,14 +80,27 @@ public:
     bool exportResults(const QString& path, QString* error = nullptr);
     QStringList recentFiles() const;
 
+    // View -> Reset Layout: every dock and toolbar back in its place, at its default size.
+    void resetLayout();
+
 protected:
     void closeEvent(QCloseEvent* event) override;
+    void resizeEvent(QResizeEvent* event) override;
+    bool event(QEvent* event) override;
 
 private:
     void createActions();
     void createMenus();
     void createToolBar();
     void createDocks();
+    QList<QDockWidget*> docks() const;
+    QDockWidget* dockIn(Qt::DockWidgetArea area) const;  // a visible, docked one, or null
+    void applyLayoutPolicy();
+    // The widths of the left and right dock areas and the height of the bottom one (pixels).
+    struct DockSizes {
+        int left = 330, right = 480, bottom = 260;
+    };
+    DockSizes currentDockSizes() const;
     void updateTitle();
     void updateActions();
     void updateTime();
@@ -128,6 +143,11 @@ private:
     QProgressBar* progress_ = nullptr;
     QList<QAction*> modelActions_;  // enabled only while a model is open
     QString simulationStatus_;      // the status bar's simulation message, while shown
+    QToolBar* simulationBar_ = nullptr;
+    QToolBar* timelineBar_ = nullptr;
+    DockSizes preferred_;            // the user's (or the default) dock sizes
+    DockSizes applied_;              // what the layout policy last left
+    bool applying_ = false, layoutPending_ = false;
 };
 
 }  // namespace sinew::gui

@@ -86,10 +86,13 @@ void niceAxis(QValueAxis* axis, double lo, double hi, bool keepEnds) {
         lo = std::floor(lo / step + 1e-9) * step;
         hi = std::ceil(hi / step - 1e-9) * step;
     }
+    // Fixed ticks while the range changes: the old interval over the new range could ask
+    // for millions of ticks (activations' 0.05 over a force range of 0..3000).
+    axis->setTickType(QValueAxis::TicksFixed);
     axis->setRange(lo, hi);
-    axis->setTickType(QValueAxis::TicksDynamic);
     axis->setTickAnchor(0);
     axis->setTickInterval(step);
+    axis->setTickType(QValueAxis::TicksDynamic);
     axis->setLabelFormat(QStringLiteral("%g"));
 }
 

@@ -60,3 +60,4 @@ add_test(NAME gui.EndToEnd.tutorialWithTheKeyboard
                  --xvfb ${SINEW_XVFB} --wm ${SINEW_OPENBOX} --xdotool ${SINEW_XDOTOOL}
                  --xprop ${SINEW_XPROP} --work ${CMAKE_CURRENT_BINARY_DIR}/EndToEnd)
 set_tests_properties(gui.EndToEnd.tutorialWithTheKeyboard PROPERTIES TIMEOUT 300)
+sinew_gui_test(LayoutTest smallWindowsGiveTheViewPriority resetLayoutPutsEveryDockBack)
