@@ -1,11 +1,20 @@
 # GUI tests: QtTest on the offscreen platform with real widgets. Each test function is its own
 # CTest test (gui.<Suite>.<function>). Every test gets its own preferences file and settings
 # folder, so nothing touches the user's.
+# The shared test support is compiled once (a Qt-heavy file: once per suite cost a minute of
+# every first build).
+add_library(sinew_gui_test_support STATIC GuiTestSupport.cpp)
+set_target_properties(sinew_gui_test_support PROPERTIES AUTOMOC ON)
+target_link_libraries(sinew_gui_test_support PUBLIC sinew_gui Qt6::Test Qt6::Charts)
+target_include_directories(sinew_gui_test_support PUBLIC ${PROJECT_SOURCE_DIR}/src/gui)
+target_compile_options(sinew_gui_test_support PRIVATE ${SINEW_WARNINGS})
+target_compile_definitions(sinew_gui_test_support PRIVATE SINEW_MODELS="${SINEW_MODELS}")
+
 function(sinew_gui_test suite)
-  add_executable(${suite} ${suite}.cpp GuiTestSupport.cpp)
+  add_executable(${suite} ${suite}.cpp)
   set_target_properties(${suite} PROPERTIES AUTOMOC ON
                         RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  target_link_libraries(${suite} PRIVATE sinew_gui Qt6::Test Qt6::Charts)
+  target_link_libraries(${suite} PRIVATE sinew_gui_test_support)
   target_include_directories(${suite} PRIVATE ${PROJECT_SOURCE_DIR}/src/gui)
   target_compile_options(${suite} PRIVATE ${SINEW_WARNINGS})
   target_compile_definitions(${suite} PRIVATE
