@@ -1,4 +1,4 @@
-sinew_test(analysis_tests sinew_analysis)
+sinew_test(analysis_tests sinew_analysis sinew_render)
 # CliTest.cpp runs the built `sinew` program.
 add_dependencies(analysis_tests sinew)
 

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include <sstream>
 
 #include "AnalysisModels.h"
+#include "sinew/render/Png.h"
 
 namespace fs = std::filesystem;
 using sinew::analysis::testing::shippedMuscleModel;
@@ -131,4 +133,66 @@ TEST_F(Cli, StabilityWarnsAwayFromEquilibrium) {
     EXPECT_EQ(r.exitCode, 0);
     EXPECT_NE(r.out.find("STABILITY ANALYSIS"), std::string::npos);
     EXPECT_NE(r.out.find("not a stability verdict"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, AtlasWritesTheTableThePictureAndStopsOnCtrlC) {
+    const std::string csv = (dir_ / "atlas.csv").string(), png = (dir_ / "atlas.png").string();
+    const CliResult r = runSinew("atlas " + shippedMuscleModel() +
+                                     " --sweep link1rz=0deg:20deg:2 --sweep link2rz=-60deg:20deg:3"
+                                     " --set link3rz=20deg --threads 2 -o " + csv + " --png " + png,
+                                 Stderr::Discard);
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    EXPECT_NE(r.out.find("6 of 6 postures"), std::string::npos) << r.out;
+    std::ifstream f(csv);
+    std::string header, line;
+    std::getline(f, header);
+    EXPECT_EQ(header.rfind("link1rz_deg,link2rz_deg,status,f,max_real_part,unstable_modes,", 0), 0u)
+        << header;
+    int rows = 0;
+    bool tutorial = false;
+    while (std::getline(f, line)) {
+        ++rows;
+        if (line.rfind("20,20,solved,128.96", 0) == 0) tutorial = true;  // the seed's f
+    }
+    EXPECT_EQ(rows, 6);
+    EXPECT_TRUE(tutorial);
+    sinew::render::Image image;
+    ASSERT_TRUE(sinew::render::readPng(png, image));
+    EXPECT_EQ(image.width, 900);
+    EXPECT_EQ(image.height, 640);
+
+    // Usage errors: exit 2 with the reason.
+    for (const char* args : {" --sweep link1rz=0:1", " --sweep link1rz=0:1:2 -o x.txt",
+                             " --sweep a=0:1:2 --sweep b=0:1:2 --sweep c=0:1:2 --png p.png"}) {
+        const CliResult bad = runSinew("atlas " + shippedMuscleModel() + args);
+        EXPECT_EQ(bad.exitCode, 2) << args << "\n" << bad.out;
+        EXPECT_NE(bad.out.find("error:"), std::string::npos) << bad.out;
+    }
+    const CliResult unknown = runSinew("atlas " + shippedMuscleModel() + " --sweep link1ry=0:1:2");
+    EXPECT_EQ(unknown.exitCode, 1);
+    EXPECT_NE(unknown.out.find("closest: 'link1rz'"), std::string::npos) << unknown.out;
+
+    // Ctrl+C: a grid that takes minutes, interrupted; the table holds what was finished.
+    const std::string big = (dir_ / "big.csv").string();
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        const std::string file = shippedMuscleModel();
+        std::FILE* null = std::fopen("/dev/null", "w");
+        if (null) ::dup2(::fileno(null), 1);
+        ::execl(SINEW_CLI, SINEW_CLI, "atlas", file.c_str(), "--sweep", "link1rz=-1:1:100",
+                "--sweep", "link2rz=-1:1:100", "--no-progress", "-o", big.c_str(), (char*)nullptr);
+        ::_exit(127);
+    }
+    ::sleep(2);
+    ::kill(pid, SIGINT);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status)) << "killed instead of stopping";
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    std::ifstream b(big);
+    int bigRows = -1;
+    while (std::getline(b, line)) ++bigRows;
+    EXPECT_GE(bigRows, 0);
+    EXPECT_LT(bigRows, 10000);
 }

@@ -1,0 +1,35 @@
+#pragma once
+// A heat map of values on a grid (the stability atlas's picture): cells coloured on a
+// diverging scale centred on 0 (blue below, white at 0, red above), cells without a value
+// marked apart (infeasible: grey, crossed; not computed: blank), axes with tick labels, a
+// colour bar with its unit, and a title.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sinew/render/Color.h"
+#include "sinew/render/Image.h"
+
+namespace sinew::render {
+
+enum class HeatCell : std::uint8_t { Value, Infeasible, Missing };
+
+struct HeatMap {
+    std::string title;
+    std::string xLabel, yLabel;  // with their units, e.g. "link1rz (deg)"
+    std::vector<double> x, y;    // cell centres, increasing and evenly spaced; y may hold one
+    // y.size() rows of x.size() cells, the first row at the smallest y.
+    std::vector<double> values;
+    std::vector<HeatCell> cells;  // same size as values; Value cells must be finite
+    std::string valueLabel;       // the colour bar's title, e.g. "max Re(lambda) (1/s)"
+    double limit = 0;             // the scale runs from -limit to +limit; 0: max |value|
+};
+
+// The picture, width x height pixels (each at least 200 x 150). An empty image when the
+// sizes of x, y, values and cells do not agree.
+Image drawHeatMap(const HeatMap& map, int width, int height);
+
+// The colour of value v on the scale [-limit, limit] (clamped): blue, white at 0, red.
+Color divergingColor(double v, double limit);
+
+}  // namespace sinew::render

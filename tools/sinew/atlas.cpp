@@ -1,0 +1,323 @@
+// sinew atlas FILE --sweep DOF=FROM:TO:N [--sweep ...] [--set DOF=VALUE ...] [--type T]
+//                  [--threads N] [-o atlas.csv|atlas.json] [--png atlas.png] [--json]
+// The stability atlas: F6 and the stability analysis at every posture of a grid over one or
+// more DOFs; a table of every posture and, for one or two swept DOFs, a heat map of the
+// rightmost eigenvalue's real part. Ctrl+C stops it and writes what it finished.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+#include <unistd.h>
+
+#include "Command.h"
+#include "Common.h"
+#include "sinew/analysis/StabilityAtlas.h"
+#include "sinew/io/AtomicFile.h"
+#include "sinew/render/HeatMap.h"
+#include "sinew/render/Png.h"
+
+namespace sinew::cli {
+namespace {
+
+struct AtlasCommandOptions {
+    std::string file, type, out, png;
+    std::vector<std::string> sets, sweeps;
+    int threads = 0;
+    bool json = false, progress = false, noProgress = false;
+};
+
+std::atomic<bool> interrupted{false};
+extern "C" void onInterrupt(int) { interrupted.store(true); }
+
+// Rotations are shown in degrees, translations in the model's unit (m).
+struct AxisUnit {
+    double scale = 1;
+    const char* name = "m";
+};
+AxisUnit unitOf(const model::Model& m, const std::string& dof) {
+    const auto ref = m.findDof(dof);
+    if (ref && m.dof(*ref).type == model::DofType::Rotation) return {180 / std::numbers::pi, "deg"};
+    return {};
+}
+
+std::string csvField(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+}
+
+std::string number(double v) {
+    if (!std::isfinite(v)) return "";
+    std::ostringstream s;
+    s.precision(10);
+    s << v;
+    return s.str();
+}
+
+std::string joined(const std::vector<std::string>& names) {
+    std::string s;
+    for (const auto& n : names) s += (s.empty() ? "" : ";") + n;
+    return s;
+}
+
+std::string toCsv(const analysis::StabilityAtlas& a, const std::vector<AxisUnit>& units) {
+    std::ostringstream out;
+    for (std::size_t i = 0; i < a.axes.size(); ++i) out << a.axes[i].dof << "_" << units[i].name << ",";
+    out << "status,f,max_real_part,unstable_modes,max_residual,unbalanced_dofs,message";
+    for (const auto& m : a.muscles) out << "," << m << "_activation";
+    out << "\n";
+    for (const auto& p : a.points) {
+        if (!p.computed) continue;  // stopped early: the table holds what was finished
+        for (std::size_t i = 0; i < p.posture.size(); ++i) out << number(p.posture[i] * units[i].scale) << ",";
+        out << analysis::toString(p.status) << "," << (p.solved() ? number(p.f) : "") << ","
+            << number(p.maxRealPart) << "," << (p.solved() ? std::to_string(p.unstableModes) : "")
+            << "," << (p.solved() ? number(p.maxResidual) : "") << ","
+            << csvField(joined(p.unbalancedDofs)) << "," << csvField(p.message);
+        for (std::size_t m = 0; m < a.muscles.size(); ++m)
+            out << "," << (m < p.activations.size() ? number(p.activations[m]) : "");
+        out << "\n";
+    }
+    return out.str();
+}
+
+nlohmann::json toJson(const analysis::StabilityAtlas& a, const std::vector<AxisUnit>& units,
+                      const std::string& file) {
+    nlohmann::json j;
+    j["file"] = file;
+    j["axes"] = nlohmann::json::array();
+    std::size_t total = 1;
+    for (std::size_t i = 0; i < a.axes.size(); ++i) {
+        const auto& ax = a.axes[i];
+        j["axes"].push_back({{"dof", ax.dof}, {"from", ax.from * units[i].scale},
+                             {"to", ax.to * units[i].scale}, {"count", ax.count},
+                             {"unit", units[i].name}});
+        total *= ax.count;
+    }
+    j["muscles"] = a.muscles;
+    j["total"] = total;
+    j["computed"] = a.computed;
+    j["stopped"] = a.stopped;
+    j["threads"] = a.threads;
+    j["seconds"] = a.seconds;
+    j["points"] = nlohmann::json::array();
+    for (const auto& p : a.points) {
+        if (!p.computed) continue;
+        nlohmann::json q;
+        q["posture"] = nlohmann::json::object();
+        for (std::size_t i = 0; i < p.posture.size(); ++i)
+            q["posture"][a.axes[i].dof] = p.posture[i] * units[i].scale;
+        q["status"] = analysis::toString(p.status);
+        if (p.solved()) {
+            q["f"] = p.f;
+            q["max_real_part"] = p.maxRealPart;
+            q["unstable_modes"] = p.unstableModes;
+            q["max_residual"] = p.maxResidual;
+            q["activations"] = p.activations;
+        } else {
+            q["message"] = p.message;
+            q["unbalanced_dofs"] = p.unbalancedDofs;
+        }
+        j["points"].push_back(std::move(q));
+    }
+    return j;
+}
+
+render::HeatMap heatMapOf(const analysis::StabilityAtlas& a, const std::vector<AxisUnit>& units) {
+    render::HeatMap map;
+    map.title = "Stability atlas: the rightmost eigenvalue at each equilibrated posture";
+    map.valueLabel = "max Re(lambda) (1/s)";
+    const auto& ax = a.axes[a.axes.size() == 2 ? 1 : 0];  // x: the last (fastest) axis
+    const int xi = a.axes.size() == 2 ? 1 : 0;
+    for (int k = 0; k < ax.count; ++k) map.x.push_back(ax.value(k) * units[xi].scale);
+    map.xLabel = ax.dof + " (" + units[xi].name + ")";
+    if (a.axes.size() == 2) {
+        for (int k = 0; k < a.axes[0].count; ++k) map.y.push_back(a.axes[0].value(k) * units[0].scale);
+        map.yLabel = a.axes[0].dof + " (" + units[0].name + ")";
+    } else {
+        map.y = {0};
+    }
+    // Rows from the smallest y: the first axis's index k0 is the row, the point is k0*nx+i.
+    const std::size_t nx = map.x.size(), ny = map.y.size();
+    map.values.assign(nx * ny, 0);
+    map.cells.assign(nx * ny, render::HeatCell::Missing);
+    for (std::size_t r = 0; r < ny; ++r)
+        for (std::size_t i = 0; i < nx; ++i) {
+            const auto& p = a.points[r * nx + i];
+            const std::size_t k = r * nx + i;
+            if (p.solved() && std::isfinite(p.maxRealPart)) {
+                map.cells[k] = render::HeatCell::Value;
+                map.values[k] = p.maxRealPart;
+            } else if (p.computed) {
+                map.cells[k] = render::HeatCell::Infeasible;
+            }
+        }
+    // Bounds that go from high to low make the picture's axis decrease: keep it increasing.
+    if (nx > 1 && map.x.back() < map.x.front()) {
+        std::reverse(map.x.begin(), map.x.end());
+        for (std::size_t r = 0; r < ny; ++r) {
+            std::reverse(map.values.begin() + r * nx, map.values.begin() + (r + 1) * nx);
+            std::reverse(map.cells.begin() + r * nx, map.cells.begin() + (r + 1) * nx);
+        }
+    }
+    if (ny > 1 && map.y.back() < map.y.front()) {
+        std::reverse(map.y.begin(), map.y.end());
+        for (std::size_t r = 0; r < ny / 2; ++r)
+            for (std::size_t i = 0; i < nx; ++i) {
+                std::swap(map.values[r * nx + i], map.values[(ny - 1 - r) * nx + i]);
+                std::swap(map.cells[r * nx + i], map.cells[(ny - 1 - r) * nx + i]);
+            }
+    }
+    return map;
+}
+
+std::string summary(const analysis::StabilityAtlas& a, const std::vector<AxisUnit>& units) {
+    std::size_t solved = 0, stable = 0;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    const analysis::AtlasPoint* best = nullptr;
+    for (const auto& p : a.points) {
+        if (!p.solved()) continue;
+        ++solved;
+        if (p.unstableModes == 0) ++stable;
+        lo = std::min(lo, p.maxRealPart);
+        hi = std::max(hi, p.maxRealPart);
+        if (!best || p.maxRealPart < best->maxRealPart) best = &p;
+    }
+    std::ostringstream s;
+    s << "Stability atlas: " << a.computed << " of " << a.points.size() << " postures in "
+      << number(a.seconds) << " s on " << a.threads << " threads";
+    if (a.seconds > 0) s << " (" << static_cast<long long>(a.computed / a.seconds) << " per second)";
+    s << "\n  equilibrated: " << solved << ", infeasible or failed: " << a.computed - solved
+      << "\n  stable (no UNM or UOM): " << stable << "\n";
+    if (best) {
+        s << "  max Re(lambda) from " << number(lo) << " to " << number(hi) << " 1/s; most stable at";
+        for (std::size_t i = 0; i < a.axes.size(); ++i)
+            s << " " << a.axes[i].dof << " = " << number(best->posture[i] * units[i].scale) << " "
+              << units[i].name;
+        s << "\n";
+    }
+    if (a.stopped) s << "  stopped before the end: the table holds the postures finished\n";
+    return s.str();
+}
+
+int run(const AtlasCommandOptions& o) {
+    analysis::AtlasOptions options;
+    if (!o.type.empty()) {
+        options.equilibration.type = model::parseEquilibrationType(o.type);
+        if (!options.equilibration.type) {
+            std::cerr << "error: --type " << o.type << ": expected "
+                      << model::equilibrationTypeList() << "\n";
+            return 2;
+        }
+    }
+    std::vector<analysis::AtlasAxis> axes;
+    for (const auto& text : o.sweeps) {
+        analysis::AtlasAxis axis;
+        std::string error;
+        if (!analysis::parseAtlasAxis(text, axis, error)) {
+            std::cerr << "error: --sweep " << error << "\n";
+            return 2;
+        }
+        axes.push_back(axis);
+    }
+    const bool csvOut = o.out.size() >= 4 && o.out.substr(o.out.size() - 4) == ".csv";
+    const bool jsonOut = o.out.size() >= 5 && o.out.substr(o.out.size() - 5) == ".json";
+    if (!o.out.empty() && !csvOut && !jsonOut) {
+        std::cerr << "error: -o " << o.out << ": the table is written as .csv or .json\n";
+        return 2;
+    }
+    if (!o.png.empty() && axes.size() > 2) {
+        std::cerr << "error: --png draws one or two swept DOFs; " << axes.size()
+                  << " are swept (the table holds them all: use -o)\n";
+        return 2;
+    }
+    auto loaded = loadForCommand(o.file, o.sets, std::cerr, !o.json);
+    if (!loaded) return 1;
+    const model::Model& model = *loaded->compiled.model;
+
+    const bool progress = o.progress || (!o.noProgress && ::isatty(2) != 0);
+    auto lastShown = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+    bool shown = false;
+    options.threads = o.threads;
+    options.stop = &interrupted;
+    if (progress)
+        options.progress = [&](std::size_t done, std::size_t total) {
+            const auto now = std::chrono::steady_clock::now();
+            if (done < total && now - lastShown < std::chrono::milliseconds(200)) return;
+            lastShown = now;
+            shown = true;
+            std::fprintf(stderr, "\ratlas: %zu of %zu postures (%3.0f%%)", done, total,
+                         100.0 * done / total);
+        };
+    interrupted.store(false);
+    auto previous = std::signal(SIGINT, onInterrupt);
+    const analysis::StabilityAtlas atlas = analysis::computeStabilityAtlas(model, axes, options);
+    std::signal(SIGINT, previous);
+    if (shown) std::fprintf(stderr, "\n");
+    if (!atlas.error.empty()) {
+        std::cerr << o.file << ": error: " << atlas.error << "\n";
+        return 1;
+    }
+
+    std::vector<AxisUnit> units;
+    for (const auto& a : atlas.axes) units.push_back(unitOf(model, a.dof));
+    std::string error;
+    if (!o.out.empty()) {
+        const std::string bytes = csvOut ? toCsv(atlas, units) : jsonText(toJson(atlas, units, o.file)) + "\n";
+        if (!io::writeFileAtomically(o.out, bytes, &error)) {
+            std::cerr << "error: " << error << "\n";
+            return 1;
+        }
+    }
+    if (!o.png.empty()) {
+        const render::Image image = render::drawHeatMap(heatMapOf(atlas, units), 900, 640);
+        if (!render::writePng(image, o.png, &error)) {
+            std::cerr << "error: " << error << "\n";
+            return 1;
+        }
+    }
+    if (o.json)
+        std::cout << jsonText(toJson(atlas, units, o.file)) << "\n";
+    else
+        std::cout << summary(atlas, units);
+    if (atlas.stopped) return 130;  // as a shell reports a program ended by Ctrl+C
+    return 0;
+}
+
+std::function<int()> setup(CLI::App& app) {
+    auto o = std::make_shared<AtlasCommandOptions>();
+    auto* cmd = app.add_subcommand(
+        "atlas",
+        "Equilibrate (F6) and analyse the stability at every posture of a grid over one or "
+        "more DOFs: a table (-o) and, for one or two DOFs, a heat map of the rightmost "
+        "eigenvalue (--png); Ctrl+C stops and writes what is finished");
+    cmd->add_option("FILE", o->file, "body file (.nmcb)")->required();
+    cmd->add_option("--sweep", o->sweeps,
+                    "DOF=FROM:TO:N: N postures from FROM to TO (radians, or -30deg:30deg); "
+                    "repeat for a grid over several DOFs")
+        ->required();
+    cmd->add_option("--set", o->sets,
+                    "DOF=VALUE: set a DOF that is not swept first (radians, or 20deg); repeatable");
+    cmd->add_option("--type", o->type, "equilibration type (" + model::equilibrationTypeList() + ")");
+    cmd->add_option("--threads", o->threads, "worker threads (default: one per core)")
+        ->check(CLI::Range(1, 256));
+    cmd->add_option("-o,--output", o->out, "write the table of every posture (.csv or .json)");
+    cmd->add_option("--png", o->png, "write the heat map (one or two swept DOFs)");
+    cmd->add_flag("--json", o->json, "print the whole atlas as one JSON object");
+    auto* progressFlag = cmd->add_flag("--progress", o->progress, "show progress on stderr");
+    cmd->add_flag("--no-progress", o->noProgress, "never show it")->excludes(progressFlag);
+    return [o]() { return run(*o); };
+}
+
+SINEW_COMMAND(47, setup);
+
+}  // namespace
+}  // namespace sinew::cli
