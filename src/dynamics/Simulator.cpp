@@ -3,6 +3,7 @@
 #include <Simbody.h>
 
 #include "ExceptionText.h"
+#include "sinew/model/Vocabulary.h"
 
 #include <algorithm>
 #include <chrono>
@@ -117,20 +118,24 @@ std::string Simulator::checkSettings(const Simulation& sim) const {
     if (!std::isfinite(t0 + set.duration) || !(t0 + set.outputInterval > t0))
         return "the output interval " + timeText(set.outputInterval) +
                " s is below the resolution of the clock at t = " + timeText(t0) + " s";
-    // One sample per interval plus the initial state, each its own vectors on the heap.
+    // One sample per interval plus the initial state, each its own vectors on the heap. At
+    // most model::kMaxSamples (the rule `sinew check` applies to the file's values) and
+    // what fits in maxSampleMemory.
     const double samples = sampleIntervals(set) + 1;
     const double perSample =
-        sizeof(Sample) + 4 * 16.0 +
-        8.0 * (2.0 * sim.dofCount() + 2.0 * sim.muscleCount());
-    if (samples * perSample <= set.maxSampleMemory) return {};
-    const double maxSamples = std::floor(set.maxSampleMemory / perSample) - 1;
+        sizeof(Sample) + 4 * 16.0 + 8.0 * (2.0 * sim.dofCount() + 2.0 * sim.muscleCount());
+    const double maxSamples =
+        std::min(model::kMaxSamples, std::floor(set.maxSampleMemory / perSample));
+    if (samples <= maxSamples) return {};
     std::ostringstream msg;
     msg << "the run would record " << samples << " samples (" << timeText(set.duration)
         << " s every " << timeText(set.outputInterval) << " s), about "
-        << memoryText(samples * perSample) << " of memory, more than the "
-        << memoryText(set.maxSampleMemory) << " a run may use: choose an output interval of "
-        << "at least " << timeText(set.duration / std::max(maxSamples, 1.0))
-        << " s or a shorter duration";
+        << memoryText(samples * perSample) << " of memory; a run may record "
+        << static_cast<long long>(maxSamples) << " (" << memoryText(maxSamples * perSample)
+        << "): choose a duration of at most "
+        << timeText(std::max(maxSamples - 1, 0.0) * set.outputInterval)
+        << " s at this interval, or an interval of at least "
+        << timeText(set.duration / std::max(maxSamples - 1, 1.0)) << " s";
     return msg.str();
 }
 

@@ -48,8 +48,10 @@ std::string parseErrorText(const tinyxml2::XMLDocument& xml, tinyxml2::XMLError 
             return "elements nested deeper than " + std::to_string(TINYXML2_MAX_ELEMENT_DEPTH) +
                    " levels";
         case XML_ERROR_PARSING:
-            return "the file ends before every element is closed, or a tag name is invalid "
-                   "(names start with a letter or _)";
+            // tinyxml2 gives the line where the innermost open element starts.
+            return "the file ends before every element is closed (the element that starts on "
+                   "this line has no end tag), or a tag name here is invalid (names start with "
+                   "a letter or _)";
         default: return XMLDocument::ErrorIDToName(rc);
     }
 }

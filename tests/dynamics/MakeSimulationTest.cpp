@@ -95,10 +95,18 @@ TEST(MakeSimulation, MassPropertiesThatOverflowAreRefused) {
     EXPECT_NE(e.find(":7: error: body 'link1': its inertia about the body frame's origin overflows"),
               std::string::npos)
         << e;
-    m.bodies[0].centerOfMass = {0, -0.25, 0};
-    m.bodies[0].inertia = inertia6(1e308, 1e308, 1e308);
-    m.bodies[0].mass = 1e308;
-    EXPECT_NE(errorsOf(m).find("error"), std::string::npos);
+    // Each body alone is finite, but the first DOF carries all three links and Simbody's
+    // articulated inertias overflow: an error for the file, not an exception. The compiler's
+    // ranges keep a file from getting here (Inertia within 1e9 kg m^2, CenterOfMass within
+    // 1e4 m); makeSimulation still refuses a Model built in code.
+    model::Model chain = threeLink(0.1, 0.1, 0.1);
+    for (int k = 1; k <= 3; ++k) chain.bodies[k].inertia = inertia6(7e307, 7e307, 7e307);
+    chain.file = "c.nmcb";
+    bool built = true;
+    const std::string sum = errorsOf(chain, &built);
+    EXPECT_FALSE(built);
+    EXPECT_NE(sum.find("c.nmcb: error: the multibody system cannot be built"), std::string::npos)
+        << sum;
 }
 
 TEST(MakeSimulation, ADegenerateAxisIsAnErrorNotAnException) {
@@ -141,5 +149,5 @@ TEST(SimulatorSettings, RunsThatDoNotFitInMemoryAreRefusedBeforeTheyStart) {
     s.outputInterval = 0.01;
     EXPECT_EQ(Simulator(s).checkSettings(*sim), "");
     s.maxSampleMemory = 1000;
-    EXPECT_NE(Simulator(s).checkSettings(*sim).find("at least"), std::string::npos);
+    EXPECT_NE(Simulator(s).checkSettings(*sim).find("a duration of at most"), std::string::npos);
 }

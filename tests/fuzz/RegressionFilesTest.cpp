@@ -79,19 +79,36 @@ TEST(RegressionFiles, TheCrashesOfIssue12GiveTheirErrors) {
         const char* words;
     };
     const Expect expected[] = {
-        {"infeasible_mehrotra_restoration.nmcb", "equilibrate", 1, "Infeasible: the muscles cannot hold"},
-        {"singular_mass_matrix.nmcb", "check", 1, "'link1rz' (rotation of body 'link1') moves no inertia"},
-        {"center_of_mass_1e200.nmcb", "inspect", 1, "body 'link1'"},
-        {"center_of_mass_1e200.nmcb", "equilibrate", 1, "body 'link1'"},
+        {"infeasible_mehrotra_restoration.nmcb", "equilibrate", 1,
+         "Infeasible: the muscles cannot hold"},
+        {"singular_mass_matrix.nmcb", "check", 1,
+         "'link1rz' (rotation of body 'link1') moves no inertia"},
+        {"center_of_mass_1e200.nmcb", "inspect", 1, "CenterOfMass"},
+        {"center_of_mass_1e200.nmcb", "equilibrate", 1, "CenterOfMass"},
+        {"axis_1e200.nmcb", "check", 1, "Axis"},
+        {"axis_1e200.nmcb", "simulate", 1, "Axis"},
         {"latin1_body_name.nmcb", "check --json", 1, "not valid UTF-8"},
-        {"output_interval_1e-9.nmcb", "simulate", 1, "GiB of memory"},
-        {"simulation_duration_1e300.nmcb", "simulate", 1, "samples"},
-        {"mismatched_end_tag.nmcb", "check", 1, "an end tag does not match the open element <Mass>"},
+        {"output_interval_1e-9.nmcb", "simulate", 1, "OutputInterval"},
+        {"simulation_duration_1e300.nmcb", "simulate", 1, "SimulationDuration"},
+        {"mismatched_end_tag.nmcb", "check", 1,
+         "an end tag does not match the open element <Mass>"},
     };
     for (const Expect& e : expected) {
         const CliResult r = runSinew(std::string(e.command) + " " + quoted(dir / e.file));
         EXPECT_EQ(r.exitCode, e.exitCode) << e.file << " " << e.command << "\n" << r.out;
         EXPECT_NE(r.out.find(e.words), std::string::npos) << e.file << " " << e.command << "\n" << r.out;
+    }
+}
+
+TEST(RegressionFiles, RunsThatDoNotFitInMemoryAreRefusedFromTheCommandLineToo) {
+    // --duration 1e300 said "completed, 0 s simulated" (a float-to-long overflow), and
+    // --interval 1e-9 ran for hours.
+    for (const char* args : {"--duration 1e300", "--duration 0.1 --interval 1e-9"}) {
+        const CliResult r =
+            runSinew(std::string("simulate ") + args + " " + SINEW_MODELS "/pendulum.nmcb");
+        EXPECT_EQ(r.exitCode, 1) << args << "\n" << r.out;
+        EXPECT_NE(r.out.find("samples"), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find("GiB of memory"), std::string::npos) << r.out;
     }
 }
 

@@ -2,6 +2,7 @@
 // well-formed XML: every refusal with its line and words a user can act on.
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -80,6 +81,12 @@ TEST(TextInput, DevZeroIsRefusedAtOnce) {
 
 TEST(TextInput, TheSizeLimitCountsWhatIsReadNotWhatTheFileClaims) {
     // A pipe claims size 0; the limit still holds.
+    // The reader stops early, so the writer's next write fails with EPIPE: ignore SIGPIPE
+    // meanwhile, or it would end the test program.
+    struct sigaction ignore {
+    }, previous{};
+    ignore.sa_handler = SIG_IGN;
+    ASSERT_EQ(::sigaction(SIGPIPE, &ignore, &previous), 0);
     int fds[2];
     ASSERT_EQ(::pipe(fds), 0);
     std::thread writer([w = fds[1]] {
@@ -93,6 +100,7 @@ TEST(TextInput, TheSizeLimitCountsWhatIsReadNotWhatTheFileClaims) {
                                             nullptr, /*maxBytes=*/100000);
     ::close(fds[0]);
     writer.join();
+    ::sigaction(SIGPIPE, &previous, nullptr);
     EXPECT_FALSE(ok);
     EXPECT_NE(error.find("larger than"), std::string::npos) << error;
     // A regular file over the limit is refused from its size, before reading.
@@ -151,8 +159,9 @@ TEST(DocumentLoad, CharacterReferencesToNonCharactersAreRefused) {
     for (const char* ref : {"&#xD800;", "&#1;", "&#0;", "&#xFFFE;", "&#x110000;", "&#99999999999;"}) {
         const LoadError e = loadError(std::string("<NeuromechanicFile>\n<Bodies>\n<RigidBody Name=\"a") +
                                       ref + "\"/>\n</Bodies>\n</NeuromechanicFile>");
+        // Columns count from 1, as editors do: the '&' is the 19th character of line 3.
         EXPECT_EQ(e.line, 3) << ref;
-        EXPECT_NE(e.message.find(std::string("the character reference ") + ref + " at column 18"),
+        EXPECT_NE(e.message.find(std::string("the character reference ") + ref + " at column 19"),
                   std::string::npos)
             << e.message;
     }
@@ -177,8 +186,12 @@ TEST(DocumentLoad, XmlErrorsAreInTheUsersWords) {
         {"<NeuromechanicFile>\n<Mass x=1>2</Mass>\n</NeuromechanicFile>", 2,
          "an attribute of <Mass> is malformed"},
         {"<NeuromechanicFile>\n<Mass\n</NeuromechanicFile>", 2, "a tag is malformed"},
-        {"<NeuromechanicFile>\n<!-- unclosed\n</NeuromechanicFile>", 2, "a comment <!-- is not closed"},
-        {"<NeuromechanicFile>\n<Bodies>\n", 3, "the file ends before every element is closed"},
+        {"<NeuromechanicFile>\n<!-- unclosed\n</NeuromechanicFile>", 2,
+         "a comment <!-- is not closed"},
+        // The line of the innermost element left open, where its end tag is missing.
+        {"<NeuromechanicFile>\n<Bodies>\n", 2, "the file ends before every element is closed"},
+        {"<NeuromechanicFile>\n<Bodies>\n<RigidBody>\n\n", 3,
+         "the element that starts on this line"},
         {"<NeuromechanicFile/>\ntrailing words", 2, "text outside the root element"},
         {"", 0, "the file is empty"},
         {"<NeuromechanicFile/>\n<Second/>", 2, "a second top-level element <Second>"},
@@ -188,6 +201,8 @@ TEST(DocumentLoad, XmlErrorsAreInTheUsersWords) {
         EXPECT_EQ(e.message.rfind("malformed XML: ", 0), 0u) << e.message;
         EXPECT_NE(e.message.find(c.words), std::string::npos) << c.text << "\n -> " << e.message;
         EXPECT_EQ(e.message.find("ErrorID"), std::string::npos) << e.message;
-        if (c.line) EXPECT_EQ(e.line, c.line) << c.text << "\n -> " << e.message;
+        if (c.line) {
+            EXPECT_EQ(e.line, c.line) << c.text << "\n -> " << e.message;
+        }
     }
 }
