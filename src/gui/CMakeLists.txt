@@ -5,6 +5,9 @@ sinew_layer(sinew_gui)
 target_link_libraries(sinew_gui
   PUBLIC sinew_model sinew_dynamics sinew_analysis sinew_render Qt6::Widgets Qt6::Charts nlohmann_json::nlohmann_json)
 
+# Help -> Sinew Guide opens the docs of the sources this build came from (or an installed copy).
+target_compile_definitions(sinew_gui PRIVATE SINEW_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
+
 add_executable(sinew-gui app/main.cpp)
 target_compile_options(sinew-gui PRIVATE ${SINEW_WARNINGS})
 target_link_libraries(sinew-gui PRIVATE sinew_gui)

@@ -153,9 +153,16 @@ void EquilibrationEditor::typeChosen(int index) {
 void EquilibrationEditor::itemChanged(QTableWidgetItem* item) {
     if (updating_) return;
     bool ok = false;
-    const double v = item->text().trimmed().toDouble(&ok);
+    const QString text = item->text().trimmed();
+    const double v = text.toDouble(&ok);
     if (!ok || !std::isfinite(v)) {
-        refresh();  // not a number: back to the Document's value
+        // Said, as the tree says it, and the Document's value comes back.
+        const Column column = static_cast<Column>(item->column());
+        const QString neuron = table_->item(item->row(), NeuronColumn)->text();
+        refresh();
+        session_->refuseEdit(tr("Set %1 of %2").arg(QString::fromLatin1(columnTag(column)), neuron),
+                             tr("'%1' is not a number: %2 takes a finite number (neuron output units)")
+                                 .arg(text, table_->horizontalHeaderItem(column)->text()));
         return;
     }
     setValue(item->row(), static_cast<Column>(item->column()), v);

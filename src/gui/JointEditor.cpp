@@ -6,10 +6,12 @@
 #include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QMouseEvent>
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSlider>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 #include "ModelSession.h"
@@ -22,6 +24,43 @@ namespace {
 constexpr double kDegree = 3.14159265358979323846 / 180.0;
 // Slider ticks per display unit: 0.1 degree, or 1 mm for a translation in metres.
 constexpr double kRotationTicks = 10, kTranslationTicks = 1000;
+constexpr int kFine = 10;  // Shift+drag moves the slider this many times slower
+
+// A slider that Shift+drag moves kFine times slower than the mouse, for fine angles.
+class FineSlider : public QSlider {
+public:
+    using QSlider::QSlider;
+
+protected:
+    void mousePressEvent(QMouseEvent* e) override {
+        if (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ShiftModifier)) {
+            fine_ = true;
+            pressX_ = e->position().x();
+            pressValue_ = value();
+            setSliderDown(true);
+            e->accept();
+            return;
+        }
+        QSlider::mousePressEvent(e);
+    }
+    void mouseMoveEvent(QMouseEvent* e) override {
+        if (!fine_) return QSlider::mouseMoveEvent(e);
+        const double ticksPerPixel = static_cast<double>(maximum() - minimum()) / std::max(1, width());
+        setValue(pressValue_ + static_cast<int>(std::lround((e->position().x() - pressX_) * ticksPerPixel / kFine)));
+        e->accept();
+    }
+    void mouseReleaseEvent(QMouseEvent* e) override {
+        if (!fine_) return QSlider::mouseReleaseEvent(e);
+        fine_ = false;
+        setSliderDown(false);
+        e->accept();
+    }
+
+private:
+    bool fine_ = false;
+    double pressX_ = 0;
+    int pressValue_ = 0;
+};
 
 }  // namespace
 
@@ -114,15 +153,22 @@ void JointEditor::rebuildRows() {
             r.label = new QLabel(r.name, rowsBox_);
             r.label->setToolTip(tr("%1 of %2").arg(r.rotation ? tr("Rotation") : tr("Translation"),
                                                    QString::fromStdString(m->bodies[ref.body].name)));
-            r.slider = new QSlider(Qt::Horizontal, rowsBox_);
+            r.slider = new FineSlider(Qt::Horizontal, rowsBox_);
+            r.slider->setMinimumWidth(90);
             r.slider->setObjectName(r.name + QStringLiteral("Slider"));
             r.spin = new QDoubleSpinBox(rowsBox_);
             r.spin->setObjectName(r.name + QStringLiteral("SpinBox"));
             r.spin->setKeyboardTracking(false);
             if (r.rotation) {
+                // The slider shows the angle within one turn (a fall can wind a joint round
+                // many times; the spin box shows the whole angle) and moves it from there.
                 r.slider->setRange(static_cast<int>(-180 * kRotationTicks),
                                    static_cast<int>(180 * kRotationTicks));
-                r.spin->setRange(-3600, 3600);
+                r.slider->setPageStep(static_cast<int>(10 * kRotationTicks));
+                r.slider->setToolTip(tr("The angle within one turn; drag to turn the joint (Shift+drag: %1 times "
+                                        "finer), or use the arrow keys (0.1°) and Page Up/Down (10°)")
+                                         .arg(kFine));
+                r.spin->setRange(-99999.99, 99999.99);
                 r.spin->setDecimals(2);
                 r.spin->setSuffix(QStringLiteral("°"));
             } else {
@@ -140,10 +186,18 @@ void JointEditor::rebuildRows() {
             grid_->addWidget(r.spin, row, 2);
             grid_->addWidget(r.lock, row, 3);
             connect(r.slider, &QSlider::valueChanged, this, [this, row](int v) {
-                // A drag is one undo step: its edits merge while the slider is held.
-                if (!updating_)
-                    setPosition(row, v / (rows_[row].rotation ? kRotationTicks : kTranslationTicks),
-                                rows_[row].slider->isSliderDown());
+                // A drag is one undo step: its edits merge while the slider is held. The
+                // slider moves the value by as much as itself (a rotation's slider shows it
+                // within one turn).
+                Row& rr = rows_[row];
+                const double ticks = rr.rotation ? kRotationTicks : kTranslationTicks;
+                const double moved = (v - rr.sliderShown) / ticks;
+                rr.sliderShown = v;
+                if (updating_) return;
+                const std::vector<double>& q = session_->positions();
+                const double now = row < static_cast<int>(q.size()) ? q[row] / (rr.rotation ? kDegree : 1.0)
+                                                                    : rr.spin->value();
+                setPosition(row, now + moved, rr.slider->isSliderDown());
             });
             connect(r.slider, &QSlider::sliderPressed, this, [this] { ++drag_; });
             connect(r.spin, &QDoubleSpinBox::valueChanged, this, [this, row](double v) {
@@ -194,8 +248,14 @@ void JointEditor::refresh() {
         const double value = i < q.size() ? q[i] : d.position;
         const double display = r.rotation ? value / kDegree : value;
         r.spin->setValue(display);
-        r.slider->setValue(static_cast<int>(std::lround(
-            display * (r.rotation ? kRotationTicks : kTranslationTicks))));
+        if (r.rotation) {
+            r.slider->setValue(static_cast<int>(std::lround(std::remainder(display, 360.0) * kRotationTicks)));
+        } else {  // a translation beyond the slider's range widens it
+            const int reach = static_cast<int>(std::ceil(std::max(1.0, std::abs(display) * 1.25)) * kTranslationTicks);
+            if (reach > r.slider->maximum()) r.slider->setRange(-reach, reach);
+            r.slider->setValue(static_cast<int>(std::lround(display * kTranslationTicks)));
+        }
+        r.sliderShown = r.slider->value();
         r.lock->setChecked(d.locked);
         if (!d.locked) r.keep = false;
         const bool visible = showLocked_->isChecked() || !d.locked || r.keep;

@@ -51,6 +51,7 @@ private:
         QDoubleSpinBox* spin = nullptr;
         QCheckBox* lock = nullptr;
         bool keep = false;  // locked here: stays visible while locked DOFs are hidden
+        int sliderShown = 0;  // the slider's value as last set or seen (moves are relative)
     };
     void rebuildRows();
     void refresh();

@@ -15,6 +15,7 @@ class QMenu;
 class QProgressBar;
 class QSlider;
 class QToolBar;
+class QUrl;
 class QDockWidget;
 
 namespace sinew::gui {
@@ -79,6 +80,13 @@ public:
     bool applyDofSetting(const QString& text, QString* error = nullptr);
     bool exportResults(const QString& path, QString* error = nullptr);
     QStringList recentFiles() const;
+    // Help: a page of the docs folder ("gui.md"), as a file URL (empty when not installed),
+    // and opening it with the desktop's program for it.
+    static QUrl guideUrl(const QString& page);
+    // Where a dialog of that size goes so it does not cover the view (all global pixels):
+    // right of it, else left of it, else below it, within the screen's room.
+    static QPoint placeBeside(const QRect& view, const QSize& dialog, const QRect& room);
+    bool openGuide(const QString& page);
 
     // View -> Reset Layout: every dock and toolbar back in its place, at its default size.
     void resetLayout();
@@ -116,6 +124,8 @@ private:
     void exportScreenshotDialog();
     void exportResultsDialog();
     void showPreferences();
+    // Moves a dialog that changes the view live next to it, not over it.
+    void placeBesideView(QWidget* dialog) const;
     void showAbout();
     void durationEdited();
     void integratorEdited();

@@ -57,10 +57,12 @@ QString ModelSession::displayName() const {
     return path.isEmpty() ? tr("untitled") : QFileInfo(path).fileName();
 }
 
-bool ModelSession::open(const QString& path, const std::function<bool()>& mayReplace) {
+bool ModelSession::open(const QString& path, const std::function<bool()>& mayReplace, QString* error) {
+    if (error) error->clear();
     model::LoadedModel loaded = model::loadModel(path.toStdString());
     const QString diagnostics = formatDiagnostics(loaded.compiled.diagnostics);
     if (!loaded.compiled.ok() || !loaded.document) {
+        if (error) *error = formatDiagnostics(loaded.compiled.diagnostics, /*errorsOnly=*/true);
         QString text = diagnostics;
         if (!text.isEmpty()) text += '\n';
         text += tr("%1: %2 error(s), %3 warning(s); not opened%4")
@@ -75,8 +77,9 @@ bool ModelSession::open(const QString& path, const std::function<bool()>& mayRep
     try {
         sim = std::make_unique<dynamics::Simulation>(*loaded.compiled.model);
     } catch (const std::exception& e) {
-        emit logMessage(tr("%1: error: the simulation cannot be built: %2; not opened")
-                            .arg(path, QString::fromUtf8(e.what())));
+        const QString why = tr("%1: error: the simulation cannot be built: %2").arg(path, QString::fromUtf8(e.what()));
+        if (error) *error = why;
+        emit logMessage(why + tr("; not opened"));
         return false;
     }
     if (mayReplace && !mayReplace()) return false;

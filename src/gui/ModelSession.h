@@ -46,7 +46,9 @@ public:
     // the current model open (returns false). `mayReplace` (optional) is asked once the file
     // has loaded, before it replaces the current model (e.g. about unsaved changes); false
     // keeps the current model.
-    bool open(const QString& path, const std::function<bool()>& mayReplace = {});
+    // *error (optional) receives the diagnostics of a file that failed ("" when the user
+    // declined the replacement).
+    bool open(const QString& path, const std::function<bool()>& mayReplace = {}, QString* error = nullptr);
     // Writes the Document atomically to path (empty: the current file). Marks it unmodified.
     bool save(const QString& path, QString* error);
     void close();

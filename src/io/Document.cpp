@@ -17,6 +17,32 @@ namespace sinew::io {
 namespace {
 constexpr std::uintmax_t kMaxFileBytes = 256u * 1024u * 1024u;
 
+// tinyxml2's error in the user's words ("Error=XML_ERROR_PARSING_TEXT ErrorID=8 ..." is the
+// parser's), with the element or text it names when it names one. The line is reported apart.
+std::string plainXmlError(tinyxml2::XMLError rc, const char* detailText) {
+    std::string detail = detailText ? detailText : "";
+    const auto colon = detail.find(": ");  // "Error=... Line number=3: XMLElement name=Mass"
+    detail = colon == std::string::npos ? std::string() : detail.substr(colon + 2);
+    std::string what;
+    switch (rc) {
+        case tinyxml2::XML_ERROR_PARSING_ELEMENT: what = "a tag is not closed or is malformed"; break;
+        case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE: what = "an attribute is not written name=\"value\""; break;
+        case tinyxml2::XML_ERROR_PARSING_TEXT:
+            what = "the text of an element is not closed by its end tag (or holds a stray '<')";
+            break;
+        case tinyxml2::XML_ERROR_PARSING_CDATA: what = "a <![CDATA[ section is not closed"; break;
+        case tinyxml2::XML_ERROR_PARSING_COMMENT: what = "a comment <!-- is not closed by -->"; break;
+        case tinyxml2::XML_ERROR_PARSING_DECLARATION: what = "the <?xml ...?> declaration is malformed"; break;
+        case tinyxml2::XML_ERROR_PARSING_UNKNOWN: what = "a <!...> tag is malformed"; break;
+        case tinyxml2::XML_ERROR_EMPTY_DOCUMENT: what = "the file holds no XML element (is it empty?)"; break;
+        case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT: what = "an end tag does not match the element it closes"; break;
+        default: what = "the file is not well-formed XML (a stray '<' or '&', or a tag left open?)"; break;
+    }
+    if (detail.rfind("XMLElement name=", 0) == 0) what += " (<" + detail.substr(16) + ">)";
+    else if (detail.rfind("XMLText value=", 0) == 0) what += " (near \"" + detail.substr(14, 40) + "\")";
+    return what;
+}
+
 std::unique_ptr<tinyxml2::XMLDocument> newXml() {
     // Whitespace preserved so that text values (matrices of numbers) come back unchanged.
     return std::make_unique<tinyxml2::XMLDocument>(true, tinyxml2::PRESERVE_WHITESPACE);
@@ -168,8 +194,7 @@ bool Document::loadString(const std::string& text, const std::string& path, Load
     if (rc != tinyxml2::XML_SUCCESS) {
         if (error) {
             error->line = xml_->ErrorLineNum();
-            std::string msg = "malformed XML: ";
-            msg += xml_->ErrorStr() ? xml_->ErrorStr() : tinyxml2::XMLDocument::ErrorIDToName(rc);
+            std::string msg = "malformed XML: " + plainXmlError(rc, xml_->ErrorStr());
             if (rc == tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED)
                 msg = "malformed XML: elements nested deeper than " +
                       std::to_string(TINYXML2_MAX_ELEMENT_DEPTH) + " levels";

@@ -5,6 +5,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QPushButton>
+#include <QSlider>
 #include <QRegularExpression>
 #include <QStatusBar>
 #include <QTableWidget>
@@ -186,6 +187,51 @@ private slots:
         const QString status = w->statusBar()->currentMessage();
         QVERIFY2(status.startsWith(QStringLiteral("Not equilibrated. Infeasible: the muscles cannot hold")), qPrintable(status));
         QVERIFY(!status.contains(QStringLiteral("nfeasible: Infeasible")));
+    }
+
+    void editorRefusesTextAloud() {
+        TestWindow w = openWindow();
+        EquilibrationEditor* e = w->equilibrationEditor();
+        const int row = e->findNeuron("NeuronLink2A");
+        const int edits = w->session()->undoStack()->count();
+        e->table()->item(row, EquilibrationEditor::CCostColumn)->setText("abc");
+        QCOMPARE(w.prompts->errors.size(), 1);
+        QVERIFY2(w.prompts->errors[0].contains("'abc' is not a number"), qPrintable(w.prompts->errors[0]));
+        QVERIFY(w.prompts->errors[0].contains("EqCCost of NeuronLink2A"));
+        QCOMPARE(e->table()->item(row, EquilibrationEditor::CCostColumn)->text(), QStringLiteral("0"));
+        QCOMPARE(w->session()->undoStack()->count(), edits);
+    }
+
+    void sliderTurnsAJointFromWhereItIs() {
+        TestWindow w = openWindow();
+        JointEditor* j = w->jointEditor();
+        const int row = j->findDof("link2rz");
+        QSlider* slider = j->slider(row);
+        // A joint wound round many times: the spin box shows it all, the slider within a turn.
+        QVERIFY(w->applyDofSetting("link2rz=2665deg"));
+        QCOMPARE(j->spinBox(row)->value(), 2665.0);
+        QCOMPARE(slider->value(), 1450);  // 2665 - 7 * 360 = 145 degrees
+        // Moving the slider turns the joint by as much, from where it is.
+        slider->setValue(1500);
+        const auto* m = w->session()->model();
+        QVERIFY(std::abs(m->dof(*m->findDof("link2rz")).position - 2670 * kDegree) < 1e-9);
+        QCOMPARE(slider->value(), 1500);
+        // Shift+drag is ten times finer than a plain drag.
+        QVERIFY(w->applyDofSetting("link2rz=0deg"));
+        slider->show();
+        const QPoint handle(slider->width() / 2, slider->height() / 2);
+        QTest::mousePress(slider, Qt::LeftButton, Qt::ShiftModifier, handle);
+        QTest::mouseMove(slider, handle + QPoint(40, 0));
+        QTest::mouseRelease(slider, Qt::LeftButton, Qt::ShiftModifier, handle + QPoint(40, 0));
+        m = w->session()->model();
+        const double fine = m->dof(*m->findDof("link2rz")).position / kDegree;
+        const double plain = 40.0 * 360 / slider->width();  // what a plain 40 px drag would do
+        QVERIFY2(fine > 0 && std::abs(fine - plain / 10) < 0.2,
+                 qPrintable(QStringLiteral("%1 degrees for a 40 px Shift+drag (plain: %2)").arg(fine).arg(plain)));
+        QCOMPARE(QString(w->action("Undo")->text()).remove('&'), QStringLiteral("Undo Set link2rz"));
+        w->action("Undo")->trigger();  // one drag, one step
+        m = w->session()->model();
+        QCOMPARE(m->dof(*m->findDof("link2rz")).position, 0.0);
     }
 
     void equilibrationEditorSetsCosts() {

@@ -8,10 +8,17 @@
 #include <QImage>
 #include <QRegularExpression>
 #include <QProcess>
+#include <QDesktopServices>
+#include <QMenu>
+#include <QComboBox>
+#include <QLineEdit>
+#include <QUrl>
+#include <QSortFilterProxyModel>
 #include <QTemporaryDir>
 #include <QTest>
 
 #include "GuiTestSupport.h"
+#include "JointEditor.h"
 #include "LogDock.h"
 #include "MainWindow.h"
 #include "ModelSession.h"
@@ -39,6 +46,15 @@ QString writeVariant(const QTemporaryDir& dir, const QString& name, const QStrin
 }
 
 }  // namespace
+
+// Receives the URLs QDesktopServices would open.
+class UrlCatcher : public QObject {
+    Q_OBJECT
+public:
+    QList<QUrl> urls;
+public slots:
+    void open(const QUrl& url) { urls << url; }
+};
 
 class FilesTest : public QObject {
     Q_OBJECT
@@ -71,6 +87,82 @@ private slots:
         QVERIFY(!w->openFile(junk.fileName()));
         QVERIFY(w->log()->text().contains("malformed XML"));
         QCOMPARE(w->session()->filePath(), modelPath());
+        // Said to the user, in words and with the line, not only in the log.
+        QCOMPARE(w.prompts->errors.size(), 2);
+        QVERIFY2(w.prompts->errors[0].contains("'eighty' is not a finite number"), qPrintable(w.prompts->errors[0]));
+        QVERIFY(w.prompts->errors[0].contains("stays open"));
+        const QString xml = w.prompts->errors[1];
+        QVERIFY2(xml.contains(QRegularExpression("junk\\.nmcb:1: error: malformed XML: an end tag does not match "
+                                                 "the element it closes \\(<Bodies>\\)")),
+                 qPrintable(xml));
+        QVERIFY(!xml.contains("XML_ERROR"));
+    }
+
+    void recentFileThatFailsLeavesTheListAndNamesShowFolders() {
+        QTemporaryDir dir;
+        const QString other = writeVariant(dir, "three_link_pendulum_muscles.nmcb", "<MaxForce>80</MaxForce>",
+                                           "<MaxForce>70</MaxForce>");
+        TestWindow w = openWindow();
+        QVERIFY(w->openFile(other));
+        QVERIFY(w->openFile(modelPath()));
+        QCOMPARE(w->recentFiles().size(), 2);
+        // Two files of one name: the menu tells them apart by their folders.
+        auto* recent = w->findChild<QMenu*>();
+        QStringList texts;
+        for (QMenu* m : w->findChildren<QMenu*>())
+            if (m->title().contains("Recent"))
+                for (QAction* a : m->actions()) texts << a->text();
+        QVERIFY2(texts.size() >= 2 && texts[0] != texts[1], qPrintable(texts.join(" | ")));
+        QVERIFY(texts[0].contains(QFileInfo(modelPath()).absoluteDir().dirName()));
+        QVERIFY(texts[1].contains(QFileInfo(other).absoluteDir().dirName()));
+        Q_UNUSED(recent);
+        // The other one breaks; opening it from the menu says why and takes it off the list.
+        QFile f(other);
+        QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+        f.write("not xml at all <");
+        f.close();
+        for (QMenu* m : w->findChildren<QMenu*>())
+            if (m->title().contains("Recent")) m->actions().value(1)->trigger();
+        QCOMPARE(w.prompts->errors.size(), 1);
+        QVERIFY(w.prompts->errors[0].contains("removed from File → Open Recent"));
+        QCOMPARE(w->recentFiles(), QStringList{QFileInfo(modelPath()).absoluteFilePath()});
+    }
+
+    void anotherFileStartsClean() {
+        TestWindow w = openWindow();
+        w->modelTree()->searchBox()->setText("Mass");
+        w->jointEditor()->postureBox()->setCurrentText("bent");
+        QVERIFY(w->openFile(modelPath("three_link_pendulum.nmcb")));
+        QCOMPARE(w->modelTree()->searchBox()->text(), QString());
+        QCOMPARE(w->jointEditor()->postureBox()->currentText(), QString());
+        QVERIFY(w->modelTree()->proxyModel()->rowCount() > 0);
+    }
+
+    void guideAndDialogsBesideTheView() {
+        TestWindow w = openWindow();
+        // Help -> Sinew Guide opens docs/gui.md with the desktop's program (F1).
+        const QUrl url = MainWindow::guideUrl("gui.md");
+        QVERIFY(url.isLocalFile());
+        QVERIFY(QFileInfo::exists(url.toLocalFile()));
+        UrlCatcher catcher;
+        QDesktopServices::setUrlHandler("file", &catcher, "open");
+        QVERIFY(w->action("Guide"));
+        QCOMPARE(w->action("Guide")->shortcut(), QKeySequence(QKeySequence::HelpContents));
+        w->action("Guide")->trigger();
+        QDesktopServices::unsetUrlHandler("file");
+        QCOMPARE(catcher.urls, QList<QUrl>{url});
+        QVERIFY(w.prompts->errors.isEmpty());
+        // A live dialog goes beside the view, not over it.
+        const QRect screen(0, 0, 1920, 1080), view(330, 100, 600, 500);
+        const QSize dialog(500, 600);
+        const QRect right(MainWindow::placeBeside(view, dialog, screen), dialog);
+        QVERIFY(!right.intersects(view) && screen.contains(right));
+        QVERIFY(right.left() > view.right());
+        const QRect left(MainWindow::placeBeside(QRect(1000, 100, 800, 500), dialog, screen), dialog);
+        QVERIFY(!left.intersects(QRect(1000, 100, 800, 500)) && screen.contains(left));
+        const QRect below(MainWindow::placeBeside(QRect(100, 50, 1700, 400), dialog, screen), dialog);
+        QVERIFY(screen.contains(below));
+        QVERIFY(below.top() > 400);
     }
 
     void unsavedChangesAreAskedAbout() {
