@@ -9,6 +9,7 @@
 namespace sinew::model {
 
 using tinyxml2::XMLElement;
+using tinyxml2::XMLNode;
 
 namespace {
 
@@ -295,6 +296,402 @@ bool storePosture(io::Document& doc, const std::string& name, const std::vector<
         any = true;
     }
     return any;
+}
+
+// ---------------------------------------------------------------------------------------
+// Building a model
+
+namespace {
+
+// The seed tutorial's force curves (its <Functions>, copied verbatim), for a new muscle in a
+// file that has none.
+struct TutorialCurve {
+    const char* name;
+    const char* points;  // x y pairs, one a line
+};
+const TutorialCurve kTutorialCurves[] = {
+    {"activeforcelengthcurve",
+        "-5. 0.\n0. 0.\n4.01E-1 0.\n4.02E-1 0.\n4.035E-1 0.\n"
+        "5.2725E-1 2.2667E-1\n6.2875E-1 6.3667E-1\n7.1875E-1 8.5667E-1\n"
+        "8.6125E-1 9.5E-1\n1.045 9.9333E-1\n1.2175 7.7E-1\n1.4387 2.4667E-1\n"
+        "1.6187 0.\n1.62 0.\n1.621 0.\n2.2 0.\n5. 0.\n"},
+    {"passiveforcelengthcurve",
+        "-5. 0.\n9.98E-1 0.\n9.99E-1 0.\n1. 0.\n1.1 3.5E-2\n1.2 1.2E-1\n"
+        "1.3 2.6E-1\n1.4 5.5E-1\n1.5 1.17\n1.6 2.\n1.601 2.\n1.602 2.\n5. 2.\n"},
+    {"velocityforcecurve",
+        "-1. 0.\n-9.5E-1 1.0417E-2\n-9.E-1 2.1739E-2\n-8.5E-1 3.4091E-2\n"
+        "-8.E-1 4.7619E-2\n-7.5E-1 6.25E-2\n-7.E-1 7.8947E-2\n"
+        "-6.5E-1 9.7222E-2\n-6.E-1 1.1765E-1\n-5.5E-1 1.4062E-1\n"
+        "-5.E-1 1.6667E-1\n-4.5E-1 1.9643E-1\n-4.E-1 2.3077E-1\n"
+        "-3.5E-1 2.7083E-1\n-3.E-1 3.1818E-1\n-2.5E-1 3.75E-1\n"
+        "-2.E-1 4.4444E-1\n-1.5E-1 5.3125E-1\n-1.E-1 6.4286E-1\n"
+        "-5.E-2 7.9167E-1\n0. 1.\n5.E-2 1.482\n1.E-1 1.6016\n1.5E-1 1.6558\n"
+        "2.E-1 1.6867\n2.5E-1 1.7068\n3.E-1 1.7208\n3.5E-1 1.7311\n"
+        "4.E-1 1.7391\n4.5E-1 1.7454\n5.E-1 1.7505\n5.5E-1 1.7547\n"
+        "6.E-1 1.7583\n6.5E-1 1.7614\n7.E-1 1.764\n7.5E-1 1.7663\n8.E-1 1.7683\n"
+        "8.5E-1 1.7701\n9.E-1 1.7717\n9.5E-1 1.7732\n1. 1.7745\n"},
+};
+
+// Root sections in the order the shipped files use, for a section a file lacks.
+const char* const kSectionOrder[] = {"Functions", "Parameters", "Bodies", "Environment", "Muscles", "Neurons"};
+
+XMLElement* section(io::Document& doc, const char* tag) {
+    XMLElement* root = doc.root();
+    if (!root) return nullptr;
+    if (auto* s = io::firstChild(root, tag)) return s;
+    // Before the first existing section that comes after it.
+    bool after = false;
+    XMLElement* before = nullptr;
+    for (const char* t : kSectionOrder) {
+        if (io::equalsIgnoreCase(t, tag)) {
+            after = true;
+            continue;
+        }
+        if (after && !before) before = io::firstChild(root, t);
+    }
+    XMLElement* e = doc.xml().NewElement(tag);
+    if (!before) return root->InsertEndChild(e)->ToElement();
+    XMLNode* previous = before->PreviousSibling();
+    return (previous ? root->InsertAfterChild(previous, e) : root->InsertFirstChild(e))->ToElement();
+}
+
+// Every element with this tag in the root's sections of that kind (Bodies/RigidBody, ...).
+std::vector<const XMLElement*> allOf(const io::Document& doc, const char* sectionTag, const char* tag) {
+    std::vector<const XMLElement*> out;
+    if (!doc.root()) return out;
+    for (const auto* sec : io::children(doc.root(), sectionTag))
+        for (const auto* e : io::children(sec, tag)) out.push_back(e);
+    return out;
+}
+
+std::vector<const XMLElement*> allDofs(const io::Document& doc) {
+    std::vector<const XMLElement*> out;
+    for (const auto* b : allOf(doc, "Bodies", "RigidBody"))
+        for (const auto* d : io::children(b, "DegreeOfFreedom")) out.push_back(d);
+    return out;
+}
+
+// The kind an element tag names, for messages and uniqueness.
+std::vector<const XMLElement*> sameKind(const io::Document& doc, const char* tag) {
+    if (io::equalsIgnoreCase(tag, "RigidBody")) return allOf(doc, "Bodies", "RigidBody");
+    if (io::equalsIgnoreCase(tag, "DegreeOfFreedom")) return allDofs(doc);
+    if (io::equalsIgnoreCase(tag, "Muscle")) return allOf(doc, "Muscles", "Muscle");
+    if (io::equalsIgnoreCase(tag, "Neuron")) return allOf(doc, "Neurons", "Neuron");
+    if (io::equalsIgnoreCase(tag, "Spline")) return allOf(doc, "Functions", "Spline");
+    return {};
+}
+
+bool taken(const io::Document& doc, const char* tag, const std::string& name) {
+    if (io::equalsIgnoreCase(tag, "RigidBody") && io::equalsIgnoreCase(name, "ground")) return true;
+    for (const auto* e : sameKind(doc, tag))
+        if (io::equalsIgnoreCase(io::nameOf(e), name)) return true;
+    return false;
+}
+
+bool fail(std::string* error, const std::string& message) {
+    if (error) *error = message;
+    return false;
+}
+
+XMLElement* refuse(std::string* error, const std::string& message) {
+    fail(error, message);
+    return nullptr;
+}
+
+// A name a new element of `kind` (words for messages) may take.
+bool checkNewName(const io::Document& doc, const char* tag, const char* kind, const std::string& name,
+                  std::string* error) {
+    if (!doc.root()) return fail(error, "the document has no <NeuromechanicFile> root");
+    if (name.empty()) return fail(error, std::string("a ") + kind + " needs a name");
+    for (char c : name)
+        if (std::isspace(static_cast<unsigned char>(c)))
+            return fail(error, "'" + name + "': a name cannot hold spaces");
+    if (io::equalsIgnoreCase(tag, "RigidBody") && io::equalsIgnoreCase(name, "ground"))
+        return fail(error, "'ground' is the reserved name of the world frame");
+    if (taken(doc, tag, name)) return fail(error, std::string("there is already a ") + kind + " named '" + name + "'");
+    return true;
+}
+
+bool bodyExists(const io::Document& doc, const std::string& body) {
+    return io::equalsIgnoreCase(body, "ground") || taken(doc, "RigidBody", body);
+}
+
+std::string vectorText(const double* v, int n) {
+    std::string out;
+    for (int i = 0; i < n; ++i) out += (i ? " " : "") + formatNumber(v[i]);
+    return out;
+}
+
+XMLElement* child(XMLElement* parent, const char* tag, const std::string& text) {
+    XMLElement* e = parent->InsertNewChildElement(tag);
+    io::setText(e, text);
+    return e;
+}
+
+XMLElement* findOfKind(io::Document& doc, const char* tag, const std::string& name) {
+    for (const auto* e : sameKind(doc, tag))
+        if (io::equalsIgnoreCase(io::nameOf(e), name)) return const_cast<XMLElement*>(e);
+    return nullptr;
+}
+
+XMLElement* musclePath(XMLElement* muscle) {
+    for (auto* model : io::children(muscle, "Model"))
+        if (auto* path = io::firstChild(model, "MusclePath")) return path;
+    return nullptr;
+}
+
+std::string trimmed(const std::string& s) {
+    const auto a = s.find_first_not_of(" \t\r\n");
+    if (a == std::string::npos) return {};
+    return s.substr(a, s.find_last_not_of(" \t\r\n") - a + 1);
+}
+
+// The named element an element belongs to (itself, or its nearest named ancestor).
+const XMLElement* owner(const XMLElement* e) {
+    for (const XMLNode* n = e; n && n->ToElement(); n = n->Parent())
+        if (!io::nameOf(n->ToElement()).empty()) return n->ToElement();
+    return nullptr;
+}
+
+std::string describe(const XMLElement* e) {
+    const XMLElement* o = owner(e);
+    return o ? std::string(o->Name()) + " " + io::nameOf(o) : std::string(e->Name());
+}
+
+}  // namespace
+
+std::string freeName(const io::Document& doc, const char* tag, const std::string& base) {
+    if (!taken(doc, tag, base)) return base;
+    for (int i = 2;; ++i)
+        if (!taken(doc, tag, base + std::to_string(i))) return base + std::to_string(i);
+}
+
+std::string motorNeuronName(const std::string& muscle) {
+    if (muscle.size() > 6 && io::equalsIgnoreCase(muscle.substr(0, 6), "Muscle")) return "Neuron" + muscle.substr(6);
+    return "Neuron" + muscle;
+}
+
+XMLElement* addBody(io::Document& doc, const BodySpec& spec, std::string* error) {
+    if (!checkNewName(doc, "RigidBody", "body", spec.name, error)) return nullptr;
+    if (!bodyExists(doc, spec.parent))
+        return refuse(error, "there is no body '" + spec.parent + "' to attach '" + spec.name + "' to");
+    XMLElement* b = section(doc, "Bodies")->InsertNewChildElement("RigidBody");
+    b->SetAttribute("Name", spec.name.c_str());
+    child(b, "FrameLocation", vectorText(spec.frameLocation.data(), 3))->SetAttribute("Parent", spec.parent.c_str());
+    child(b, "Mass", formatNumber(spec.mass));
+    child(b, "Inertia", vectorText(spec.inertia.data(), 6));
+    child(b, "CenterOfMass", vectorText(spec.centerOfMass.data(), 3));
+    return b;
+}
+
+XMLElement* addDof(io::Document& doc, const std::string& body, const DofSpec& spec, std::string* error) {
+    if (!checkNewName(doc, "DegreeOfFreedom", "degree of freedom", spec.name, error)) return nullptr;
+    XMLElement* b = findOfKind(doc, "RigidBody", body);
+    if (!b) return refuse(error, "there is no body '" + body + "'");
+    // After the body's last DOF (they act in the listed order), else after its FrameLocation.
+    XMLElement* after = nullptr;
+    for (auto* d : io::children(b, "DegreeOfFreedom")) after = d;
+    if (!after) after = io::firstChild(b, "FrameLocation");
+    XMLElement* d = doc.xml().NewElement("DegreeOfFreedom");
+    if (after) b->InsertAfterChild(after, d);
+    else b->InsertFirstChild(d);
+    d->SetAttribute("Name", spec.name.c_str());
+    d->SetAttribute("Type", spec.rotation ? "Rotation" : "Translation");
+    child(d, "Axis", vectorText(spec.axis.data(), 3));
+    child(d, "State", formatNumber(spec.position) + " 0")->SetAttribute("Type", "Kinematic");
+    child(d, "Locked", spec.locked ? "true" : "false");
+    return d;
+}
+
+XMLElement* addNeuron(io::Document& doc, const NeuronSpec& spec, std::string* error) {
+    if (!checkNewName(doc, "Neuron", "neuron", spec.name, error)) return nullptr;
+    XMLElement* n = section(doc, "Neurons")->InsertNewChildElement("Neuron");
+    n->SetAttribute("Name", spec.name.c_str());
+    child(n, "EqCCost", formatNumber(spec.eqCCost));
+    child(n, "EqBounds", formatNumber(spec.eqLower) + " " + formatNumber(spec.eqUpper));
+    child(n, "OutputBounds", formatNumber(spec.outputLower) + " " + formatNumber(spec.outputUpper));
+    XMLElement* synapse = child(n, "Synapse", formatNumber(spec.synapse) + " 0");
+    synapse->SetAttribute("Name", "synapse1");
+    synapse->SetAttribute("Type", "constant");
+    return n;
+}
+
+XMLElement* addMuscle(io::Document& doc, const MuscleSpec& spec, std::string* error) {
+    if (!checkNewName(doc, "Muscle", "muscle", spec.name, error)) return nullptr;
+    const std::string neuron = spec.neuron.empty() ? motorNeuronName(spec.name) : spec.neuron;
+    for (char c : neuron)
+        if (std::isspace(static_cast<unsigned char>(c)))
+            return refuse(error, "'" + neuron + "': a name cannot hold spaces");
+    for (const auto& p : spec.path)
+        if (!bodyExists(doc, p.body))
+            return refuse(error, "there is no body '" + p.body + "' for a point of '" + spec.name + "'");
+    // The curves: as asked, else the file's, else the tutorial's.
+    std::string curves[3] = {spec.activeForceLength, spec.passiveForceLength, spec.forceVelocity};
+    const auto splines = allOf(doc, "Functions", "Spline");
+    const char* keys[3] = {"active", "passive", "velocity"};
+    bool addTutorial = false;
+    for (int k = 0; k < 3; ++k) {
+        if (!curves[k].empty()) {
+            if (!taken(doc, "Spline", curves[k])) return refuse(error, "there is no spline '" + curves[k] + "'");
+            continue;
+        }
+        for (const auto* sp : splines)
+            if (curves[k].empty() && io::toLower(io::nameOf(sp)).find(keys[k]) != std::string::npos &&
+                (k != 0 || io::toLower(io::nameOf(sp)).find("passive") == std::string::npos))
+                curves[k] = io::nameOf(sp);
+        if (curves[k].empty() && splines.size() >= 3) curves[k] = io::nameOf(splines[k]);
+        if (curves[k].empty()) addTutorial = true;
+    }
+    if (addTutorial) {
+        for (int k = 0; k < 3; ++k) {
+            if (!curves[k].empty()) continue;
+            const TutorialCurve& t = kTutorialCurves[k];
+            const std::string name = freeName(doc, "Spline", t.name);
+            XMLElement* sp = section(doc, "Functions")->InsertNewChildElement("Spline");
+            sp->SetAttribute("Name", name.c_str());
+            sp->SetAttribute("Type", "NaturalCubic");
+            child(sp, "ConstraintA", "0.");
+            child(sp, "ConstraintB", "0.");
+            child(sp, "ControlPoints", std::string("\n") + t.points);
+            curves[k] = name;
+        }
+    }
+    if (!taken(doc, "Neuron", neuron)) {
+        NeuronSpec n;
+        n.name = neuron;
+        addNeuron(doc, n, nullptr);
+    }
+    XMLElement* m = section(doc, "Muscles")->InsertNewChildElement("Muscle");
+    m->SetAttribute("Name", spec.name.c_str());
+    child(m, "MotorNeuron", neuron);
+    child(m, "MaxForce", formatNumber(spec.maxForce));
+    XMLElement* model = m->InsertNewChildElement("Model");
+    model->SetAttribute("Type", "Zajac");
+    child(model, "TendonSlackLength", formatNumber(spec.tendonSlackLength));
+    child(model, "OptimalFiberLength", formatNumber(spec.optimalFiberLength));
+    child(model, "PennationAngle", formatNumber(spec.pennationAngle));
+    child(model, "PassiveDamping", formatNumber(spec.passiveDamping));
+    child(model, "Timescale", formatNumber(spec.timescale));
+    XMLElement* refs = model->InsertNewChildElement("FunctionReferences");
+    child(refs, "ActiveForceLength", curves[0]);
+    child(refs, "PassiveForceLength", curves[1]);
+    child(refs, "ActiveForceVelocity", curves[2]);
+    XMLElement* path = model->InsertNewChildElement("MusclePath");
+    for (const auto& p : spec.path)
+        child(path, "Point", vectorText(p.location.data(), 3))->SetAttribute("Parent", p.body.c_str());
+    return m;
+}
+
+bool insertPathPoint(io::Document& doc, const std::string& muscle, int index, const PathPointSpec& point,
+                     std::string* error) {
+    XMLElement* m = doc.root() ? findOfKind(doc, "Muscle", muscle) : nullptr;
+    if (!m) return fail(error, "there is no muscle '" + muscle + "'");
+    if (!bodyExists(doc, point.body)) return fail(error, "there is no body '" + point.body + "'");
+    XMLElement* path = musclePath(m);
+    if (!path) {
+        XMLElement* model = io::firstChild(m, "Model");
+        if (!model) return fail(error, "muscle '" + muscle + "' has no <Model>");
+        path = model->InsertNewChildElement("MusclePath");
+    }
+    const auto points = io::children(path, "Point");
+    XMLElement* e = doc.xml().NewElement("Point");
+    if (index < 0 || index >= static_cast<int>(points.size())) {
+        path->InsertEndChild(e);
+    } else {
+        XMLNode* previous = points[index]->PreviousSibling();
+        if (previous) path->InsertAfterChild(previous, e);
+        else path->InsertFirstChild(e);
+    }
+    e->SetAttribute("Parent", point.body.c_str());
+    io::setText(e, vectorText(point.location.data(), 3));
+    return true;
+}
+
+bool setPathPoint(io::Document& doc, const std::string& muscle, int index, const PathPointSpec& point,
+                  std::string* error) {
+    XMLElement* m = doc.root() ? findOfKind(doc, "Muscle", muscle) : nullptr;
+    if (!m) return fail(error, "there is no muscle '" + muscle + "'");
+    if (!bodyExists(doc, point.body)) return fail(error, "there is no body '" + point.body + "'");
+    XMLElement* path = musclePath(m);
+    const auto points = path ? io::children(path, "Point") : std::vector<XMLElement*>{};
+    if (index < 0 || index >= static_cast<int>(points.size()))
+        return fail(error, "muscle '" + muscle + "' has no path point " + std::to_string(index + 1));
+    io::setAttribute(points[index], "Parent", point.body.c_str());
+    io::setText(points[index], vectorText(point.location.data(), 3));
+    return true;
+}
+
+std::vector<std::string> referencesTo(const io::Document& doc, const XMLElement* e) {
+    std::vector<std::string> out;
+    const XMLElement* root = doc.root();
+    if (!root || !e) return out;
+    const std::string name = io::nameOf(e);
+    if (name.empty()) return out;
+    std::function<void(const XMLElement*)> walk;
+    if (isTag(e, "RigidBody")) {
+        walk = [&](const XMLElement* x) {
+            const char* parent = io::attribute(x, "Parent");
+            if (parent && io::equalsIgnoreCase(parent, name)) {
+                if (isTag(x, "FrameLocation") && x->Parent() == e) {
+                    // its own FrameLocation names its parent, not itself
+                } else if (isTag(x, "Point")) {
+                    int k = 1;
+                    for (const XMLElement* p = x->PreviousSiblingElement("Point"); p; p = p->PreviousSiblingElement("Point")) ++k;
+                    for (const XMLNode* n = x; n && n->ToElement(); n = n->Parent())
+                        if (isTag(n->ToElement(), "Muscle")) {
+                            out.push_back("Muscle " + io::nameOf(n->ToElement()) + " (path point " + std::to_string(k) + ")");
+                            break;
+                        }
+                } else if (isTag(x, "FrameLocation")) {
+                    out.push_back(describe(x) + " (its FrameLocation Parent)");
+                } else {
+                    out.push_back(describe(x) + " (" + x->Name() + " Parent)");
+                }
+            }
+            for (const XMLElement* c = x->FirstChildElement(); c; c = c->NextSiblingElement()) walk(c);
+        };
+        walk(root);
+    } else if (isTag(e, "Neuron")) {
+        for (const auto* m : allOf(doc, "Muscles", "Muscle"))
+            for (const auto* ref : io::children(m, "MotorNeuron"))
+                if (io::equalsIgnoreCase(trimmed(io::textOf(ref)), name) || io::equalsIgnoreCase(io::nameOf(ref), name))
+                    out.push_back("Muscle " + io::nameOf(m) + " (its MotorNeuron)");
+    } else if (isTag(e, "Spline")) {
+        for (const auto* m : allOf(doc, "Muscles", "Muscle"))
+            for (const auto* model : io::children(m, "Model"))
+                for (const auto* refs : io::children(model, "FunctionReferences"))
+                    for (const XMLElement* ref = refs->FirstChildElement(); ref; ref = ref->NextSiblingElement())
+                        if (io::equalsIgnoreCase(trimmed(io::textOf(ref)), name))
+                            out.push_back("Muscle " + io::nameOf(m) + " (its " + ref->Name() + ")");
+    }
+    return out;
+}
+
+bool removeElement(io::Document& doc, XMLElement* e, std::string* error, bool withNeuron) {
+    if (!e || !e->Parent() || e == doc.root()) return fail(error, "this element cannot be deleted");
+    const std::vector<std::string> refs = referencesTo(doc, e);
+    if (!refs.empty()) {
+        std::string list;
+        for (std::size_t i = 0; i < refs.size(); ++i) list += (i ? ", " : "") + refs[i];
+        return fail(error, std::string(e->Name()) + " " + io::nameOf(e) + " cannot be deleted: " +
+                               (refs.size() == 1 ? "1 element refers" : std::to_string(refs.size()) + " elements refer") +
+                               " to it: " + list + ". Delete or change " + (refs.size() == 1 ? "it" : "them") + " first.");
+    }
+    XMLElement* neuron = nullptr;
+    if (withNeuron && isTag(e, "Muscle")) {
+        std::string n;
+        if (const XMLElement* ref = io::firstChild(e, "MotorNeuron")) n = trimmed(io::textOf(ref));
+        if (XMLElement* candidate = n.empty() ? nullptr : findOfKind(doc, "Neuron", n)) {
+            int users = 0;
+            for (const auto* m : allOf(doc, "Muscles", "Muscle"))
+                for (const auto* ref : io::children(m, "MotorNeuron"))
+                    users += io::equalsIgnoreCase(trimmed(io::textOf(ref)), n);
+            if (users == 1) neuron = candidate;
+        }
+    }
+    e->Parent()->DeleteChild(e);
+    if (neuron) neuron->Parent()->DeleteChild(neuron);
+    return true;
 }
 
 }  // namespace sinew::model

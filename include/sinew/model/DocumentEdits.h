@@ -1,6 +1,7 @@
 #pragma once
 // Writes values back into the Document by name, creating the element when the file
 // lacks it, so a save keeps them. Returns false when the named object does not exist.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -51,5 +52,84 @@ bool setAttributesFromText(tinyxml2::XMLElement* e, const std::string& text, std
 
 // Shortest round-trip text for a number ("0.11", "1e-07").
 std::string formatNumber(double v);
+
+// --- Building a model: elements added and removed by name ---
+// Each returns the new element (null with a message, the Document untouched, when it
+// cannot be made: a name taken by another of its kind, ignoring case; "ground" for a
+// body; whitespace in a name; an unknown body, muscle or neuron). Sections (<Bodies>,
+// <Muscles>, <Neurons>, <Functions>) are created when missing, in the usual order. Whether
+// the result compiles (masses, axes, paths of two points or more) is the compiler's to say.
+
+// A free name for a new element of this kind: `base` when unused, else base2, base3, ...
+std::string freeName(const io::Document& doc, const char* tag, const std::string& base);
+
+using Vector3 = std::array<double, 3>;
+
+struct BodySpec {
+    std::string name;
+    std::string parent = "ground";
+    Vector3 frameLocation{0, 0, 0};  // in the parent's frame
+    // The tutorial's link: 0.1676 kg, centre of mass half way along its 0.24 m (+Y).
+    double mass = 0.1676;
+    Vector3 centerOfMass{0, 0.12, 0};
+    std::array<double, 6> inertia{0.00034851, 0.0000268, 0.00034851, 0, 0, 0};  // Ixx Iyy Izz Ixy Iyz Ixz
+};
+tinyxml2::XMLElement* addBody(io::Document& doc, const BodySpec& spec, std::string* error);
+
+struct DofSpec {
+    std::string name;
+    bool rotation = true;
+    Vector3 axis{0, 0, 1};
+    bool locked = false;
+    double position = 0;  // radians or metres
+};
+tinyxml2::XMLElement* addDof(io::Document& doc, const std::string& body, const DofSpec& spec,
+                             std::string* error);
+
+// The tutorial's motor neuron: EqCCost 0, EqBounds 0.01 0.95, OutputBounds 0 1, a constant
+// synapse of 0.11.
+struct NeuronSpec {
+    std::string name;
+    double eqCCost = 0, eqLower = 0.01, eqUpper = 0.95;
+    double outputLower = 0, outputUpper = 1;
+    double synapse = 0.11;
+};
+tinyxml2::XMLElement* addNeuron(io::Document& doc, const NeuronSpec& spec, std::string* error);
+
+struct PathPointSpec {
+    std::string body;   // "ground" or a RigidBody's name
+    Vector3 location{0, 0, 0};  // in that body's frame
+};
+
+// The tutorial's Zajac muscle.
+struct MuscleSpec {
+    std::string name;
+    std::string neuron;  // "": motorNeuronName(name); made with NeuronSpec's defaults when missing
+    double maxForce = 80, tendonSlackLength = 0.01, optimalFiberLength = 0.11;
+    double pennationAngle = 0, passiveDamping = 1e-4, timescale = 0.1;
+    // "": the file's curves (by their names' active/passive/velocity, else in order), or,
+    // when it has none, the tutorial's three splines, added to <Functions>.
+    std::string activeForceLength, passiveForceLength, forceVelocity;
+    std::vector<PathPointSpec> path;
+};
+// The muscle, its motor neuron (when the file has none of that name) and the curves it needs.
+tinyxml2::XMLElement* addMuscle(io::Document& doc, const MuscleSpec& spec, std::string* error);
+// "MuscleLink1A" -> "NeuronLink1A"; any other name gets "Neuron" in front.
+std::string motorNeuronName(const std::string& muscle);
+
+// A muscle's path points (<MusclePath><Point Parent=...>x y z</Point>), in order: inserted
+// before `index` (-1 or past the end: appended), or replaced.
+bool insertPathPoint(io::Document& doc, const std::string& muscle, int index, const PathPointSpec& point,
+                     std::string* error);
+bool setPathPoint(io::Document& doc, const std::string& muscle, int index, const PathPointSpec& point,
+                  std::string* error);
+
+// What refers to an element by its name, one entry per reference, in words:
+// "RigidBody link3 (its FrameLocation Parent)", "Muscle MuscleLink2A (path point 2)",
+// "Muscle MuscleLink1A (its MotorNeuron)", "Muscle MuscleLink1A (its ActiveForceLength)".
+std::vector<std::string> referencesTo(const io::Document& doc, const tinyxml2::XMLElement* e);
+// Removes an element; refused (false, the message lists what refers to it) while anything
+// does. A muscle's motor neuron goes with it (withNeuron) when no other muscle uses it.
+bool removeElement(io::Document& doc, tinyxml2::XMLElement* e, std::string* error, bool withNeuron = true);
 
 }  // namespace sinew::model

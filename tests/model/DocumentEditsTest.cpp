@@ -1,0 +1,230 @@
+// Building a model by named edits of the Document (the GUI's Add and Delete): the seed
+// tutorial's ten muscles added to the three-link pendulum give the shipped muscle model;
+// bad requests are refused with the Document untouched; deleting what others refer to is
+// refused with the list of what does.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "sinew/io/Document.h"
+#include "sinew/model/Compiler.h"
+#include "sinew/model/DocumentEdits.h"
+
+using namespace sinew;
+using namespace sinew::model;
+
+namespace {
+
+std::unique_ptr<io::Document> load(const std::string& file) {
+    auto doc = std::make_unique<io::Document>();
+    io::LoadError e;
+    EXPECT_TRUE(doc->loadFile(std::string(SINEW_MODELS) + "/" + file, &e)) << e.message;
+    return doc;
+}
+
+Model compiled(const io::Document& doc) {
+    CompileResult r = compile(doc);
+    EXPECT_TRUE(r.ok()) << (r.diagnostics.items().empty() ? "" : r.diagnostics.items().front().format());
+    return r.ok() ? *r.model : Model{};
+}
+
+// The seed's table: name, first point (body, x y z), second point, OptimalFiberLength.
+struct TutorialMuscle {
+    const char* name;
+    const char* body1;
+    Vector3 p1;
+    const char* body2;
+    Vector3 p2;
+    double optimal;
+};
+const TutorialMuscle kTutorial[] = {
+    {"MuscleLink1A", "base", {-0.03, 0, 0}, "link1", {0, 0.12, 0}, 0.11},
+    {"MuscleLink1B", "base", {0.03, 0, 0}, "link1", {0, 0.12, 0}, 0.11},
+    {"MuscleLink2A", "link1", {-0.03, 0.24, 0}, "link2", {0, 0.12, 0}, 0.11},
+    {"MuscleLink2B", "link1", {0.03, 0.24, 0}, "link2", {0, 0.12, 0}, 0.11},
+    {"MuscleLink3A", "link2", {-0.03, 0.24, 0}, "link3", {0, 0.12, 0}, 0.11},
+    {"MuscleLink3B", "link2", {0.03, 0.24, 0}, "link3", {0, 0.12, 0}, 0.11},
+    {"MuscleLink12A", "base", {-0.03, 0, 0}, "link2", {-0.03, 0, 0}, 0.23},
+    {"MuscleLink12B", "base", {0.03, 0, 0}, "link2", {0.03, 0, 0}, 0.23},
+    {"MuscleLink23A", "link1", {-0.03, 0.24, 0}, "link3", {-0.03, 0, 0}, 0.23},
+    {"MuscleLink23B", "link1", {0.03, 0.24, 0}, "link3", {0.03, 0, 0}, 0.23},
+};
+
+}  // namespace
+
+TEST(DocumentEdits, TheTutorialsMusclesGiveTheShippedModel) {
+    auto doc = load("three_link_pendulum.nmcb");
+    for (const auto& t : kTutorial) {
+        MuscleSpec m;
+        m.name = t.name;
+        m.optimalFiberLength = t.optimal;
+        m.path = {{t.body1, t.p1}, {t.body2, t.p2}};
+        std::string error;
+        ASSERT_TRUE(addMuscle(*doc, m, &error)) << error;
+    }
+    const Model built = compiled(*doc);
+    const Model shipped = compiled(*load("three_link_pendulum_muscles.nmcb"));
+    ASSERT_EQ(built.muscles.size(), 10u);
+    ASSERT_EQ(built.neurons.size(), shipped.neurons.size());
+    ASSERT_EQ(built.splines.size(), 3u);
+    for (std::size_t i = 0; i < built.splines.size(); ++i) {
+        EXPECT_EQ(built.splines[i].name, shipped.splines[i].name);
+        for (double x : {-0.5, 0.7, 1.0, 1.3, 2.0})
+            EXPECT_EQ(built.splines[i].curve.value(x), shipped.splines[i].curve.value(x)) << built.splines[i].name;
+    }
+    for (std::size_t i = 0; i < built.muscles.size(); ++i) {
+        const Muscle &b = built.muscles[i], &s = shipped.muscles[i];
+        EXPECT_EQ(b.name, s.name);
+        EXPECT_EQ(built.neurons[b.neuron].name, shipped.neurons[s.neuron].name);  // NeuronLink1A, ...
+        EXPECT_EQ(b.params.maxForce, s.params.maxForce);
+        EXPECT_EQ(b.params.tendonSlackLength, s.params.tendonSlackLength);
+        EXPECT_EQ(b.params.optimalFiberLength, s.params.optimalFiberLength);
+        EXPECT_EQ(b.params.pennationAngle, s.params.pennationAngle);
+        EXPECT_EQ(b.params.passiveDamping, s.params.passiveDamping);
+        EXPECT_EQ(b.params.timescale, s.params.timescale);
+        EXPECT_EQ(b.activeForceLength, s.activeForceLength);
+        EXPECT_EQ(b.passiveForceLength, s.passiveForceLength);
+        EXPECT_EQ(b.forceVelocity, s.forceVelocity);
+        ASSERT_EQ(b.path.size(), s.path.size());
+        for (std::size_t k = 0; k < b.path.size(); ++k) {
+            EXPECT_EQ(b.path[k].body, s.path[k].body);
+            EXPECT_EQ(b.path[k].location, s.path[k].location);
+        }
+    }
+    for (std::size_t i = 0; i < built.neurons.size(); ++i) {
+        const Neuron &b = built.neurons[i], &s = shipped.neurons[i];
+        EXPECT_EQ(b.name, s.name);
+        EXPECT_EQ(b.eqCCost, s.eqCCost);
+        EXPECT_EQ(b.eqLower, s.eqLower);
+        EXPECT_EQ(b.eqUpper, s.eqUpper);
+        EXPECT_EQ(b.outputLower, s.outputLower);
+        EXPECT_EQ(b.outputUpper, s.outputUpper);
+        EXPECT_EQ(b.synapse, s.synapse);
+    }
+    // A second muscle reuses the file's curves rather than adding copies.
+    MuscleSpec again;
+    again.name = "Extra";
+    again.path = {{"base", {0, 0, 0}}, {"link1", {0, 0.1, 0}}};
+    ASSERT_TRUE(addMuscle(*doc, again, nullptr));
+    const Model more = compiled(*doc);
+    EXPECT_EQ(more.splines.size(), 3u);
+    EXPECT_EQ(more.neurons[more.muscles.back().neuron].name, "NeuronExtra");
+}
+
+TEST(DocumentEdits, BodiesAndDofs) {
+    auto doc = load("three_link_pendulum.nmcb");
+    BodySpec b;
+    b.name = "link4";
+    b.parent = "link3";
+    b.frameLocation = {0, 0.24, 0};
+    std::string error;
+    ASSERT_TRUE(addBody(*doc, b, &error)) << error;
+    DofSpec d;
+    d.name = "link4rz";
+    ASSERT_TRUE(addDof(*doc, "link4", d, &error)) << error;
+    DofSpec t;
+    t.name = "link4ty";
+    t.rotation = false;
+    t.axis = {0, 1, 0};
+    t.locked = true;
+    ASSERT_TRUE(addDof(*doc, "link4", t, &error)) << error;
+    const Model m = compiled(*doc);
+    const int body = m.findBody("link4");
+    ASSERT_GE(body, 0);
+    EXPECT_EQ(m.bodies[body].parent, m.findBody("link3"));
+    EXPECT_EQ(m.bodies[body].frameLocation, Eigen::Vector3d(0, 0.24, 0));
+    EXPECT_EQ(m.bodies[body].mass, 0.1676);
+    ASSERT_EQ(m.bodies[body].dofs.size(), 2u);
+    EXPECT_EQ(m.bodies[body].dofs[0].name, "link4rz");  // in the order added
+    EXPECT_EQ(m.bodies[body].dofs[0].type, DofType::Rotation);
+    EXPECT_EQ(m.bodies[body].dofs[1].type, DofType::Translation);
+    EXPECT_TRUE(m.bodies[body].dofs[1].locked);
+
+    // Refused, the Document untouched.
+    const std::string before = doc->toString();
+    for (const char* name : {"LINK2", "ground", "two words", ""}) {
+        BodySpec bad;
+        bad.name = name;
+        EXPECT_FALSE(addBody(*doc, bad, &error)) << name;
+        EXPECT_FALSE(error.empty());
+    }
+    BodySpec orphan;
+    orphan.name = "orphan";
+    orphan.parent = "nowhere";
+    EXPECT_FALSE(addBody(*doc, orphan, &error));
+    EXPECT_NE(error.find("nowhere"), std::string::npos);
+    DofSpec taken;
+    taken.name = "Link1RZ";
+    EXPECT_FALSE(addDof(*doc, "link4", taken, &error));
+    EXPECT_NE(error.find("already a degree of freedom"), std::string::npos) << error;
+    EXPECT_FALSE(addDof(*doc, "nobody", d, &error));
+    EXPECT_EQ(doc->toString(), before);
+    EXPECT_EQ(freeName(*doc, "RigidBody", "link4"), "link42");
+    EXPECT_EQ(freeName(*doc, "RigidBody", "arm"), "arm");
+    EXPECT_EQ(motorNeuronName("MuscleLink12B"), "NeuronLink12B");
+    EXPECT_EQ(motorNeuronName("biceps"), "Neuronbiceps");
+}
+
+TEST(DocumentEdits, PathPointsInOrder) {
+    auto doc = load("three_link_pendulum_muscles.nmcb");
+    std::string error;
+    ASSERT_TRUE(insertPathPoint(*doc, "MuscleLink12A", 1, {"link1", {-0.04, 0.24, 0}}, &error)) << error;
+    ASSERT_TRUE(insertPathPoint(*doc, "MuscleLink12A", -1, {"link2", {-0.03, 0.05, 0}}, &error)) << error;
+    Model m = compiled(*doc);
+    const Muscle& mu = m.muscles[m.findMuscle("MuscleLink12A")];
+    ASSERT_EQ(mu.path.size(), 4u);
+    EXPECT_EQ(mu.path[0].body, m.findBody("base"));
+    EXPECT_EQ(mu.path[1].body, m.findBody("link1"));
+    EXPECT_EQ(mu.path[1].location, Eigen::Vector3d(-0.04, 0.24, 0));
+    EXPECT_EQ(mu.path[3].location, Eigen::Vector3d(-0.03, 0.05, 0));
+    ASSERT_TRUE(setPathPoint(*doc, "MuscleLink12A", 1, {"base", {0.5, 0.25, 0.125}}, &error)) << error;
+    m = compiled(*doc);
+    EXPECT_EQ(m.muscles[m.findMuscle("MuscleLink12A")].path[1].body, m.findBody("base"));
+    EXPECT_EQ(m.muscles[m.findMuscle("MuscleLink12A")].path[1].location, Eigen::Vector3d(0.5, 0.25, 0.125));
+    const std::string before = doc->toString();
+    EXPECT_FALSE(setPathPoint(*doc, "MuscleLink12A", 9, {"base", {}}, &error));
+    EXPECT_FALSE(insertPathPoint(*doc, "MuscleLink12A", 0, {"elbow", {}}, &error));
+    EXPECT_NE(error.find("elbow"), std::string::npos);
+    EXPECT_FALSE(insertPathPoint(*doc, "NoSuchMuscle", 0, {"base", {}}, &error));
+    EXPECT_EQ(doc->toString(), before);
+}
+
+TEST(DocumentEdits, DeletingWhatOthersReferToIsRefusedWithTheList) {
+    auto doc = load("three_link_pendulum_muscles.nmcb");
+    auto named = [&](const char* section, const char* tag, const char* name) {
+        for (auto* s : io::children(doc->root(), section))
+            for (auto* e : io::children(s, tag))
+                if (io::nameOf(e) == name) return e;
+        return static_cast<tinyxml2::XMLElement*>(nullptr);
+    };
+    const std::string before = doc->toString();
+    std::string error;
+    // link2 carries link3 and eight path points.
+    tinyxml2::XMLElement* link2 = named("Bodies", "RigidBody", "link2");
+    const auto refs = referencesTo(*doc, link2);
+    EXPECT_EQ(refs.size(), 1u + 6u);
+    EXPECT_EQ(refs.front(), "RigidBody link3 (its FrameLocation Parent)");
+    EXPECT_NE(std::find(refs.begin(), refs.end(), "Muscle MuscleLink12A (path point 2)"), refs.end());
+    EXPECT_FALSE(removeElement(*doc, link2, &error));
+    EXPECT_NE(error.find("RigidBody link2 cannot be deleted: 7 elements refer to it"), std::string::npos) << error;
+    EXPECT_NE(error.find("Muscle MuscleLink3A (path point 1)"), std::string::npos) << error;
+    EXPECT_FALSE(removeElement(*doc, named("Neurons", "Neuron", "NeuronLink1A"), &error));
+    EXPECT_NE(error.find("Muscle MuscleLink1A (its MotorNeuron)"), std::string::npos) << error;
+    EXPECT_FALSE(removeElement(*doc, named("Functions", "Spline", "velocityforcecurve"), &error));
+    EXPECT_NE(error.find("10 elements refer"), std::string::npos) << error;
+    EXPECT_EQ(doc->toString(), before);
+
+    // A muscle goes with its motor neuron; then the neuron's name is free.
+    ASSERT_TRUE(removeElement(*doc, named("Muscles", "Muscle", "MuscleLink1A"), &error)) << error;
+    Model m = compiled(*doc);
+    EXPECT_EQ(m.muscles.size(), 9u);
+    EXPECT_EQ(m.findNeuron("NeuronLink1A"), -1);
+    // Once nothing refers to link3 any more, it can go.
+    for (const char* muscle : {"MuscleLink3A", "MuscleLink3B", "MuscleLink23A", "MuscleLink23B"})
+        ASSERT_TRUE(removeElement(*doc, named("Muscles", "Muscle", muscle), &error)) << error;
+    EXPECT_TRUE(referencesTo(*doc, named("Bodies", "RigidBody", "link3")).empty());
+    ASSERT_TRUE(removeElement(*doc, named("Bodies", "RigidBody", "link3"), &error)) << error;
+    m = compiled(*doc);
+    EXPECT_EQ(m.bodies.size(), 3u);
+    EXPECT_EQ(m.neurons.size(), 5u);
+}
