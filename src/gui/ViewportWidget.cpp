@@ -11,6 +11,7 @@
 #include "FrameRenderer.h"
 #include "ModelSession.h"
 #include "PreferencesStore.h"
+#include "ScenePicking.h"
 
 namespace sinew::gui {
 
@@ -80,7 +81,94 @@ void ViewportWidget::redraw() {
         camera_ = render::namedView(scene_, viewName_.toStdString(), aspect());
         cameraSet_ = true;
     }
+    addOverlays();
     requestFrame();
+}
+
+std::vector<Eigen::Vector3d> ViewportWidget::handles() const {
+    if (highlight_.isEmpty() || placing_) return {};
+    for (const auto& m : session_->snapshot().muscles)
+        if (QString::fromStdString(m.name).compare(highlight_, Qt::CaseInsensitive) == 0) return m.path;
+    return {};
+}
+
+void ViewportWidget::addOverlays() {
+    // Unpickable (object -1), unlit dots over the model: the points being placed (orange,
+    // joined) and the selected muscle's path points (white), sized by the links.
+    const double r = std::max(0.6 * scene_.linkRadius, 1e-3);
+    auto dots = [&](const std::vector<Eigen::Vector3d>& points, const render::Color& colour, bool joined) {
+        for (const auto& p : points) {
+            render::Primitive dot;
+            dot.kind = render::PrimitiveKind::Sphere;
+            dot.role = render::PrimitiveRole::Joint;
+            dot.points = {p};
+            dot.radius = r;
+            dot.color = colour;
+            scene_.primitives.push_back(dot);
+        }
+        if (joined && points.size() >= 2) {
+            render::Primitive line;
+            line.kind = render::PrimitiveKind::Polyline;
+            line.role = render::PrimitiveRole::Muscle;
+            line.points = points;
+            line.lineWidth = 3;
+            line.color = colour;
+            line.lit = false;
+            scene_.primitives.push_back(line);
+        }
+    };
+    dots(markers_, render::Color{1.0, 0.55, 0.0}, markersJoined_);
+    dots(handles(), render::Color{1.0, 1.0, 1.0}, false);
+}
+
+void ViewportWidget::setMarkers(const std::vector<Eigen::Vector3d>& points, bool joined) {
+    markers_ = points;
+    markersJoined_ = joined;
+    redraw();
+}
+
+void ViewportWidget::beginPlacement(const QString& prompt) {
+    placing_ = true;
+    prompt_ = prompt;
+    setCursor(Qt::CrossCursor);
+    setFocus(Qt::OtherFocusReason);
+    redraw();
+    update();
+}
+
+void ViewportWidget::setPlacementPrompt(const QString& prompt) {
+    prompt_ = prompt;
+    update();
+}
+
+void ViewportWidget::endPlacement() {
+    placing_ = false;
+    prompt_.clear();
+    markers_.clear();
+    unsetCursor();
+    redraw();
+    update();
+}
+
+QPointF ViewportWidget::widgetPosition(const Eigen::Vector3d& world) const {
+    const QSize s = frameSize();
+    const Eigen::Vector3d p = camera_.project(world, s.width(), s.height());
+    const qreal dpr = devicePixelRatioF();
+    return {p.x() / dpr, p.y() / dpr};
+}
+
+bool ViewportWidget::bodyPointAt(const QPoint& position, QString* body, Eigen::Vector3d* point) const {
+    const QString name = objectAt(position);
+    const int object = scene_.findObject(name.toStdString());
+    if (object < 0 || scene_.objects[object].kind != render::SceneObjectKind::Body) return false;
+    const QSize s = frameSize();
+    const qreal dpr = devicePixelRatioF();
+    const Ray ray = rayThrough(camera_, (position.x() + 0.5) * dpr, (position.y() + 0.5) * dpr, s.width(), s.height());
+    const std::optional<Eigen::Vector3d> hit = hitObject(scene_, object, ray);
+    if (!hit) return false;
+    if (body) *body = name;
+    if (point) *point = *hit;
+    return true;
 }
 
 void ViewportWidget::requestFrame() {
@@ -175,6 +263,12 @@ void ViewportWidget::paintEvent(QPaintEvent*) {
     if (!frame_.isNull()) {
         p.setRenderHint(QPainter::SmoothPixmapTransform);
         p.drawImage(rect(), frame_);  // scaled while a resized frame is on its way
+        if (!prompt_.isEmpty()) {  // what a click does now, on a band across the top
+            const QRect band(0, 0, width(), fontMetrics().height() * 2 + 8);
+            p.fillRect(band, QColor(30, 30, 30, 200));
+            p.setPen(Qt::white);
+            p.drawText(band.adjusted(8, 4, -8, -4), Qt::AlignLeft | Qt::AlignVCenter | Qt::TextWordWrap, prompt_);
+        }
         return;
     }
     p.setPen(palette().color(QPalette::PlaceholderText));
@@ -207,6 +301,18 @@ void ViewportWidget::mousePressEvent(QMouseEvent* event) {
     pressPos_ = lastPos_ = event->position().toPoint();
     dragButton_ = event->button();
     dragged_ = false;
+    handle_ = -1;
+    if (event->button() == Qt::LeftButton && !(event->modifiers() & Qt::ShiftModifier)) {
+        // On a handle of the selected muscle: that path point is dragged.
+        const auto points = handles();
+        double best = 9;  // pixels
+        for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+            const QPointF d = widgetPosition(points[i]) - event->position();
+            const double distance = std::hypot(d.x(), d.y());
+            if (distance < best) best = distance, handle_ = i;
+        }
+        if (handle_ >= 0) ++handleDrags_;
+    }
     event->accept();
 }
 
@@ -215,6 +321,15 @@ void ViewportWidget::mouseMoveEvent(QMouseEvent* event) {
     const QPoint pos = event->position().toPoint();
     if (!dragged_ && (pos - pressPos_).manhattanLength() <= kClickSlop) return;
     dragged_ = true;
+    if (handle_ >= 0) {  // a path point, in the plane through it facing the camera
+        const auto points = handles();
+        if (handle_ >= static_cast<int>(points.size())) return;
+        const QSize s = frameSize();
+        const qreal dpr = devicePixelRatioF();
+        const Ray ray = rayThrough(camera_, pos.x() * dpr, pos.y() * dpr, s.width(), s.height());
+        emit pathPointDragged(highlight_, handle_, onViewPlane(ray, points[handle_], camera_.backward()), handleDrags_);
+        return;
+    }
     const QPoint d = pos - lastPos_;
     lastPos_ = pos;
     const bool pan = dragButton_ == Qt::RightButton || dragButton_ == Qt::MiddleButton ||
@@ -236,6 +351,19 @@ void ViewportWidget::mouseMoveEvent(QMouseEvent* event) {
 }
 
 void ViewportWidget::mouseReleaseEvent(QMouseEvent* event) {
+    if (placing_ && event->button() == Qt::LeftButton && !dragged_ && dragButton_ == Qt::LeftButton) {
+        QString body;
+        Eigen::Vector3d point;
+        if (bodyPointAt(event->position().toPoint(), &body, &point)) emit pointPlaced(body, point);
+        dragButton_ = Qt::NoButton;
+        return;
+    }
+    if (handle_ >= 0) {  // a handle pressed: a drag moved it, a click leaves the selection
+        handle_ = -1;
+        dragButton_ = Qt::NoButton;
+        dragged_ = false;
+        return;
+    }
     if (event->button() == Qt::LeftButton && !dragged_ && dragButton_ == Qt::LeftButton) {
         const QString name = objectAt(event->position().toPoint());
         setHighlight(name);
@@ -246,6 +374,12 @@ void ViewportWidget::mouseReleaseEvent(QMouseEvent* event) {
 }
 
 void ViewportWidget::keyPressEvent(QKeyEvent* event) {
+    if (placing_ && (event->key() == Qt::Key_Return || event->key() == Qt::Key_Enter ||
+                     event->key() == Qt::Key_Escape || event->key() == Qt::Key_Backspace)) {
+        emit placementKey(event->key() == Qt::Key_Enter ? int(Qt::Key_Return) : event->key());
+        event->accept();
+        return;
+    }
     if (event->key() == Qt::Key_F && event->modifiers() == Qt::NoModifier) {  // as in 3-D editors
         frameAll();
         event->accept();

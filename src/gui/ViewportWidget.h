@@ -3,6 +3,10 @@
 // the current preferences. Left drag orbits, right (or middle, or Shift+left) drag pans, the
 // wheel zooms; a click picks the body or muscle under the cursor. Redraws whenever the model,
 // the state, the preferences or the highlight change.
+//
+// Building the model: while placing points (beginPlacement) a click on a body reports where
+// it hit instead of selecting; the selected muscle's path points are drawn as handles that
+// a drag moves (pathPointDragged, in the plane facing the camera).
 #include <QImage>
 #include <QString>
 #include <QWidget>
@@ -49,6 +53,24 @@ public:
     render::Image renderImage(int width, int height) const;
     // The body or muscle at a widget position, "" for none.
     QString objectAt(const QPoint& position) const;
+    // The body at a widget position and the point of its surface there (global); false
+    // over anything else.
+    bool bodyPointAt(const QPoint& position, QString* body, Eigen::Vector3d* point) const;
+    // Where a global point shows, in widget coordinates.
+    QPointF widgetPosition(const Eigen::Vector3d& world) const;
+
+    // Point placement: clicks on bodies give pointPlaced; Enter, Escape and Backspace give
+    // placementKey; `prompt` is written over the view.
+    void beginPlacement(const QString& prompt);
+    void setPlacementPrompt(const QString& prompt);
+    void endPlacement();
+    bool isPlacing() const { return placing_; }
+    const QString& placementPrompt() const { return prompt_; }
+    // Points drawn over the model (global), joined by a line when `joined`: a path being
+    // placed.
+    void setMarkers(const std::vector<Eigen::Vector3d>& points, bool joined);
+    // The selected muscle's path points (global) as drawn for dragging; empty when none.
+    std::vector<Eigen::Vector3d> handles() const;
 
     // The zoom's range (camera distances, m) around the distance that frames the whole model
     // from the current direction: the model never shrinks to a dot, the camera never goes
@@ -68,6 +90,11 @@ public slots:
 
 signals:
     void objectPicked(const QString& name);
+    void pointPlaced(const QString& body, const Eigen::Vector3d& global);
+    void placementKey(int key);
+    // A path point of the selected muscle dragged to `global`; `drag` numbers the drags
+    // (the edits of one drag make one undo step).
+    void pathPointDragged(const QString& muscle, int index, const Eigen::Vector3d& global, int drag);
     // A frame arrived and is shown.
     void frameShown();
     // The newest frame is shown at full quality (nothing more is on its way).
@@ -85,6 +112,7 @@ protected:
 
 private:
     void requestFrame();
+    void addOverlays();  // markers and handles into scene_
     void onModelReplaced();
     double aspect() const;
     double framingDistance() const;
@@ -105,6 +133,12 @@ private:
     QPoint pressPos_, lastPos_;
     Qt::MouseButton dragButton_ = Qt::NoButton;
     bool dragged_ = false;
+    bool placing_ = false;
+    QString prompt_;
+    std::vector<Eigen::Vector3d> markers_;
+    bool markersJoined_ = false;
+    int handle_ = -1;      // the handle being dragged
+    int handleDrags_ = 0;  // drags so far
 };
 
 }  // namespace sinew::gui
