@@ -33,6 +33,7 @@
 #include "InspectorDock.h"
 #include "JointEditor.h"
 #include "LogDock.h"
+#include "ModelBuilder.h"
 #include "PlotDock.h"
 #include "ModelSession.h"
 #include "ModelTreeDock.h"
@@ -83,6 +84,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
     viewport_ = new ViewportWidget(session_, prefs_, this);
     setCentralWidget(viewport_);
     createDocks();
+    builder_ = new ModelBuilder(session_, tree_, viewport_, this);
     createActions();
     createMenus();
     createToolBar();
@@ -356,6 +358,8 @@ void MainWindow::createMenus() {
         equilibration_->raise();
         equilibration_->table()->setFocus(Qt::ShortcutFocusReason);
     });
+    edit->addAction(builder_->deleteAction());
+    edit->addSeparator();
     QAction* find = addAction(edit, QStringLiteral("FindInTree"), tr("&Find in Model Tree"), QKeySequence::Find);
     connect(find, &QAction::triggered, this, [this] {
         tree_->show();
@@ -363,6 +367,10 @@ void MainWindow::createMenus() {
         tree_->searchBox()->setFocus(Qt::ShortcutFocusReason);
         tree_->searchBox()->selectAll();
     });
+
+    QMenu* add = menuBar()->addMenu(tr("&Add"));
+    add->setObjectName(QStringLiteral("AddMenu"));
+    for (QAction* a : builder_->addActions()) add->addAction(a);
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
     const std::pair<const char*, QString> views[] = {

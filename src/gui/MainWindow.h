@@ -24,6 +24,7 @@ class EquilibrationEditor;
 class InspectorDock;
 class JointEditor;
 class LogDock;
+class ModelBuilder;
 class PlotDock;
 class ModelSession;
 class ModelTreeDock;
@@ -49,6 +50,7 @@ public:
     SimulationController* simulation() const { return controller_; }
     ModelTreeDock* modelTree() const { return tree_; }
     InspectorDock* inspector() const { return inspector_; }
+    ModelBuilder* builder() const { return builder_; }
     ViewportWidget* viewport() const { return viewport_; }
     LogDock* log() const { return log_; }
     PlotDock* plots() const { return plots_; }
@@ -140,6 +142,7 @@ private:
     ViewportWidget* viewport_;
     ModelTreeDock* tree_;
     InspectorDock* inspector_;
+    ModelBuilder* builder_ = nullptr;
     LogDock* log_;
     PlotDock* plots_;
     JointEditor* joints_;

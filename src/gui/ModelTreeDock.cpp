@@ -95,7 +95,15 @@ ModelTreeDock::ModelTreeDock(ModelSession* session, QWidget* parent)
                     lastObject_ = name;
                     emit objectSelected(name);
                 }
+                emit currentElementChanged();
             });
+    view_->setContextMenuPolicy(Qt::CustomContextMenu);
+    connect(view_, &QWidget::customContextMenuRequested, this, [this](const QPoint& at) {
+        const QModelIndex i = view_->indexAt(at);
+        if (i.isValid()) view_->setCurrentIndex(i);
+        emit contextMenuRequested(proxy_->mapToSource(i), view_->viewport()->mapToGlobal(at));
+    });
+    connect(model_, &QAbstractItemModel::modelReset, this, &ModelTreeDock::currentElementChanged);
     connect(model_, &QAbstractItemModel::modelAboutToBeReset, this, &ModelTreeDock::saveExpansion);
     connect(model_, &QAbstractItemModel::modelReset, this, &ModelTreeDock::restoreExpansion);
     connect(session_, &ModelSession::modelReplaced, this, [this] {
@@ -175,6 +183,10 @@ void ModelTreeDock::select(const QModelIndex& sourceIndex) {
 void ModelTreeDock::selectObject(const QString& name) {
     if (name.compare(lastObject_, Qt::CaseInsensitive) == 0 && !name.isEmpty()) return;
     select(model_->indexForObject(name));
+}
+
+const tinyxml2::XMLElement* ModelTreeDock::currentElement() const {
+    return model_->element(proxy_->mapToSource(view_->currentIndex()));
 }
 
 bool ModelTreeDock::selectPath(const QString& path) {

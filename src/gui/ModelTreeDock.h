@@ -7,6 +7,9 @@
 #include <vector>
 
 class QLineEdit;
+namespace tinyxml2 {
+class XMLElement;
+}
 class QSortFilterProxyModel;
 class QTreeView;
 
@@ -29,10 +32,15 @@ public:
     void selectObject(const QString& name);
     // Selects (and reveals) the element at an io::pathOf path; false when there is none.
     bool selectPath(const QString& path);
+    // The element of the current row (of the live Document), null for none.
+    const tinyxml2::XMLElement* currentElement() const;
 
 signals:
     // The body or muscle the current selection belongs to, "" for none.
     void objectSelected(const QString& name);
+    void currentElementChanged();
+    // A right click on a row (a source-model index, invalid on empty space).
+    void contextMenuRequested(const QModelIndex& sourceIndex, const QPoint& globalPosition);
 
 private:
     // Widens the Element column to its contents (never narrower than the user made it),
