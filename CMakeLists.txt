@@ -11,7 +11,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 find_program(CCACHE_PROGRAM ccache)
-if(CCACHE_PROGRAM)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
@@ -64,6 +64,24 @@ sinew_find_package(benchmark libbenchmark-dev)
 find_package(Threads REQUIRED)
 
 set(SINEW_WARNINGS -Wall -Wextra -Wpedantic)
+
+# tools/sanitize.sh: AddressSanitizer and UndefinedBehaviorSanitizer on everything built here
+# (the run's UBSAN_OPTIONS make every report fatal); with clang also libFuzzer's coverage
+# instrumentation, so that tests/fuzz builds its fuzz targets against the same libraries.
+option(SINEW_SANITIZE "Build with -fsanitize=address,undefined (see tools/sanitize.sh)" OFF)
+if(SINEW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  endif()
+endif()
+
+# The version, written once (project() above): sinew/Version.h generated into the build
+# folder, for the programs that print it (link sinew_version).
+configure_file(include/sinew/Version.h.in ${PROJECT_BINARY_DIR}/include/sinew/Version.h @ONLY)
+add_library(sinew_version INTERFACE)
+target_include_directories(sinew_version INTERFACE ${PROJECT_BINARY_DIR}/include)
 
 enable_testing()
 add_subdirectory(src)

@@ -12,12 +12,13 @@ function(sinew_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
   target_compile_definitions(${name} PRIVATE
     SINEW_TEST_DATA="${SINEW_TEST_DATA}" SINEW_MODELS="${SINEW_MODELS}"
+    SINEW_DOCS="${PROJECT_SOURCE_DIR}/docs"
     SINEW_CLI="$<TARGET_FILE:sinew>")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(area model dynamics analysis render cli gui bench chain)
+foreach(area model dynamics analysis render cli gui bench chain fuzz)
   file(GLOB _area_sources ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt AND _area_sources)
     add_subdirectory(${area})

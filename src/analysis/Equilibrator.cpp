@@ -59,23 +59,6 @@ const char* toString(EquilibrationStatus s) {
     return "failed";
 }
 
-const char* toString(model::EquilibrationType t) {
-    switch (t) {
-        case model::EquilibrationType::MinimumActivation: return "MinimumActivation";
-        case model::EquilibrationType::MinimumForce: return "MinimumForce";
-        case model::EquilibrationType::UserDefined: return "UserDefined";
-    }
-    return "MinimumActivation";
-}
-
-std::optional<model::EquilibrationType> parseEquilibrationType(const std::string& text) {
-    const std::string t = io::toLower(text);
-    if (t == "minimumactivation") return model::EquilibrationType::MinimumActivation;
-    if (t == "minimumforce") return model::EquilibrationType::MinimumForce;
-    if (t == "userdefined") return model::EquilibrationType::UserDefined;
-    return std::nullopt;
-}
-
 std::vector<StateRow> stateRows(const dynamics::Simulation& sim) {
     const int n = sim.dofCount();
     const Eigen::VectorXd a = sim.accelerations();
@@ -240,7 +223,9 @@ QuadraticProgram buildEquilibrationProblem(const dynamics::Simulation& sim,
     return buildProblems(sim, options, result, nullptr);
 }
 
-EquilibrationResult equilibrate(dynamics::Simulation& sim, const EquilibrationOptions& options) {
+namespace {
+
+EquilibrationResult solveAndApply(dynamics::Simulation& sim, const EquilibrationOptions& options) {
     const auto t0 = std::chrono::steady_clock::now();
     EquilibrationResult result;
     auto done = [&]() -> EquilibrationResult {
@@ -407,6 +392,27 @@ EquilibrationResult equilibrate(dynamics::Simulation& sim, const EquilibrationOp
         }
     }
     return done();
+}
+
+}  // namespace
+
+EquilibrationResult equilibrate(dynamics::Simulation& sim, const EquilibrationOptions& options) {
+    std::vector<double> synapses;
+    for (int n = 0; n < static_cast<int>(sim.model().neurons.size()); ++n)
+        synapses.push_back(sim.neuronSynapse(n));
+    try {
+        return solveAndApply(sim, options);
+    } catch (const std::exception& e) {
+        // A library's exception (Simbody, Ipopt, std::bad_alloc) is a failed equilibration,
+        // and the Simulation gets its synapses back.
+        for (size_t n = 0; n < synapses.size(); ++n)
+            sim.setNeuronSynapse(static_cast<int>(n), synapses[n]);
+        EquilibrationResult result;
+        result.status = EquilibrationStatus::Failed;
+        result.message =
+            std::string("Equilibration failed: ") + e.what() + ". Nothing was changed.";
+        return result;
+    }
 }
 
 bool writeEquilibrium(const EquilibrationResult& result, io::Document& doc) {

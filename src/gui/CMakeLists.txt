@@ -11,3 +11,5 @@ target_compile_definitions(sinew_gui PRIVATE SINEW_DOCS_DIR="${PROJECT_SOURCE_DI
 add_executable(sinew-gui app/main.cpp)
 target_compile_options(sinew-gui PRIVATE ${SINEW_WARNINGS})
 target_link_libraries(sinew-gui PRIVATE sinew_gui)
+# --version and Help -> About show the version CMake generates (sinew/Version.h).
+target_link_libraries(sinew-gui PRIVATE sinew_version)

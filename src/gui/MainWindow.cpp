@@ -160,7 +160,13 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
     statusBar()->showMessage(tr("Ready"));
 }
 
-MainWindow::~MainWindow() { controller_->stop(); }
+MainWindow::~MainWindow() {
+    controller_->stop();
+    // The session and the controller are children, destroyed after this body: nothing they
+    // send on their way out may reach this half-destroyed window.
+    disconnect(session_, nullptr, this, nullptr);
+    disconnect(controller_, nullptr, this, nullptr);
+}
 
 void MainWindow::setPrompts(std::shared_ptr<UserPrompts> prompts) {
     prompts_ = prompts ? std::move(prompts) : std::make_shared<MessageBoxPrompts>();
@@ -940,7 +946,7 @@ bool MainWindow::equilibrate() {
         return false;
     }
     statusBar()->showMessage(tr("Equilibrated (%1): f = %2, max |acceleration| = %3")
-                                 .arg(QString::fromLatin1(analysis::toString(r.type)))
+                                 .arg(QString::fromLatin1(model::toString(r.type)))
                                  .arg(r.f, 0, 'g', 7)
                                  .arg(r.maxAccelerationAfter, 0, 'g', 3),
                              10000);

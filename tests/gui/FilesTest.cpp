@@ -93,7 +93,7 @@ private slots:
         QVERIFY(w.prompts->errors[0].contains("stays open"));
         const QString xml = w.prompts->errors[1];
         QVERIFY2(xml.contains(QRegularExpression("junk\\.nmcb:1: error: malformed XML: an end tag does not match "
-                                                 "the element it closes \\(<Bodies>\\)")),
+                                                 "the open element <Bodies>")),
                  qPrintable(xml));
         QVERIFY(!xml.contains("XML_ERROR"));
     }

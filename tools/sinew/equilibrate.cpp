@@ -58,10 +58,10 @@ bool parseNumber(const std::string& text, double& v) {
 int run(const EquilibrateOptions& o) {
     std::optional<model::EquilibrationType> type;
     if (!o.type.empty()) {
-        type = analysis::parseEquilibrationType(o.type);
+        type = model::parseEquilibrationType(o.type);
         if (!type) {
             std::cerr << "error: --type " << o.type
-                      << ": expected MinimumActivation, MinimumForce or UserDefined\n";
+                      << ": expected " << model::equilibrationTypeList() << "\n";
             return 2;
         }
     }
@@ -86,13 +86,8 @@ int run(const EquilibrateOptions& o) {
         model::setNeuronEqCCost(*loaded->document, m.neurons[n].name, v);
     }
 
-    std::unique_ptr<dynamics::Simulation> sim;
-    try {
-        sim = std::make_unique<dynamics::Simulation>(m);
-    } catch (const std::exception& e) {
-        std::cerr << o.file << ": error: " << e.what() << "\n";
-        return 1;
-    }
+    const std::unique_ptr<dynamics::Simulation> sim = simulationForCommand(m, std::cerr);
+    if (!sim) return 1;
     analysis::EquilibrationOptions eo;
     eo.type = type;
     const analysis::EquilibrationResult result = analysis::equilibrate(*sim, eo);
@@ -105,7 +100,7 @@ int run(const EquilibrateOptions& o) {
             saveError = "not saved: the equilibration did not succeed";
         } else {
             analysis::writeEquilibrium(result, *loaded->document);
-            if (type) model::setEquilibrationType(*loaded->document, analysis::toString(*type));
+            if (type) model::setEquilibrationType(*loaded->document, model::toString(*type));
             if (loaded->document->saveFile(o.out, &saveError)) saved = o.out, saveError.clear();
         }
     }
@@ -114,7 +109,7 @@ int run(const EquilibrateOptions& o) {
         nlohmann::json j = analysis::toJson(result, stability ? &*stability : nullptr);
         j["file"] = o.file;
         j["output"] = saved.empty() ? nlohmann::json(nullptr) : nlohmann::json(saved);
-        std::cout << j.dump(2) << "\n";
+        std::cout << jsonText(j) << "\n";
     } else {
         std::cout << analysis::formatEquilibrationLog(result, stability ? &*stability : nullptr);
         if (!saved.empty()) std::cout << "saved " << saved << "\n";
