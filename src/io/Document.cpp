@@ -9,6 +9,8 @@
 #include <cstring>
 #include <strings.h>
 
+#include "SourceLayout.h"
+
 namespace sinew::io {
 
 namespace {
@@ -238,6 +240,7 @@ Document::~Document() = default;
 bool Document::loadFile(const std::string& path, LoadError* error) {
     path_ = path;
     xml_ = newXml();
+    layout_.reset();
     std::string text, why;
     int line = 0;
     if (!readTextFile(path, text, &why, &line)) {
@@ -250,6 +253,7 @@ bool Document::loadFile(const std::string& path, LoadError* error) {
 bool Document::loadString(const std::string& text, const std::string& path, LoadError* error) {
     path_ = path;
     xml_ = newXml();
+    layout_.reset();
     auto fail = [&](int line, std::string message) {
         if (error) *error = {line, std::move(message)};
         xml_ = newXml();
@@ -277,12 +281,14 @@ bool Document::loadString(const std::string& text, const std::string& path, Load
                             second->Name() + "> after <" + first->Name() +
                             ">; a body file has one root element, <NeuromechanicFile>, that "
                             "holds everything");
+    layout_ = makeSourceLayout(text, *xml_);
     return true;
 }
 
 std::string Document::toString() const {
-    // Indented output: tinyxml2 drops whitespace-only text between elements, so a
-    // re-indented layout is what a save can give; it is stable from one save to the next.
+    // tinyxml2 drops whitespace-only text between elements: the loaded text gives it back.
+    if (layout_) return printWithLayout(*xml_, *layout_);
+    // Indented output for a document that was not loaded from text.
     tinyxml2::XMLPrinter printer(nullptr, /*compact=*/false);
     xml_->Print(&printer);
     return std::string(printer.CStr(), printer.CStrSize() > 0 ? printer.CStrSize() - 1 : 0);
@@ -296,6 +302,7 @@ void Document::copyFrom(const Document& other) {
     xml_ = newXml();
     other.xml_->DeepCopy(xml_.get());
     path_ = other.path_;
+    layout_ = other.layout_;
 }
 
 tinyxml2::XMLElement* Document::root() {

@@ -7,7 +7,9 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "sinew/io/Document.h"
@@ -120,6 +122,120 @@ TEST(Document, EditsKeepTheRestOfTheFile) {
     EXPECT_NE(text.find("0.3 0"), std::string::npos);  // the synapse's second number kept
     EXPECT_NE(text.find("GaussianPulse"), std::string::npos);
     EXPECT_EQ(before.size() > 0, true);
+}
+
+// Saves keep the file as it was written where it was not changed (issue 13: Save As
+// re-indented the whole file), and what they write always reads back as the edited tree.
+namespace {
+
+std::unique_ptr<Document> loaded(const std::string& text) {
+    auto d = std::make_unique<Document>();
+    sinew::io::LoadError err;
+    EXPECT_TRUE(d->loadString(text, "test.nmcb", &err)) << err.message;
+    return d;
+}
+
+// The saved text reads back as the tree that was saved.
+void expectReadsBack(const Document& d) {
+    Document again;
+    sinew::io::LoadError err;
+    ASSERT_TRUE(again.loadString(d.toString(), "again.nmcb", &err)) << err.message << "\n" << d.toString();
+    EXPECT_EQ(listing(again), listing(d)) << d.toString();
+}
+
+// Lines of `text` that are not in `other` (as many times as they are there).
+int linesNotIn(const std::string& text, const std::string& other) {
+    std::multiset<std::string> pool;
+    std::istringstream b(other);
+    for (std::string l; std::getline(b, l);) pool.insert(l);
+    int missing = 0;
+    std::istringstream a(text);
+    for (std::string l; std::getline(a, l);) {
+        const auto it = pool.find(l);
+        if (it == pool.end()) ++missing;
+        else pool.erase(it);
+    }
+    return missing;
+}
+
+}  // namespace
+
+TEST(Document, AnUnchangedFileIsSavedByteForByte) {
+    for (const auto& entry : fs::directory_iterator(SINEW_MODELS))
+        if (entry.path().extension() == ".nmcb") {
+            const std::string text = readFile(entry.path());
+            EXPECT_EQ(loaded(text)->toString(), text) << entry.path();
+        }
+    // Tabs, CRLF, single quotes, entities, CDATA, comments, an empty element, a BOM.
+    const std::string odd =
+        "\xEF\xBB\xBF<?xml version='1.0'?>\r\n<!-- head -->\r\n<NeuromechanicFile>\r\n"
+        "\t<Bodies  >\r\n\t\t<RigidBody Name='a' Note=\"x &amp; y\"><Mass>1</Mass><Empty/>\r\n"
+        "\t\t<![CDATA[raw <text>]]></RigidBody>\r\n\t</Bodies>\r\n</NeuromechanicFile>\r\n\r\n";
+    EXPECT_EQ(loaded(odd)->toString(), odd);
+}
+
+TEST(Document, AnEditChangesOnlyItsLines) {
+    const std::string text = readFile(fs::path(SINEW_MODELS) / "three_link_pendulum_muscles.nmcb");
+    auto doc = loaded(text);
+    Document& d = *doc;
+    ASSERT_TRUE(sinew::model::setDofState(d, "link2rz", 0.5, 0));
+    ASSERT_TRUE(sinew::model::setNeuronSynapse(d, "NeuronLink1A", 0.25));
+    const std::string saved = d.toString();
+    EXPECT_EQ(linesNotIn(saved, text), 2) << saved;
+    EXPECT_EQ(linesNotIn(text, saved), 2);
+    expectReadsBack(d);
+}
+
+TEST(Document, AddedAndDeletedElementsAreIndentedLikeTheirSiblings) {
+    const std::string text = readFile(fs::path(SINEW_MODELS) / "three_link_pendulum.nmcb");
+    auto doc = loaded(text);
+    Document& d = *doc;
+    sinew::model::MuscleSpec m;
+    m.name = "MuscleLink1A";
+    m.path = {{"base", {-0.03, 0, 0}}, {"link1", {0, 0.12, 0}}};
+    std::string error;
+    ASSERT_TRUE(sinew::model::addMuscle(d, m, &error)) << error;
+    const std::string saved = d.toString();
+    EXPECT_EQ(linesNotIn(text, saved), 0) << saved;  // every line the file had is kept
+    expectReadsBack(d);
+    // The new muscle's lines are indented a level per depth below its section.
+    const std::size_t muscles = saved.find("<Muscles>");
+    ASSERT_NE(muscles, std::string::npos);
+    const std::size_t line = saved.rfind('\n', muscles);
+    const std::string indent = saved.substr(line + 1, muscles - line - 1);
+    EXPECT_NE(saved.find("\n" + indent + "    <Muscle Name=\"MuscleLink1A\">"), std::string::npos) << saved;
+    EXPECT_NE(saved.find("\n" + indent + "        <MotorNeuron>NeuronLink1A</MotorNeuron>"), std::string::npos);
+    // Deleting it again gives the file back, but for the sections it created.
+    auto* muscle = sinew::io::firstChild(sinew::io::firstChild(d.root(), "Muscles"), "Muscle");
+    ASSERT_TRUE(sinew::model::removeElement(d, muscle, &error)) << error;
+    expectReadsBack(d);
+    EXPECT_EQ(linesNotIn(text, d.toString()), 0);
+}
+
+TEST(Document, EverySingleEditReadsBack) {
+    // Each element's text or attribute changed in turn, or the element removed: the save
+    // always reads back as the edited tree.
+    const std::string text = readFile(fs::path(SINEW_TEST_DATA) / "model" / "unknown_elements.nmcb");
+    int elements = 0;
+    for (int edit = 0; edit < 3; ++edit)
+        for (int k = 0;; ++k) {
+            auto doc = loaded(text);
+            Document& d = *doc;
+            std::vector<tinyxml2::XMLElement*> all;
+            std::function<void(tinyxml2::XMLElement*)> walk = [&](tinyxml2::XMLElement* e) {
+                all.push_back(e);
+                for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) walk(c);
+            };
+            walk(d.root());
+            if (k >= static_cast<int>(all.size())) break;
+            tinyxml2::XMLElement* e = all[k];
+            if (edit == 0 && !e->FirstChildElement()) sinew::io::setText(e, "1 < 2 & \"3\"");
+            if (edit == 1) e->SetAttribute("Added", "it's <new>");
+            if (edit == 2 && e != d.root()) e->Parent()->DeleteChild(e);
+            expectReadsBack(d);
+            ++elements;
+        }
+    EXPECT_GT(elements, 30);
 }
 
 TEST(Document, FailedSaveLeavesTheOldFileIntact) {

@@ -10,6 +10,8 @@
 
 namespace sinew::io {
 
+struct SourceLayout;
+
 // Case-insensitive comparison of tag, attribute, object names and enumerated values.
 bool equalsIgnoreCase(const char* a, const char* b);
 bool equalsIgnoreCase(const std::string& a, const std::string& b);
@@ -55,6 +57,8 @@ public:
 
     // Writes the whole tree back. Atomic: writes path.tmp-XXXX in the same folder, flushes,
     // then renames over path; on any failure path is untouched and error says why.
+    // Elements untouched since the load are written as they were (their whitespace and
+    // spelling); changed and new ones are indented like their siblings.
     bool saveFile(const std::string& path, std::string* error) const;
     std::string toString() const;
 
@@ -73,6 +77,7 @@ public:
 private:
     std::unique_ptr<tinyxml2::XMLDocument> xml_;
     std::string path_;
+    std::shared_ptr<const SourceLayout> layout_;  // the text loaded, null for none
 };
 
 }  // namespace sinew::io
