@@ -582,11 +582,23 @@ XMLElement* addMuscle(io::Document& doc, const MuscleSpec& spec, std::string* er
     return m;
 }
 
+namespace {
+
+// The muscle a path point edit is for, null (said) when it or the point's body is missing.
+XMLElement* muscleForPoint(io::Document& doc, const std::string& muscle, const PathPointSpec& point,
+                           std::string* error) {
+    XMLElement* m = doc.root() ? findOfKind(doc, "Muscle", muscle) : nullptr;
+    if (!m) return refuse(error, "there is no muscle '" + muscle + "'");
+    if (!bodyExists(doc, point.body)) return refuse(error, "there is no body '" + point.body + "'");
+    return m;
+}
+
+}  // namespace
+
 bool insertPathPoint(io::Document& doc, const std::string& muscle, int index, const PathPointSpec& point,
                      std::string* error) {
-    XMLElement* m = doc.root() ? findOfKind(doc, "Muscle", muscle) : nullptr;
-    if (!m) return fail(error, "there is no muscle '" + muscle + "'");
-    if (!bodyExists(doc, point.body)) return fail(error, "there is no body '" + point.body + "'");
+    XMLElement* m = muscleForPoint(doc, muscle, point, error);
+    if (!m) return false;
     XMLElement* path = musclePath(m);
     if (!path) {
         XMLElement* model = io::firstChild(m, "Model");
@@ -609,9 +621,8 @@ bool insertPathPoint(io::Document& doc, const std::string& muscle, int index, co
 
 bool setPathPoint(io::Document& doc, const std::string& muscle, int index, const PathPointSpec& point,
                   std::string* error) {
-    XMLElement* m = doc.root() ? findOfKind(doc, "Muscle", muscle) : nullptr;
-    if (!m) return fail(error, "there is no muscle '" + muscle + "'");
-    if (!bodyExists(doc, point.body)) return fail(error, "there is no body '" + point.body + "'");
+    XMLElement* m = muscleForPoint(doc, muscle, point, error);
+    if (!m) return false;
     XMLElement* path = musclePath(m);
     const auto points = path ? io::children(path, "Point") : std::vector<XMLElement*>{};
     if (index < 0 || index >= static_cast<int>(points.size()))

@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "ElementDialog.h"
+#include "../support/SeedModelParts.h"
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
 #include "ModelBuilder.h"
@@ -33,27 +34,6 @@ using namespace sinew::gui::testing;
 namespace {
 
 constexpr double kDegree = 3.14159265358979323846 / 180;
-
-struct TutorialMuscle {
-    const char* name;
-    const char* body1;
-    model::Vector3 p1;
-    const char* body2;
-    model::Vector3 p2;
-    double optimal;
-};
-const TutorialMuscle kTutorial[] = {
-    {"MuscleLink1A", "base", {-0.03, 0, 0}, "link1", {0, 0.12, 0}, 0.11},
-    {"MuscleLink1B", "base", {0.03, 0, 0}, "link1", {0, 0.12, 0}, 0.11},
-    {"MuscleLink2A", "link1", {-0.03, 0.24, 0}, "link2", {0, 0.12, 0}, 0.11},
-    {"MuscleLink2B", "link1", {0.03, 0.24, 0}, "link2", {0, 0.12, 0}, 0.11},
-    {"MuscleLink3A", "link2", {-0.03, 0.24, 0}, "link3", {0, 0.12, 0}, 0.11},
-    {"MuscleLink3B", "link2", {0.03, 0.24, 0}, "link3", {0, 0.12, 0}, 0.11},
-    {"MuscleLink12A", "base", {-0.03, 0, 0}, "link2", {-0.03, 0, 0}, 0.23},
-    {"MuscleLink12B", "base", {0.03, 0, 0}, "link2", {0.03, 0, 0}, 0.23},
-    {"MuscleLink23A", "link1", {-0.03, 0.24, 0}, "link3", {-0.03, 0, 0}, 0.23},
-    {"MuscleLink23B", "link1", {0.03, 0.24, 0}, "link3", {0.03, 0, 0}, 0.23},
-};
 
 // A pixel (widget coordinates) showing `object` with the same object all around it.
 QPoint pixelOf(ViewportWidget* v, const char* object) {
@@ -90,13 +70,7 @@ private slots:
         TestWindow w = openWindow(modelPath("three_link_pendulum.nmcb"));
         ModelBuilder* b = w->builder();
         const int before = w->session()->undoStack()->count();
-        for (const auto& t : kTutorial) {
-            model::MuscleSpec m;
-            m.name = t.name;
-            m.optimalFiberLength = t.optimal;
-            m.path = {{t.body1, t.p1}, {t.body2, t.p2}};
-            QVERIFY(b->addMuscle(m));
-        }
+        for (const model::MuscleSpec& m : testsupport::tutorialMuscles()) QVERIFY(b->addMuscle(m));
         QCOMPARE(w->session()->undoStack()->count(), before + 10);  // one step each
         QCOMPARE(QString(w->action("Undo")->text()).remove('&'), QStringLiteral("Undo Add Muscle MuscleLink23B"));
         QCOMPARE(w->session()->model()->muscles.size(), std::size_t(10));

@@ -9,6 +9,7 @@
 #include "sinew/io/Document.h"
 #include "sinew/model/Compiler.h"
 #include "sinew/model/DocumentEdits.h"
+#include "SeedModelParts.h"
 
 using namespace sinew;
 using namespace sinew::model;
@@ -28,37 +29,11 @@ Model compiled(const io::Document& doc) {
     return r.ok() ? *r.model : Model{};
 }
 
-// The seed's table: name, first point (body, x y z), second point, OptimalFiberLength.
-struct TutorialMuscle {
-    const char* name;
-    const char* body1;
-    Vector3 p1;
-    const char* body2;
-    Vector3 p2;
-    double optimal;
-};
-const TutorialMuscle kTutorial[] = {
-    {"MuscleLink1A", "base", {-0.03, 0, 0}, "link1", {0, 0.12, 0}, 0.11},
-    {"MuscleLink1B", "base", {0.03, 0, 0}, "link1", {0, 0.12, 0}, 0.11},
-    {"MuscleLink2A", "link1", {-0.03, 0.24, 0}, "link2", {0, 0.12, 0}, 0.11},
-    {"MuscleLink2B", "link1", {0.03, 0.24, 0}, "link2", {0, 0.12, 0}, 0.11},
-    {"MuscleLink3A", "link2", {-0.03, 0.24, 0}, "link3", {0, 0.12, 0}, 0.11},
-    {"MuscleLink3B", "link2", {0.03, 0.24, 0}, "link3", {0, 0.12, 0}, 0.11},
-    {"MuscleLink12A", "base", {-0.03, 0, 0}, "link2", {-0.03, 0, 0}, 0.23},
-    {"MuscleLink12B", "base", {0.03, 0, 0}, "link2", {0.03, 0, 0}, 0.23},
-    {"MuscleLink23A", "link1", {-0.03, 0.24, 0}, "link3", {-0.03, 0, 0}, 0.23},
-    {"MuscleLink23B", "link1", {0.03, 0.24, 0}, "link3", {0.03, 0, 0}, 0.23},
-};
-
 }  // namespace
 
 TEST(DocumentEdits, TheTutorialsMusclesGiveTheShippedModel) {
     auto doc = load("three_link_pendulum.nmcb");
-    for (const auto& t : kTutorial) {
-        MuscleSpec m;
-        m.name = t.name;
-        m.optimalFiberLength = t.optimal;
-        m.path = {{t.body1, t.p1}, {t.body2, t.p2}};
+    for (const MuscleSpec& m : testsupport::tutorialMuscles()) {
         std::string error;
         ASSERT_TRUE(addMuscle(*doc, m, &error)) << error;
     }

@@ -238,6 +238,48 @@ TEST(Document, EverySingleEditReadsBack) {
     EXPECT_GT(elements, 30);
 }
 
+TEST(Document, RandomEditsReadBackAndOddTextIsKeptAsWritten) {
+    const std::string text = readFile(fs::path(SINEW_MODELS) / "three_link_pendulum_muscles.nmcb");
+    std::mt19937 random(13);
+    // Many edits at once: texts, attributes, elements added, moved and removed.
+    for (int round = 0; round < 200; ++round) {
+        auto doc = loaded(text);
+        for (int edit = 0; edit < 1 + round % 12; ++edit) {
+            std::vector<tinyxml2::XMLElement*> all;
+            std::function<void(tinyxml2::XMLElement*)> walk = [&](tinyxml2::XMLElement* e) {
+                all.push_back(e);
+                for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) walk(c);
+            };
+            walk(doc->root());
+            tinyxml2::XMLElement* e = all[random() % all.size()];
+            switch (random() % 5) {
+                case 0: sinew::io::setText(e, std::to_string(random() % 1000) + "\n  x"); break;
+                case 1: e->SetAttribute(random() % 2 ? "Name" : "New", static_cast<int>(random() % 7)); break;
+                case 2: e->InsertNewChildElement("Added")->InsertNewChildElement("Deeper"); break;
+                case 3:
+                    if (e != doc->root()) e->Parent()->DeleteChild(e);
+                    break;
+                default:
+                    if (e != doc->root() && e->Parent() != doc->root())
+                        e->Parent()->Parent()->InsertFirstChild(e);  // moved up a level
+            }
+        }
+        expectReadsBack(*doc);
+    }
+    // Bytes changed at random in the file: whatever still loads is saved exactly as written.
+    int kept = 0;
+    for (int round = 0; round < 300; ++round) {
+        std::string odd = text;
+        for (int k = 0; k < 3; ++k) odd[random() % odd.size()] = " \t\n<>/=\"'a!?-[]&;"[random() % 17];
+        Document d;
+        sinew::io::LoadError err;
+        if (!d.loadString(odd, "odd.nmcb", &err)) continue;
+        EXPECT_EQ(d.toString(), odd);
+        ++kept;
+    }
+    EXPECT_GT(kept, 50);
+}
+
 TEST(Document, FailedSaveLeavesTheOldFileIntact) {
     const fs::path target = tempDir() / "keep.nmcb";
     { std::ofstream(target) << "<NeuromechanicFile><!-- old --></NeuromechanicFile>"; }

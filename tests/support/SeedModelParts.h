@@ -1,9 +1,10 @@
 #pragma once
 // Pieces of the seed's model that tests of several layers build models from: the seed's
-// three force curves and a constant motor neuron.
+// three force curves, a constant motor neuron, the tutorial's ten muscles.
 #include <string>
 #include <vector>
 
+#include "sinew/model/DocumentEdits.h"
 #include "sinew/model/Model.h"
 
 namespace sinew::testsupport {
@@ -45,6 +46,40 @@ inline model::Neuron neuron(const std::string& name, double synapse) {
     n.synapse = synapse;
     n.hasConstantSynapse = true;
     return n;
+}
+
+// The tutorial's ten muscles as added to the three-link pendulum: name, two path points
+// (body, x y z in its frame), OptimalFiberLength; the other values are MuscleSpec's defaults.
+inline std::vector<model::MuscleSpec> tutorialMuscles() {
+    struct Row {
+        const char* name;
+        const char* body1;
+        model::Vector3 p1;
+        const char* body2;
+        model::Vector3 p2;
+        double optimal;
+    };
+    const Row rows[] = {
+        {"MuscleLink1A", "base", {-0.03, 0, 0}, "link1", {0, 0.12, 0}, 0.11},
+        {"MuscleLink1B", "base", {0.03, 0, 0}, "link1", {0, 0.12, 0}, 0.11},
+        {"MuscleLink2A", "link1", {-0.03, 0.24, 0}, "link2", {0, 0.12, 0}, 0.11},
+        {"MuscleLink2B", "link1", {0.03, 0.24, 0}, "link2", {0, 0.12, 0}, 0.11},
+        {"MuscleLink3A", "link2", {-0.03, 0.24, 0}, "link3", {0, 0.12, 0}, 0.11},
+        {"MuscleLink3B", "link2", {0.03, 0.24, 0}, "link3", {0, 0.12, 0}, 0.11},
+        {"MuscleLink12A", "base", {-0.03, 0, 0}, "link2", {-0.03, 0, 0}, 0.23},
+        {"MuscleLink12B", "base", {0.03, 0, 0}, "link2", {0.03, 0, 0}, 0.23},
+        {"MuscleLink23A", "link1", {-0.03, 0.24, 0}, "link3", {-0.03, 0, 0}, 0.23},
+        {"MuscleLink23B", "link1", {0.03, 0.24, 0}, "link3", {0.03, 0, 0}, 0.23},
+    };
+    std::vector<model::MuscleSpec> out;
+    for (const Row& r : rows) {
+        model::MuscleSpec m;
+        m.name = r.name;
+        m.optimalFiberLength = r.optimal;
+        m.path = {{r.body1, r.p1}, {r.body2, r.p2}};
+        out.push_back(m);
+    }
+    return out;
 }
 
 }  // namespace sinew::testsupport
