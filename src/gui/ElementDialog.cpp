@@ -27,7 +27,8 @@ bool parseNumbers(const QString& text, int count, std::vector<double>& out) {
     return static_cast<int>(out.size()) == count;
 }
 
-ElementDialog::ElementDialog(const QString& title, const QString& intro, QWidget* parent) : QDialog(parent) {
+ElementDialog::ElementDialog(const QString& title, const QString& intro, QWidget* parent)
+    : QDialog(parent) {
     setWindowTitle(title);
     auto* layout = new QVBoxLayout(this);
     if (!intro.isEmpty()) {
@@ -49,7 +50,8 @@ ElementDialog::ElementDialog(const QString& title, const QString& intro, QWidget
     layout->addWidget(buttons);
 }
 
-QLineEdit* ElementDialog::addText(const QString& key, const QString& label, const QString& value, const QString& tip) {
+QLineEdit* ElementDialog::addText(const QString& key, const QString& label, const QString& value,
+                                  const QString& tip) {
     auto* e = new QLineEdit(value, this);
     e->setObjectName(key);
     e->setToolTip(tip);
@@ -58,8 +60,9 @@ QLineEdit* ElementDialog::addText(const QString& key, const QString& label, cons
     return e;
 }
 
-QComboBox* ElementDialog::addChoice(const QString& key, const QString& label, const QStringList& choices,
-                                    const QString& current, const QString& tip) {
+QComboBox* ElementDialog::addChoice(const QString& key, const QString& label,
+                                    const QStringList& choices, const QString& current,
+                                    const QString& tip) {
     auto* c = new QComboBox(this);
     c->setObjectName(key);
     c->addItems(choices);
@@ -70,8 +73,8 @@ QComboBox* ElementDialog::addChoice(const QString& key, const QString& label, co
     return c;
 }
 
-QLineEdit* ElementDialog::addNumbers(const QString& key, const QString& label, const std::vector<double>& values,
-                                     const QString& tip) {
+QLineEdit* ElementDialog::addNumbers(const QString& key, const QString& label,
+                                     const std::vector<double>& values, const QString& tip) {
     QStringList words;
     for (double v : values) words << QString::fromStdString(model::formatNumber(v));
     QLineEdit* e = addText(key, label, words.join(' '), tip);
@@ -79,7 +82,8 @@ QLineEdit* ElementDialog::addNumbers(const QString& key, const QString& label, c
     return e;
 }
 
-QCheckBox* ElementDialog::addCheck(const QString& key, const QString& label, bool checked, const QString& tip) {
+QCheckBox* ElementDialog::addCheck(const QString& key, const QString& label, bool checked,
+                                   const QString& tip) {
     auto* c = new QCheckBox(label, this);
     c->setObjectName(key);
     c->setChecked(checked);
@@ -94,7 +98,8 @@ void ElementDialog::setRule(const QString& key, std::function<QString(const QStr
 }
 
 QString ElementDialog::text(const QString& key) const {
-    if (const auto* e = qobject_cast<const QLineEdit*>(fields_.value(key))) return e->text().trimmed();
+    if (const auto* e = qobject_cast<const QLineEdit*>(fields_.value(key)))
+        return e->text().trimmed();
     if (const auto* c = qobject_cast<const QComboBox*>(fields_.value(key))) return c->currentText();
     return {};
 }
@@ -110,7 +115,9 @@ bool ElementDialog::checked(const QString& key) const {
     return c && c->isChecked();
 }
 
-QString ElementDialog::problem() const { return problem_->isVisible() ? problem_->text() : QString(); }
+QString ElementDialog::problem() const {
+    return problem_->isVisible() ? problem_->text() : QString();
+}
 
 void ElementDialog::accept() {
     for (auto it = counts_.cbegin(); it != counts_.cend(); ++it) {
@@ -119,11 +126,13 @@ void ElementDialog::accept() {
         if (!w->isEnabled() || parseNumbers(text(it.key()), it.value(), v)) continue;
         QString label = it.key();
         if (auto* l = qobject_cast<QLabel*>(form_->labelForField(w))) label = l->text().remove(':');
-        problem_->setText(it.value() == 1 ? tr("%1 takes one number, e.g. 0.11.").arg(label)
-                                          : tr("%1 takes %2 numbers separated by spaces, e.g. %3.")
-                                                .arg(label)
-                                                .arg(it.value())
-                                                .arg(it.value() == 3 ? QStringLiteral("0 0.24 0") : QStringLiteral("0 0 0 0 0 0")));
+        problem_->setText(it.value() == 1
+                              ? tr("%1 takes one number, e.g. 0.11.").arg(label)
+                              : tr("%1 takes %2 numbers separated by spaces, e.g. %3.")
+                                    .arg(label)
+                                    .arg(it.value())
+                                    .arg(it.value() == 3 ? QStringLiteral("0 0.24 0")
+                                                         : QStringLiteral("0 0 0 0 0 0")));
         problem_->show();
         w->setFocus();
         return;

@@ -21,13 +21,15 @@ class ElementDialog : public QDialog {
 public:
     ElementDialog(const QString& title, const QString& intro, QWidget* parent = nullptr);
 
-    QLineEdit* addText(const QString& key, const QString& label, const QString& value, const QString& tip = {});
+    QLineEdit* addText(const QString& key, const QString& label, const QString& value,
+                       const QString& tip = {});
     QComboBox* addChoice(const QString& key, const QString& label, const QStringList& choices,
                          const QString& current, const QString& tip = {});
     // `count` numbers separated by spaces ("0 0.24 0").
-    QLineEdit* addNumbers(const QString& key, const QString& label, const std::vector<double>& values,
-                          const QString& tip = {});
-    QCheckBox* addCheck(const QString& key, const QString& label, bool checked, const QString& tip = {});
+    QLineEdit* addNumbers(const QString& key, const QString& label,
+                          const std::vector<double>& values, const QString& tip = {});
+    QCheckBox* addCheck(const QString& key, const QString& label, bool checked,
+                        const QString& tip = {});
     // A rule for a text field, checked on OK: the message for text it refuses, "" when fine.
     void setRule(const QString& key, std::function<QString(const QString&)> rule);
 

@@ -160,9 +160,10 @@ void EquilibrationEditor::itemChanged(QTableWidgetItem* item) {
         const Column column = static_cast<Column>(item->column());
         const QString neuron = table_->item(item->row(), NeuronColumn)->text();
         refresh();
-        session_->refuseEdit(tr("Set %1 of %2").arg(QString::fromLatin1(columnTag(column)), neuron),
-                             tr("'%1' is not a number: %2 takes a finite number (neuron output units)")
-                                 .arg(text, table_->horizontalHeaderItem(column)->text()));
+        session_->refuseEdit(
+            tr("Set %1 of %2").arg(QString::fromLatin1(columnTag(column)), neuron),
+            tr("'%1' is not a number: %2 takes a finite number (neuron output units)")
+                .arg(text, table_->horizontalHeaderItem(column)->text()));
         return;
     }
     setValue(item->row(), static_cast<Column>(item->column()), v);

@@ -45,8 +45,10 @@ protected:
     }
     void mouseMoveEvent(QMouseEvent* e) override {
         if (!fine_) return QSlider::mouseMoveEvent(e);
-        const double ticksPerPixel = static_cast<double>(maximum() - minimum()) / std::max(1, width());
-        setValue(pressValue_ + static_cast<int>(std::lround((e->position().x() - pressX_) * ticksPerPixel / kFine)));
+        const double ticksPerPixel =
+            static_cast<double>(maximum() - minimum()) / std::max(1, width());
+        setValue(pressValue_ + static_cast<int>(std::lround((e->position().x() - pressX_) *
+                                                            ticksPerPixel / kFine)));
         e->accept();
     }
     void mouseReleaseEvent(QMouseEvent* e) override {
@@ -165,9 +167,10 @@ void JointEditor::rebuildRows() {
                 r.slider->setRange(static_cast<int>(-180 * kRotationTicks),
                                    static_cast<int>(180 * kRotationTicks));
                 r.slider->setPageStep(static_cast<int>(10 * kRotationTicks));
-                r.slider->setToolTip(tr("The angle within one turn; drag to turn the joint (Shift+drag: %1 times "
-                                        "finer), or use the arrow keys (0.1°) and Page Up/Down (10°)")
-                                         .arg(kFine));
+                r.slider->setToolTip(
+                    tr("The angle within one turn; drag to turn the joint (Shift+drag: %1 times "
+                       "finer), or use the arrow keys (0.1°) and Page Up/Down (10°)")
+                        .arg(kFine));
                 r.spin->setRange(-99999.99, 99999.99);
                 r.spin->setDecimals(2);
                 r.spin->setSuffix(QStringLiteral("°"));
@@ -195,8 +198,9 @@ void JointEditor::rebuildRows() {
                 rr.sliderShown = v;
                 if (updating_) return;
                 const std::vector<double>& q = session_->positions();
-                const double now = row < static_cast<int>(q.size()) ? q[row] / (rr.rotation ? kDegree : 1.0)
-                                                                    : rr.spin->value();
+                const double now = row < static_cast<int>(q.size())
+                                       ? q[row] / (rr.rotation ? kDegree : 1.0)
+                                       : rr.spin->value();
                 setPosition(row, now + moved, rr.slider->isSliderDown());
             });
             connect(r.slider, &QSlider::sliderPressed, this, [this] { ++drag_; });
@@ -249,9 +253,11 @@ void JointEditor::refresh() {
         const double display = r.rotation ? value / kDegree : value;
         r.spin->setValue(display);
         if (r.rotation) {
-            r.slider->setValue(static_cast<int>(std::lround(std::remainder(display, 360.0) * kRotationTicks)));
+            r.slider->setValue(
+                static_cast<int>(std::lround(std::remainder(display, 360.0) * kRotationTicks)));
         } else {  // a translation beyond the slider's range widens it
-            const int reach = static_cast<int>(std::ceil(std::max(1.0, std::abs(display) * 1.25)) * kTranslationTicks);
+            const int reach = static_cast<int>(std::ceil(std::max(1.0, std::abs(display) * 1.25)) *
+                                               kTranslationTicks);
             if (reach > r.slider->maximum()) r.slider->setRange(-reach, reach);
             r.slider->setValue(static_cast<int>(std::lround(display * kTranslationTicks)));
         }

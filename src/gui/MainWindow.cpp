@@ -441,14 +441,16 @@ void MainWindow::createMenus() {
     modelActions_ << run << pause << step << reset << replay << equilibrate << stability;
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
-    QAction* guide = addAction(help, QStringLiteral("Guide"), tr("Sinew &Guide"), QKeySequence::HelpContents);
-    guide->setToolTip(tr("The desktop application's guide (docs/gui.md): the window, the tutorial step by step, "
-                         "menus and shortcuts"));
+    QAction* guide =
+        addAction(help, QStringLiteral("Guide"), tr("Sinew &Guide"), QKeySequence::HelpContents);
+    guide->setToolTip(
+        tr("The desktop application's guide (docs/gui.md): the window, the tutorial step by step, "
+           "menus and shortcuts"));
     connect(guide, &QAction::triggered, this, [this] { openGuide(QStringLiteral("gui.md")); });
-    connect(addAction(help, QStringLiteral("UserGuide"), tr("&Command-Line Tutorial")), &QAction::triggered, this,
-            [this] { openGuide(QStringLiteral("user-guide.md")); });
-    connect(addAction(help, QStringLiteral("BodyFileReference"), tr("&Body File Reference")), &QAction::triggered, this,
-            [this] { openGuide(QStringLiteral("body-file.md")); });
+    connect(addAction(help, QStringLiteral("UserGuide"), tr("&Command-Line Tutorial")),
+            &QAction::triggered, this, [this] { openGuide(QStringLiteral("user-guide.md")); });
+    connect(addAction(help, QStringLiteral("BodyFileReference"), tr("&Body File Reference")),
+            &QAction::triggered, this, [this] { openGuide(QStringLiteral("body-file.md")); });
     help->addSeparator();
     connect(addAction(help, QStringLiteral("About"), tr("&About Sinew")), &QAction::triggered, this,
             &MainWindow::showAbout);
@@ -623,8 +625,10 @@ void MainWindow::openDialog() {
 
 bool MainWindow::openFile(const QString& path) {
     QString error;
-    const bool ok = busy(statusBar(), tr("Opening %1…").arg(path),
-                         [&] { return session_->open(path, [this] { return maybeSave(); }, &error); });
+    const bool ok = busy(statusBar(), tr("Opening %1…").arg(path), [&] {
+        return session_->open(
+            path, [this] { return maybeSave(); }, &error);
+    });
     if (ok) {
         addRecentFile(QFileInfo(path).absoluteFilePath());
         statusBar()->showMessage(tr("Opened %1").arg(path), 5000);
@@ -642,12 +646,14 @@ bool MainWindow::openFile(const QString& path) {
         }
         QString lines = error.section('\n', 0, 7);
         if (error.count('\n') > 7) lines += tr("\n… (the log has them all)");
-        prompts_->showError(this, tr("Open"),
-                            tr("%1 was not opened%2.\n\n%3")
-                                .arg(QDir::toNativeSeparators(absolute),
-                                     session_->hasModel() ? tr("; %1 stays open").arg(session_->displayName()) : QString(),
-                                     lines) +
-                                (wasRecent ? tr("\n\nIt was removed from File → Open Recent.") : QString()));
+        prompts_->showError(
+            this, tr("Open"),
+            tr("%1 was not opened%2.\n\n%3")
+                    .arg(QDir::toNativeSeparators(absolute),
+                         session_->hasModel() ? tr("; %1 stays open").arg(session_->displayName())
+                                              : QString(),
+                         lines) +
+                (wasRecent ? tr("\n\nIt was removed from File → Open Recent.") : QString()));
     }
     return ok;
 }
@@ -729,9 +735,11 @@ void MainWindow::updateRecentMenu() {
         // The name, then its folder (home as ~), so two files of one name can be told apart.
         QString folder = QDir::toNativeSeparators(QFileInfo(f).absolutePath());
         const QString home = QDir::toNativeSeparators(QDir::homePath());
-        if (folder.startsWith(home + QDir::separator()) || folder == home) folder.replace(0, home.size(), QStringLiteral("~"));
+        if (folder.startsWith(home + QDir::separator()) || folder == home)
+            folder.replace(0, home.size(), QStringLiteral("~"));
         folder = fontMetrics().elidedText(folder, Qt::ElideMiddle, 360);
-        QAction* a = recentMenu_->addAction(tr("&%1 %2   (%3)").arg(++n).arg(QFileInfo(f).fileName(), folder));
+        QAction* a = recentMenu_->addAction(
+            tr("&%1 %2   (%3)").arg(++n).arg(QFileInfo(f).fileName(), folder));
         a->setToolTip(f);
         a->setStatusTip(f);
         connect(a, &QAction::triggered, this, [this, f] { openFile(f); });
@@ -820,34 +828,41 @@ void MainWindow::placeBesideView(QWidget* dialog) const {
     const QRect view(viewport_->mapToGlobal(QPoint(0, 0)), viewport_->size());
     const QScreen* screen = this->screen();
     const QRect room = screen ? screen->availableGeometry() : QRect(0, 0, 1 << 15, 1 << 15);
-    dialog->move(placeBeside(view, dialog->frameGeometry().size().expandedTo(dialog->sizeHint()), room));
+    dialog->move(
+        placeBeside(view, dialog->frameGeometry().size().expandedTo(dialog->sizeHint()), room));
 }
 
 QPoint MainWindow::placeBeside(const QRect& view, const QSize& dialog, const QRect& room) {
     // Right of the view (over the right docks or beyond), else left of it, else below it.
-    const int top = std::clamp(view.top(), room.top(), std::max(room.top(), room.bottom() + 1 - dialog.height()));
+    const int top = std::clamp(view.top(), room.top(),
+                               std::max(room.top(), room.bottom() + 1 - dialog.height()));
     if (view.right() + 8 + dialog.width() <= room.right() + 1) return {view.right() + 8, top};
-    if (view.left() - 8 - dialog.width() >= room.left()) return {view.left() - 8 - dialog.width(), top};
-    return {std::clamp(view.left(), room.left(), std::max(room.left(), room.right() + 1 - dialog.width())),
+    if (view.left() - 8 - dialog.width() >= room.left())
+        return {view.left() - 8 - dialog.width(), top};
+    return {std::clamp(view.left(), room.left(),
+                       std::max(room.left(), room.right() + 1 - dialog.width())),
             std::min(view.bottom() + 8, std::max(room.top(), room.bottom() + 1 - dialog.height()))};
 }
 
 QUrl MainWindow::guideUrl(const QString& page) {
     // Beside the program (an installed copy: <prefix>/share/doc/sinew), else the sources'
     // docs folder this build came from.
-    const QStringList folders = {QCoreApplication::applicationDirPath() + QStringLiteral("/../share/doc/sinew"),
-                                 QStringLiteral(SINEW_DOCS_DIR)};
+    const QStringList folders = {
+        QCoreApplication::applicationDirPath() + QStringLiteral("/../share/doc/sinew"),
+        QStringLiteral(SINEW_DOCS_DIR)};
     for (const QString& folder : folders)
-        if (QFileInfo::exists(folder + '/' + page)) return QUrl::fromLocalFile(QFileInfo(folder + '/' + page).absoluteFilePath());
+        if (QFileInfo::exists(folder + '/' + page))
+            return QUrl::fromLocalFile(QFileInfo(folder + '/' + page).absoluteFilePath());
     return {};
 }
 
 bool MainWindow::openGuide(const QString& page) {
     const QUrl url = guideUrl(page);
     if (url.isEmpty() || !QDesktopServices::openUrl(url)) {
-        prompts_->showError(this, tr("Sinew Guide"),
-                            url.isEmpty() ? tr("The guide (%1) is not installed with this copy of Sinew.").arg(page)
-                                          : tr("No program is set up to open %1.").arg(url.toLocalFile()));
+        prompts_->showError(
+            this, tr("Sinew Guide"),
+            url.isEmpty() ? tr("The guide (%1) is not installed with this copy of Sinew.").arg(page)
+                          : tr("No program is set up to open %1.").arg(url.toLocalFile()));
         return false;
     }
     return true;

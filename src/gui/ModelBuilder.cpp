@@ -22,7 +22,9 @@ namespace sinew::gui {
 
 namespace {
 
-bool is(const tinyxml2::XMLElement* e, const char* tag) { return e && io::equalsIgnoreCase(e->Name(), tag); }
+bool is(const tinyxml2::XMLElement* e, const char* tag) {
+    return e && io::equalsIgnoreCase(e->Name(), tag);
+}
 
 // The nearest element with this tag, itself or an ancestor.
 const tinyxml2::XMLElement* enclosing(const tinyxml2::XMLElement* e, const char* tag) {
@@ -57,7 +59,8 @@ std::optional<std::vector<model::PathPointSpec>> parsePath(const QString& text) 
 
 }  // namespace
 
-ModelBuilder::ModelBuilder(ModelSession* session, ModelTreeDock* tree, ViewportWidget* view, QWidget* window)
+ModelBuilder::ModelBuilder(ModelSession* session, ModelTreeDock* tree, ViewportWidget* view,
+                           QWidget* window)
     : QObject(window), session_(session), tree_(tree), view_(view), window_(window) {
     auto action = [&](const char* name, const QString& text, const QString& tip, auto slot) {
         auto* a = new QAction(text, window);
@@ -68,16 +71,21 @@ ModelBuilder::ModelBuilder(ModelSession* session, ModelTreeDock* tree, ViewportW
         adds_ << a;
         return a;
     };
-    action("AddBody", tr("&Body…"), tr("A rigid body attached to another (or to ground), with a joint"),
+    action("AddBody", tr("&Body…"),
+           tr("A rigid body attached to another (or to ground), with a joint"),
            &ModelBuilder::addBodyDialog);
-    action("AddDof", tr("&Degree of Freedom…"), tr("A rotation or translation of a body"), &ModelBuilder::addDofDialog);
+    action("AddDof", tr("&Degree of Freedom…"), tr("A rotation or translation of a body"),
+           &ModelBuilder::addDofDialog);
     action("AddMuscle", tr("&Muscle…"),
-           tr("A Zajac muscle with its motor neuron; its path points are placed by clicking on bodies"),
+           tr("A Zajac muscle with its motor neuron; its path points are placed by clicking on "
+              "bodies"),
            &ModelBuilder::addMuscleDialog);
-    addPathPoint_ = action("AddPathPoint", tr("&Path Point"),
-                           tr("One more point of the selected muscle, placed by clicking on a body"),
-                           &ModelBuilder::addPathPointToSelected);
-    action("AddNeuron", tr("&Neuron…"), tr("A motor neuron with the tutorial's settings"), &ModelBuilder::addNeuronDialog);
+    addPathPoint_ =
+        action("AddPathPoint", tr("&Path Point"),
+               tr("One more point of the selected muscle, placed by clicking on a body"),
+               &ModelBuilder::addPathPointToSelected);
+    action("AddNeuron", tr("&Neuron…"), tr("A motor neuron with the tutorial's settings"),
+           &ModelBuilder::addNeuronDialog);
     delete_ = new QAction(tr("&Delete"), window);
     delete_->setObjectName(QStringLiteral("Delete"));
     delete_->setShortcut(QKeySequence::Delete);
@@ -85,8 +93,9 @@ ModelBuilder::ModelBuilder(ModelSession* session, ModelTreeDock* tree, ViewportW
     delete_->setShortcutContext(Qt::WidgetWithChildrenShortcut);
     tree_->addAction(delete_);
     view_->addAction(delete_);
-    delete_->setToolTip(tr("Delete the body, DOF, muscle (with its motor neuron), path point, neuron or curve "
-                           "selected in the model tree"));
+    delete_->setToolTip(
+        tr("Delete the body, DOF, muscle (with its motor neuron), path point, neuron or curve "
+           "selected in the model tree"));
     connect(delete_, &QAction::triggered, this, &ModelBuilder::deleteSelected);
 
     connect(view_, &ViewportWidget::pointPlaced, this, &ModelBuilder::pointPlaced);
@@ -100,31 +109,35 @@ ModelBuilder::ModelBuilder(ModelSession* session, ModelTreeDock* tree, ViewportW
         updateActions();
     });
     connect(tree_, &ModelTreeDock::currentElementChanged, this, &ModelBuilder::updateActions);
-    connect(tree_, &ModelTreeDock::contextMenuRequested, this, [this](const QModelIndex& index, const QPoint& at) {
-        QMenu* menu = contextMenu(index, tree_);
-        menu->setAttribute(Qt::WA_DeleteOnClose);
-        menu->popup(at);
-    });
+    connect(tree_, &ModelTreeDock::contextMenuRequested, this,
+            [this](const QModelIndex& index, const QPoint& at) {
+                QMenu* menu = contextMenu(index, tree_);
+                menu->setAttribute(Qt::WA_DeleteOnClose);
+                menu->popup(at);
+            });
     updateActions();
 }
 
 // ---------------------------------------------------------------------------------------
 // The edits
 
-bool ModelBuilder::apply(const QString& label, const std::function<bool(io::Document&, std::string*)>& edit,
+bool ModelBuilder::apply(const QString& label,
+                         const std::function<bool(io::Document&, std::string*)>& edit,
                          const QString& mergeKey) {
     std::string why;
-    const bool ok = session_->applyEdit(label, [&](io::Document& doc) { return edit(doc, &why); }, nullptr, mergeKey);
+    const bool ok = session_->applyEdit(
+        label, [&](io::Document& doc) { return edit(doc, &why); }, nullptr, mergeKey);
     // A refusal of the edit itself (a name taken, ...); a compile failure the session said.
     if (!ok && !why.empty()) session_->refuseEdit(label, QString::fromStdString(why));
     return ok;
 }
 
 bool ModelBuilder::addBody(const model::BodySpec& body, const std::optional<model::DofSpec>& dof) {
-    return apply(tr("Add Body %1").arg(QString::fromStdString(body.name)), [&](io::Document& doc, std::string* why) {
-        if (!model::addBody(doc, body, why)) return false;
-        return !dof || model::addDof(doc, body.name, *dof, why) != nullptr;
-    });
+    return apply(tr("Add Body %1").arg(QString::fromStdString(body.name)),
+                 [&](io::Document& doc, std::string* why) {
+                     if (!model::addBody(doc, body, why)) return false;
+                     return !dof || model::addDof(doc, body.name, *dof, why) != nullptr;
+                 });
 }
 
 bool ModelBuilder::addDof(const QString& body, const model::DofSpec& dof) {
@@ -135,34 +148,44 @@ bool ModelBuilder::addDof(const QString& body, const model::DofSpec& dof) {
 }
 
 bool ModelBuilder::addNeuron(const model::NeuronSpec& neuron) {
-    return apply(tr("Add Neuron %1").arg(QString::fromStdString(neuron.name)), [&](io::Document& doc, std::string* why) {
-        return model::addNeuron(doc, neuron, why) != nullptr;
-    });
+    return apply(tr("Add Neuron %1").arg(QString::fromStdString(neuron.name)),
+                 [&](io::Document& doc, std::string* why) {
+                     return model::addNeuron(doc, neuron, why) != nullptr;
+                 });
 }
 
 bool ModelBuilder::addMuscle(const model::MuscleSpec& muscle) {
     const bool ok = apply(tr("Add Muscle %1").arg(QString::fromStdString(muscle.name)),
-                          [&](io::Document& doc, std::string* why) { return model::addMuscle(doc, muscle, why) != nullptr; });
+                          [&](io::Document& doc, std::string* why) {
+                              return model::addMuscle(doc, muscle, why) != nullptr;
+                          });
     if (ok) tree_->selectObject(QString::fromStdString(muscle.name));
     return ok;
 }
 
 bool ModelBuilder::remove(const tinyxml2::XMLElement* element) {
     if (!deletable(element)) return false;
-    auto* e = const_cast<tinyxml2::XMLElement*>(element);  // of the live Document, as the tree's edits
-    QString label = tr("Delete %1 %2").arg(QString::fromUtf8(e->Name()), QString::fromStdString(io::nameOf(e)));
+    auto* e =
+        const_cast<tinyxml2::XMLElement*>(element);  // of the live Document, as the tree's edits
+    QString label =
+        tr("Delete %1 %2").arg(QString::fromUtf8(e->Name()), QString::fromStdString(io::nameOf(e)));
     if (is(e, "Point")) {
         int k = 1;
-        for (auto* p = e->PreviousSiblingElement(); p; p = p->PreviousSiblingElement()) k += is(p, "Point");
+        for (auto* p = e->PreviousSiblingElement(); p; p = p->PreviousSiblingElement())
+            k += is(p, "Point");
         label = tr("Delete path point %1 of %2")
                     .arg(k)
                     .arg(QString::fromStdString(io::nameOf(enclosing(e, "Muscle"))));
     }
-    return apply(label.trimmed(), [e](io::Document& doc, std::string* why) { return model::removeElement(doc, e, why); });
+    return apply(label.trimmed(), [e](io::Document& doc, std::string* why) {
+        return model::removeElement(doc, e, why);
+    });
 }
 
-std::optional<model::Vector3> ModelBuilder::toBody(const QString& body, const Eigen::Vector3d& global) const {
-    if (body.compare(QStringLiteral("ground"), Qt::CaseInsensitive) == 0) return model::Vector3{global.x(), global.y(), global.z()};
+std::optional<model::Vector3> ModelBuilder::toBody(const QString& body,
+                                                   const Eigen::Vector3d& global) const {
+    if (body.compare(QStringLiteral("ground"), Qt::CaseInsensitive) == 0)
+        return model::Vector3{global.x(), global.y(), global.z()};
     for (const auto& b : session_->snapshot().bodies)
         if (QString::fromStdString(b.name).compare(body, Qt::CaseInsensitive) == 0) {
             const Eigen::Vector3d local = b.rotation.transpose() * (global - b.origin);
@@ -173,29 +196,36 @@ std::optional<model::Vector3> ModelBuilder::toBody(const QString& body, const Ei
     return std::nullopt;
 }
 
-bool ModelBuilder::movePathPoint(const QString& muscle, int index, const Eigen::Vector3d& global, int drag) {
+bool ModelBuilder::movePathPoint(const QString& muscle, int index, const Eigen::Vector3d& global,
+                                 int drag) {
     const model::Model* m = session_->model();
     const int mu = m ? m->findMuscle(muscle.toStdString()) : -1;
     if (mu < 0 || index < 0 || index >= static_cast<int>(m->muscles[mu].path.size())) return false;
     const int body = m->muscles[mu].path[index].body;
-    const QString bodyName = body == model::kGround ? QStringLiteral("ground") : QString::fromStdString(m->bodies[body].name);
+    const QString bodyName = body == model::kGround ? QStringLiteral("ground")
+                                                    : QString::fromStdString(m->bodies[body].name);
     const std::optional<model::Vector3> local = toBody(bodyName, global);
     if (!local) return false;
     const model::PathPointSpec point{bodyName.toStdString(), *local};
     const std::string name = m->muscles[mu].name;
-    return apply(tr("Move path point %1 of %2").arg(index + 1).arg(muscle),
-                 [&](io::Document& doc, std::string* why) { return model::setPathPoint(doc, name, index, point, why); },
-                 QStringLiteral("point:%1:%2:%3").arg(muscle).arg(index).arg(drag));
+    return apply(
+        tr("Move path point %1 of %2").arg(index + 1).arg(muscle),
+        [&](io::Document& doc, std::string* why) {
+            return model::setPathPoint(doc, name, index, point, why);
+        },
+        QStringLiteral("point:%1:%2:%3").arg(muscle).arg(index).arg(drag));
 }
 
-int ModelBuilder::bestInsertion(const std::vector<Eigen::Vector3d>& path, const Eigen::Vector3d& point) {
+int ModelBuilder::bestInsertion(const std::vector<Eigen::Vector3d>& path,
+                                const Eigen::Vector3d& point) {
     const int n = static_cast<int>(path.size());
     if (n == 0) return 0;
     int best = n;
     double added = (point - path.back()).norm();  // at the end
     if ((point - path.front()).norm() < added) added = (point - path.front()).norm(), best = 0;
     for (int i = 0; i + 1 < n; ++i) {
-        const double a = (point - path[i]).norm() + (point - path[i + 1]).norm() - (path[i + 1] - path[i]).norm();
+        const double a = (point - path[i]).norm() + (point - path[i + 1]).norm() -
+                         (path[i + 1] - path[i]).norm();
         if (a < added) added = a, best = i + 1;
     }
     return best;
@@ -236,16 +266,19 @@ void ModelBuilder::updatePrompt() {
     const QString name = QString::fromStdString(pending_.name);
     QString text;
     if (mode_ == Mode::PathPoint) {
-        text = tr("Click on a body to add a path point to %1 (it goes where it lengthens the path least). "
+        text = tr("Click on a body to add a path point to %1 (it goes where it lengthens the path "
+                  "least). "
                   "Esc cancels.")
                    .arg(target_);
     } else if (mode_ == Mode::Muscle) {
         const int n = static_cast<int>(pending_.path.size());
         text = n == 0   ? tr("Click on the body where %1 starts. Esc cancels.").arg(name)
-               : n == 1 ? tr("Point 1 on %1. Click on the body of its next point. Backspace removes the last point, "
+               : n == 1 ? tr("Point 1 on %1. Click on the body of its next point. Backspace "
+                             "removes the last point, "
                              "Esc cancels.")
                               .arg(QString::fromStdString(pending_.path.back().body))
-                        : tr("%1 points. Enter adds %2; click for more points; Backspace removes the last, Esc "
+                        : tr("%1 points. Enter adds %2; click for more points; Backspace removes "
+                             "the last, Esc "
                              "cancels.")
                               .arg(n)
                               .arg(name);
@@ -266,7 +299,8 @@ void ModelBuilder::pointPlaced(const QString& body, const Eigen::Vector3d& globa
     // One point more for an existing muscle: where it lengthens the path least.
     std::vector<Eigen::Vector3d> path;
     for (const auto& m : session_->snapshot().muscles)
-        if (QString::fromStdString(m.name).compare(target_, Qt::CaseInsensitive) == 0) path = m.path;
+        if (QString::fromStdString(m.name).compare(target_, Qt::CaseInsensitive) == 0)
+            path = m.path;
     const int index = bestInsertion(path, global);
     const std::string muscle = target_.toStdString();
     const model::PathPointSpec point{body.toStdString(), *local};
@@ -293,7 +327,8 @@ void ModelBuilder::placementKey(int key) {
     }
     if (key == Qt::Key_Return) {
         if (pending_.path.size() < 2) {
-            view_->setPlacementPrompt(tr("A muscle needs at least two path points: click on a body. Esc cancels."));
+            view_->setPlacementPrompt(
+                tr("A muscle needs at least two path points: click on a body. Esc cancels."));
             return;
         }
         const model::MuscleSpec spec = pending_;
@@ -305,7 +340,9 @@ void ModelBuilder::placementKey(int key) {
 // ---------------------------------------------------------------------------------------
 // Selection, menus and dialogs
 
-const tinyxml2::XMLElement* ModelBuilder::selectedElement() const { return tree_->currentElement(); }
+const tinyxml2::XMLElement* ModelBuilder::selectedElement() const {
+    return tree_->currentElement();
+}
 
 QString ModelBuilder::selectedBody() const {
     const auto* b = enclosing(selectedElement(), "RigidBody");
@@ -330,33 +367,47 @@ void ModelBuilder::updateActions() {
     addPathPoint_->setEnabled(model && !selectedMuscle().isEmpty());
     const tinyxml2::XMLElement* e = selectedElement();
     delete_->setEnabled(deletable(e));
-    delete_->setText(deletable(e) ? tr("&Delete %1 %2").arg(QString::fromUtf8(e->Name()), QString::fromStdString(io::nameOf(e))).trimmed()
-                                  : tr("&Delete"));
+    delete_->setText(
+        deletable(e) ? tr("&Delete %1 %2")
+                           .arg(QString::fromUtf8(e->Name()), QString::fromStdString(io::nameOf(e)))
+                           .trimmed()
+                     : tr("&Delete"));
 }
 
 QMenu* ModelBuilder::contextMenu(const QModelIndex& index, QWidget* parent) {
     auto* menu = new QMenu(parent);
     const auto* e = tree_->treeModel()->element(index);
-    const QString body = e ? QString::fromStdString(io::nameOf(enclosing(e, "RigidBody"))) : QString();
-    const QString muscle = e ? QString::fromStdString(io::nameOf(enclosing(e, "Muscle"))) : QString();
-    auto add = [&](const QString& text, auto slot) { connect(menu->addAction(text), &QAction::triggered, this, slot); };
+    const QString body =
+        e ? QString::fromStdString(io::nameOf(enclosing(e, "RigidBody"))) : QString();
+    const QString muscle =
+        e ? QString::fromStdString(io::nameOf(enclosing(e, "Muscle"))) : QString();
+    auto add = [&](const QString& text, auto slot) {
+        connect(menu->addAction(text), &QAction::triggered, this, slot);
+    };
     if (is(e, "Bodies") || !body.isEmpty()) {
-        add(body.isEmpty() ? tr("Add Body…") : tr("Add Body Attached to %1…").arg(body), [this, body] {
-            tree_->selectObject(body);
-            addBodyDialog();
-        });
+        add(body.isEmpty() ? tr("Add Body…") : tr("Add Body Attached to %1…").arg(body),
+            [this, body] {
+                tree_->selectObject(body);
+                addBodyDialog();
+            });
     }
     if (!body.isEmpty())
         add(tr("Add Degree of Freedom to %1…").arg(body), [this, body] {
             tree_->selectObject(body);
             addDofDialog();
         });
-    if (is(e, "Muscles") || !muscle.isEmpty()) add(tr("Add Muscle…"), &ModelBuilder::addMuscleDialog);
-    if (!muscle.isEmpty()) add(tr("Add Path Point to %1 (click a body)").arg(muscle), [this, muscle] { startPathPoint(muscle); });
-    if (is(e, "Neurons") || enclosing(e, "Neuron")) add(tr("Add Neuron…"), &ModelBuilder::addNeuronDialog);
+    if (is(e, "Muscles") || !muscle.isEmpty())
+        add(tr("Add Muscle…"), &ModelBuilder::addMuscleDialog);
+    if (!muscle.isEmpty())
+        add(tr("Add Path Point to %1 (click a body)").arg(muscle),
+            [this, muscle] { startPathPoint(muscle); });
+    if (is(e, "Neurons") || enclosing(e, "Neuron"))
+        add(tr("Add Neuron…"), &ModelBuilder::addNeuronDialog);
     if (deletable(e)) {
         if (!menu->isEmpty()) menu->addSeparator();
-        QString what = QStringLiteral("%1 %2").arg(QString::fromUtf8(e->Name()), QString::fromStdString(io::nameOf(e))).trimmed();
+        QString what = QStringLiteral("%1 %2")
+                           .arg(QString::fromUtf8(e->Name()), QString::fromStdString(io::nameOf(e)))
+                           .trimmed();
         if (is(e, "Muscle")) what += tr(" (and its motor neuron)");
         add(tr("Delete %1").arg(what), [this, e] { remove(e); });
     }
@@ -368,23 +419,27 @@ void ModelBuilder::addBodyDialog() {
     const model::Model* m = session_->model();
     const io::Document* doc = session_->document();
     if (!m || !doc) return;
-    const QString parent = selectedBody().isEmpty() ? (m->bodies.empty() ? QStringLiteral("ground")
-                                                                          : QString::fromStdString(m->bodies.back().name))
-                                                    : selectedBody();
+    const QString parent = selectedBody().isEmpty()
+                               ? (m->bodies.empty() ? QStringLiteral("ground")
+                                                    : QString::fromStdString(m->bodies.back().name))
+                               : selectedBody();
     // At the parent's tip when it is a link of the tutorial's kind (twice its centre of mass).
     Eigen::Vector3d tip = Eigen::Vector3d::Zero();
-    if (const int p = m->findBody(parent.toStdString()); p >= 0) tip = 2 * m->bodies[p].centerOfMass;
+    if (const int p = m->findBody(parent.toStdString()); p >= 0)
+        tip = 2 * m->bodies[p].centerOfMass;
     model::BodySpec spec;
     spec.name = model::freeName(*doc, "RigidBody", "link" + std::to_string(m->bodies.size()));
-    ElementDialog d(tr("Add Body"), tr("A rigid body attached to another body (or to ground). The defaults are "
-                                       "the tutorial's link: 0.24 m long along +Y, 0.1676 kg."),
+    ElementDialog d(tr("Add Body"),
+                    tr("A rigid body attached to another body (or to ground). The defaults are "
+                       "the tutorial's link: 0.24 m long along +Y, 0.1676 kg."),
                     window_);
     d.addText("name", tr("Name:"), QString::fromStdString(spec.name));
     d.addChoice("parent", tr("Parent:"), bodyNames(m, true), parent);
     d.addNumbers("location", tr("FrameLocation (m):"), {tip.x(), tip.y(), tip.z()},
                  tr("Where the body's frame sits, in its parent's frame"));
     d.addNumbers("mass", tr("Mass (kg):"), {spec.mass});
-    d.addNumbers("com", tr("CenterOfMass (m):"), {spec.centerOfMass.begin(), spec.centerOfMass.end()});
+    d.addNumbers("com", tr("CenterOfMass (m):"),
+                 {spec.centerOfMass.begin(), spec.centerOfMass.end()});
     d.addNumbers("inertia", tr("Inertia (kg m²):"), {spec.inertia.begin(), spec.inertia.end()},
                  tr("Ixx Iyy Izz Ixy Iyz Ixz about the centre of mass"));
     d.addCheck("joint", tr("with a rotation about Z (an unlocked DOF)"), true);
@@ -408,13 +463,18 @@ void ModelBuilder::addDofDialog() {
     const model::Model* m = session_->model();
     const io::Document* doc = session_->document();
     if (!m || !doc || m->bodies.empty()) return;
-    const QString body = selectedBody().isEmpty() ? QString::fromStdString(m->bodies.back().name) : selectedBody();
-    ElementDialog d(tr("Add Degree of Freedom"), tr("A rotation or translation of a body along an axis, after its "
-                                                    "other DOFs."),
+    const QString body =
+        selectedBody().isEmpty() ? QString::fromStdString(m->bodies.back().name) : selectedBody();
+    ElementDialog d(tr("Add Degree of Freedom"),
+                    tr("A rotation or translation of a body along an axis, after its "
+                       "other DOFs."),
                     window_);
     d.addChoice("body", tr("Body:"), bodyNames(m, false), body);
-    d.addText("name", tr("Name:"), QString::fromStdString(model::freeName(*doc, "DegreeOfFreedom", body.toStdString() + "rz")));
-    d.addChoice("type", tr("Type:"), {QStringLiteral("Rotation"), QStringLiteral("Translation")}, QStringLiteral("Rotation"));
+    d.addText("name", tr("Name:"),
+              QString::fromStdString(
+                  model::freeName(*doc, "DegreeOfFreedom", body.toStdString() + "rz")));
+    d.addChoice("type", tr("Type:"), {QStringLiteral("Rotation"), QStringLiteral("Translation")},
+                QStringLiteral("Rotation"));
     d.addNumbers("axis", tr("Axis:"), {0, 0, 1});
     d.addCheck("locked", tr("Locked"), false);
     if (d.exec() != QDialog::Accepted) return;
@@ -429,10 +489,13 @@ void ModelBuilder::addDofDialog() {
 void ModelBuilder::addNeuronDialog() {
     const io::Document* doc = session_->document();
     if (!doc) return;
-    ElementDialog d(tr("Add Neuron"), tr("A motor neuron with the tutorial's settings: EqCCost 0, EqBounds 0.01 0.95, "
-                                         "OutputBounds 0 1, a constant synapse of 0.11."),
-                    window_);
-    d.addText("name", tr("Name:"), QString::fromStdString(model::freeName(*doc, "Neuron", "Neuron")));
+    ElementDialog d(
+        tr("Add Neuron"),
+        tr("A motor neuron with the tutorial's settings: EqCCost 0, EqBounds 0.01 0.95, "
+           "OutputBounds 0 1, a constant synapse of 0.11."),
+        window_);
+    d.addText("name", tr("Name:"),
+              QString::fromStdString(model::freeName(*doc, "Neuron", "Neuron")));
     if (d.exec() != QDialog::Accepted) return;
     model::NeuronSpec spec;
     spec.name = d.text("name").toStdString();
@@ -445,26 +508,32 @@ void ModelBuilder::addMuscleDialog() {
     model::MuscleSpec spec;
     spec.name = model::freeName(*doc, "Muscle", "Muscle");
     ElementDialog d(tr("Add Muscle"),
-                    tr("A Zajac muscle, driven by its own motor neuron (made with the tutorial's settings when the "
-                       "file has none of that name), with the file's force curves (or the tutorial's). After OK, "
+                    tr("A Zajac muscle, driven by its own motor neuron (made with the tutorial's "
+                       "settings when the "
+                       "file has none of that name), with the file's force curves (or the "
+                       "tutorial's). After OK, "
                        "click on bodies in the 3-D view to place its path points; Enter adds it."),
                     window_);
     QLineEdit* name = d.addText("name", tr("Name:"), QString::fromStdString(spec.name));
-    QLineEdit* neuron = d.addText("neuron", tr("MotorNeuron:"), QString::fromStdString(model::motorNeuronName(spec.name)));
-    connect(name, &QLineEdit::textEdited, neuron,
-            [neuron](const QString& n) { neuron->setText(QString::fromStdString(model::motorNeuronName(n.trimmed().toStdString()))); });
+    QLineEdit* neuron = d.addText("neuron", tr("MotorNeuron:"),
+                                  QString::fromStdString(model::motorNeuronName(spec.name)));
+    connect(name, &QLineEdit::textEdited, neuron, [neuron](const QString& n) {
+        neuron->setText(QString::fromStdString(model::motorNeuronName(n.trimmed().toStdString())));
+    });
     d.addNumbers("maxForce", tr("MaxForce (N):"), {spec.maxForce});
     d.addNumbers("optimal", tr("OptimalFiberLength (m):"), {spec.optimalFiberLength});
     d.addNumbers("slack", tr("TendonSlackLength (m):"), {spec.tendonSlackLength});
     d.addText("path", tr("Path (or click):"), QString(),
-              tr("Empty: click on bodies in the 3-D view after OK. Or type the points, each `body x y z` in "
+              tr("Empty: click on bodies in the 3-D view after OK. Or type the points, each `body "
+                 "x y z` in "
                  "that body's frame, separated by ';'"))
         ->setPlaceholderText(tr("empty: click on bodies; or base -0.03 0 0; link1 0 0.12 0"));
     d.setRule("path", [](const QString& text) {
-        return text.isEmpty() || parsePath(text) ? QString()
-                                                 : tr("Path: write each point as body x y z, separated by ';' "
-                                                      "(e.g. base -0.03 0 0; link1 0 0.12 0), or leave it empty and "
-                                                      "click on bodies.");
+        return text.isEmpty() || parsePath(text)
+                   ? QString()
+                   : tr("Path: write each point as body x y z, separated by ';' "
+                        "(e.g. base -0.03 0 0; link1 0 0.12 0), or leave it empty and "
+                        "click on bodies.");
     });
     if (d.exec() != QDialog::Accepted) return;
     spec.name = d.text("name").toStdString();
@@ -476,7 +545,8 @@ void ModelBuilder::addMuscleDialog() {
     io::Document probe;  // the name checks before the clicks, not after them
     probe.copyFrom(*doc);
     if (!model::addMuscle(probe, spec, &why)) {
-        session_->refuseEdit(tr("Add Muscle %1").arg(QString::fromStdString(spec.name)), QString::fromStdString(why));
+        session_->refuseEdit(tr("Add Muscle %1").arg(QString::fromStdString(spec.name)),
+                             QString::fromStdString(why));
         return;
     }
     if (const auto typed = parsePath(d.text("path")); typed && !typed->empty()) {

@@ -65,7 +65,8 @@ public:
     std::optional<model::Vector3> toBody(const QString& body, const Eigen::Vector3d& global) const;
     // Where a new point goes in a path (global points) so that it adds the least length:
     // the index it is inserted before (the path's size: at the end).
-    static int bestInsertion(const std::vector<Eigen::Vector3d>& path, const Eigen::Vector3d& point);
+    static int bestInsertion(const std::vector<Eigen::Vector3d>& path,
+                             const Eigen::Vector3d& point);
 
 public slots:
     void addBodyDialog();
@@ -96,9 +97,9 @@ private:
     QAction* addPathPoint_;
     QAction* delete_;
     Mode mode_ = Mode::None;
-    model::MuscleSpec pending_;      // the muscle being placed
+    model::MuscleSpec pending_;            // the muscle being placed
     std::vector<Eigen::Vector3d> placed_;  // its points, global
-    QString target_;                 // the muscle a point is added to
+    QString target_;                       // the muscle a point is added to
 };
 
 }  // namespace sinew::gui

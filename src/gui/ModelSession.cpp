@@ -62,7 +62,8 @@ QString ModelSession::displayName() const {
     return path.isEmpty() ? tr("untitled") : QFileInfo(path).fileName();
 }
 
-bool ModelSession::open(const QString& path, const std::function<bool()>& mayReplace, QString* error) {
+bool ModelSession::open(const QString& path, const std::function<bool()>& mayReplace,
+                        QString* error) {
     if (error) error->clear();
     model::LoadedModel loaded = model::loadModel(path.toStdString());
     const QString diagnostics = formatDiagnostics(loaded.compiled.diagnostics);

@@ -48,7 +48,8 @@ public:
     // keeps the current model.
     // *error (optional) receives the diagnostics of a file that failed ("" when the user
     // declined the replacement).
-    bool open(const QString& path, const std::function<bool()>& mayReplace = {}, QString* error = nullptr);
+    bool open(const QString& path, const std::function<bool()>& mayReplace = {},
+              QString* error = nullptr);
     // Writes the Document atomically to path (empty: the current file). Marks it unmodified.
     bool save(const QString& path, QString* error);
     void close();

@@ -11,7 +11,8 @@ namespace {
 constexpr double kDegrees = 3.14159265358979323846 / 180.0;
 
 // Smallest t > 0 with |o + t d - c| = r (d unit), if any.
-std::optional<double> sphere(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& c, double r) {
+std::optional<double> sphere(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                             const Eigen::Vector3d& c, double r) {
     const Eigen::Vector3d oc = o - c;
     const double b = oc.dot(d), q = oc.squaredNorm() - r * r, disc = b * b - q;
     if (disc < 0) return std::nullopt;
@@ -22,8 +23,8 @@ std::optional<double> sphere(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
 }
 
 // A capsule: the cylinder between a and b and the spheres at its ends.
-std::optional<double> capsule(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& a,
-                              const Eigen::Vector3d& b, double r) {
+std::optional<double> capsule(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                              const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) {
     std::optional<double> best;
     auto keep = [&](std::optional<double> t) {
         if (t && (!best || *t < *best)) best = t;
@@ -54,7 +55,8 @@ std::optional<double> capsule(const Eigen::Vector3d& o, const Eigen::Vector3d& d
     return best;
 }
 
-std::optional<double> ellipsoid(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const render::Primitive& p) {
+std::optional<double> ellipsoid(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                const render::Primitive& p) {
     const Eigen::Vector3d s = p.semiAxes.cwiseMax(1e-12);
     // In the ellipsoid's axes, scaled to the unit sphere.
     const Eigen::Vector3d o2 = (p.axes.transpose() * (o - p.points[0])).cwiseQuotient(s);
@@ -74,7 +76,8 @@ Ray rayThrough(const render::Camera& camera, double x, double y, int width, int 
     const double tanY = std::tan(std::clamp(camera.fieldOfViewDegrees, 1.0, 170.0) * kDegrees / 2);
     const double aspect = static_cast<double>(width) / std::max(height, 1);
     const double nx = 2 * x / std::max(width, 1) - 1, ny = 1 - 2 * y / std::max(height, 1);
-    const Eigen::Vector3d d = -camera.backward() + nx * tanY * aspect * camera.right() + ny * tanY * camera.up();
+    const Eigen::Vector3d d =
+        -camera.backward() + nx * tanY * aspect * camera.right() + ny * tanY * camera.up();
     return {camera.eye(), d.normalized()};
 }
 
@@ -86,11 +89,16 @@ std::optional<Eigen::Vector3d> hitObject(const render::Scene& scene, int object,
             continue;
         std::optional<double> t;
         switch (p.kind) {
-            case render::PrimitiveKind::Sphere: t = sphere(ray.origin, ray.direction, p.points[0], p.radius); break;
-            case render::PrimitiveKind::Capsule:
-                if (p.points.size() >= 2) t = capsule(ray.origin, ray.direction, p.points[0], p.points[1], p.radius);
+            case render::PrimitiveKind::Sphere:
+                t = sphere(ray.origin, ray.direction, p.points[0], p.radius);
                 break;
-            case render::PrimitiveKind::Ellipsoid: t = ellipsoid(ray.origin, ray.direction, p); break;
+            case render::PrimitiveKind::Capsule:
+                if (p.points.size() >= 2)
+                    t = capsule(ray.origin, ray.direction, p.points[0], p.points[1], p.radius);
+                break;
+            case render::PrimitiveKind::Ellipsoid:
+                t = ellipsoid(ray.origin, ray.direction, p);
+                break;
             default: break;
         }
         if (t && (!best || *t < *best)) best = t;
@@ -99,7 +107,8 @@ std::optional<Eigen::Vector3d> hitObject(const render::Scene& scene, int object,
     return ray.origin + *best * ray.direction;
 }
 
-Eigen::Vector3d onViewPlane(const Ray& ray, const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
+Eigen::Vector3d onViewPlane(const Ray& ray, const Eigen::Vector3d& point,
+                            const Eigen::Vector3d& normal) {
     const double along = ray.direction.dot(normal);
     if (std::abs(along) < 1e-12) return point;
     return ray.origin + ((point - ray.origin).dot(normal) / along) * ray.direction;

@@ -24,6 +24,7 @@ Ray rayThrough(const render::Camera& camera, double x, double y, int width, int 
 std::optional<Eigen::Vector3d> hitObject(const render::Scene& scene, int object, const Ray& ray);
 
 // The point of the ray nearest a plane through `point` facing the camera (for drags).
-Eigen::Vector3d onViewPlane(const Ray& ray, const Eigen::Vector3d& point, const Eigen::Vector3d& normal);
+Eigen::Vector3d onViewPlane(const Ray& ray, const Eigen::Vector3d& point,
+                            const Eigen::Vector3d& normal);
 
 }  // namespace sinew::gui

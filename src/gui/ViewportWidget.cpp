@@ -88,7 +88,8 @@ void ViewportWidget::redraw() {
 std::vector<Eigen::Vector3d> ViewportWidget::handles() const {
     if (highlight_.isEmpty() || placing_) return {};
     for (const auto& m : session_->snapshot().muscles)
-        if (QString::fromStdString(m.name).compare(highlight_, Qt::CaseInsensitive) == 0) return m.path;
+        if (QString::fromStdString(m.name).compare(highlight_, Qt::CaseInsensitive) == 0)
+            return m.path;
     return {};
 }
 
@@ -96,7 +97,8 @@ void ViewportWidget::addOverlays() {
     // Unpickable (object -1), unlit dots over the model: the points being placed (orange,
     // joined) and the selected muscle's path points (white), sized by the links.
     const double r = std::max(0.6 * scene_.linkRadius, 1e-3);
-    auto dots = [&](const std::vector<Eigen::Vector3d>& points, const render::Color& colour, bool joined) {
+    auto dots = [&](const std::vector<Eigen::Vector3d>& points, const render::Color& colour,
+                    bool joined) {
         for (const auto& p : points) {
             render::Primitive dot;
             dot.kind = render::PrimitiveKind::Sphere;
@@ -157,13 +159,15 @@ QPointF ViewportWidget::widgetPosition(const Eigen::Vector3d& world) const {
     return {p.x() / dpr, p.y() / dpr};
 }
 
-bool ViewportWidget::bodyPointAt(const QPoint& position, QString* body, Eigen::Vector3d* point) const {
+bool ViewportWidget::bodyPointAt(const QPoint& position, QString* body,
+                                 Eigen::Vector3d* point) const {
     const QString name = objectAt(position);
     const int object = scene_.findObject(name.toStdString());
     if (object < 0 || scene_.objects[object].kind != render::SceneObjectKind::Body) return false;
     const QSize s = frameSize();
     const qreal dpr = devicePixelRatioF();
-    const Ray ray = rayThrough(camera_, (position.x() + 0.5) * dpr, (position.y() + 0.5) * dpr, s.width(), s.height());
+    const Ray ray = rayThrough(camera_, (position.x() + 0.5) * dpr, (position.y() + 0.5) * dpr,
+                               s.width(), s.height());
     const std::optional<Eigen::Vector3d> hit = hitObject(scene_, object, ray);
     if (!hit) return false;
     if (body) *body = name;
@@ -263,11 +267,12 @@ void ViewportWidget::paintEvent(QPaintEvent*) {
     if (!frame_.isNull()) {
         p.setRenderHint(QPainter::SmoothPixmapTransform);
         p.drawImage(rect(), frame_);  // scaled while a resized frame is on its way
-        if (!prompt_.isEmpty()) {  // what a click does now, on a band across the top
+        if (!prompt_.isEmpty()) {     // what a click does now, on a band across the top
             const QRect band(0, 0, width(), fontMetrics().height() * 2 + 8);
             p.fillRect(band, QColor(30, 30, 30, 200));
             p.setPen(Qt::white);
-            p.drawText(band.adjusted(8, 4, -8, -4), Qt::AlignLeft | Qt::AlignVCenter | Qt::TextWordWrap, prompt_);
+            p.drawText(band.adjusted(8, 4, -8, -4),
+                       Qt::AlignLeft | Qt::AlignVCenter | Qt::TextWordWrap, prompt_);
         }
         return;
     }
@@ -327,7 +332,8 @@ void ViewportWidget::mouseMoveEvent(QMouseEvent* event) {
         const QSize s = frameSize();
         const qreal dpr = devicePixelRatioF();
         const Ray ray = rayThrough(camera_, pos.x() * dpr, pos.y() * dpr, s.width(), s.height());
-        emit pathPointDragged(highlight_, handle_, onViewPlane(ray, points[handle_], camera_.backward()), handleDrags_);
+        emit pathPointDragged(highlight_, handle_,
+                              onViewPlane(ray, points[handle_], camera_.backward()), handleDrags_);
         return;
     }
     const QPoint d = pos - lastPos_;
@@ -351,7 +357,8 @@ void ViewportWidget::mouseMoveEvent(QMouseEvent* event) {
 }
 
 void ViewportWidget::mouseReleaseEvent(QMouseEvent* event) {
-    if (placing_ && event->button() == Qt::LeftButton && !dragged_ && dragButton_ == Qt::LeftButton) {
+    if (placing_ && event->button() == Qt::LeftButton && !dragged_ &&
+        dragButton_ == Qt::LeftButton) {
         QString body;
         Eigen::Vector3d point;
         if (bodyPointAt(event->position().toPoint(), &body, &point)) emit pointPlaced(body, point);

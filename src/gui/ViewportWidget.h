@@ -94,7 +94,8 @@ signals:
     void placementKey(int key);
     // A path point of the selected muscle dragged to `global`; `drag` numbers the drags
     // (the edits of one drag make one undo step).
-    void pathPointDragged(const QString& muscle, int index, const Eigen::Vector3d& global, int drag);
+    void pathPointDragged(const QString& muscle, int index, const Eigen::Vector3d& global,
+                          int drag);
     // A frame arrived and is shown.
     void frameShown();
     // The newest frame is shown at full quality (nothing more is on its way).

@@ -28,13 +28,16 @@ bool writeFileAtomically(const std::string& path, std::string_view bytes, std::s
     ok = (std::fclose(f) == 0) && ok;
     if (!ok) {
         std::remove(tmp.c_str());
-        if (error) *error = "cannot write " + path + ": " + std::strerror(writeErrno) + "; it is unchanged";
+        if (error)
+            *error =
+                "cannot write " + path + ": " + std::strerror(writeErrno) + "; it is unchanged";
         return false;
     }
     if (std::rename(tmp.c_str(), path.c_str()) != 0) {
         const int e = errno;
         std::remove(tmp.c_str());
-        if (error) *error = "cannot replace " + path + ": " + std::strerror(e) + "; it is unchanged";
+        if (error)
+            *error = "cannot replace " + path + ": " + std::strerror(e) + "; it is unchanged";
         return false;
     }
     return true;

@@ -81,7 +81,8 @@ bool scan(const std::string& t, std::vector<Scanned>& out) {
             }
             if (k >= n) return false;
             std::size_t nameEnd = i + 1;
-            while (nameEnd < k && !std::isspace(static_cast<unsigned char>(t[nameEnd])) && t[nameEnd] != '/')
+            while (nameEnd < k && !std::isspace(static_cast<unsigned char>(t[nameEnd])) &&
+                   t[nameEnd] != '/')
                 ++nameEnd;
             end = k + 1;
             add(Kind::Element, i, end, t.substr(i + 1, nameEnd - i - 1));
@@ -115,7 +116,8 @@ bool match(const XMLNode* parent, const std::vector<Scanned>& scanned, std::size
 bool sameAttributes(const XMLElement* a, const XMLElement* b) {
     const tinyxml2::XMLAttribute *x = a->FirstAttribute(), *y = b->FirstAttribute();
     for (; x && y; x = x->Next(), y = y->Next())
-        if (std::strcmp(x->Name(), y->Name()) != 0 || std::strcmp(x->Value(), y->Value()) != 0) return false;
+        if (std::strcmp(x->Name(), y->Name()) != 0 || std::strcmp(x->Value(), y->Value()) != 0)
+            return false;
     return !x && !y;
 }
 
@@ -210,13 +212,15 @@ private:
             out_ += startTag(e, true);
             return;
         }
-        out_ += sameAttributes(e, old->ToElement()) && !selfClosing ? source(s.start, s.openEnd) : startTag(e, false);
+        out_ += sameAttributes(e, old->ToElement()) && !selfClosing ? source(s.start, s.openEnd)
+                                                                    : startTag(e, false);
         children(e, old, s, indentAt(s.start));
         out_ += selfClosing ? std::string("</") + e->Value() + ">" : source(s.closeStart, s.end);
     }
 
     // cur's children after its start tag, up to its end tag; old is the loaded element.
-    void children(const XMLNode* cur, const XMLNode* old, const SourceLayout::Span& s, const std::string& indent) {
+    void children(const XMLNode* cur, const XMLNode* old, const SourceLayout::Span& s,
+                  const std::string& indent) {
         std::vector<const XMLNode*> olds;
         for (const XMLNode* c = old->FirstChild(); c; c = c->NextSibling()) olds.push_back(c);
         // New children are indented as the loaded ones were, else a level deeper.
@@ -249,7 +253,8 @@ private:
         }
         if (previous && !previous->ToText()) {
             const std::size_t from = lastOld ? span(lastOld).end : s.openEnd;
-            if (lastOld && lastOld == olds.back() && blank(t_, from, s.closeStart)) out_ += source(from, s.closeStart);
+            if (lastOld && lastOld == olds.back() && blank(t_, from, s.closeStart))
+                out_ += source(from, s.closeStart);
             else out_ += "\n" + indent;  // the document's: a last newline
         }
     }
@@ -285,10 +290,12 @@ std::shared_ptr<const SourceLayout> makeSourceLayout(const std::string& text,
     if (!scan(text, scanned)) return nullptr;
     auto layout = std::make_shared<SourceLayout>();
     layout->text = text;
-    layout->pristine = std::make_unique<tinyxml2::XMLDocument>(parsed.ProcessEntities(), parsed.WhitespaceMode());
+    layout->pristine =
+        std::make_unique<tinyxml2::XMLDocument>(parsed.ProcessEntities(), parsed.WhitespaceMode());
     parsed.DeepCopy(layout->pristine.get());
     std::size_t next = 0;
-    if (!match(layout->pristine.get(), scanned, next, *layout) || next != scanned.size()) return nullptr;
+    if (!match(layout->pristine.get(), scanned, next, *layout) || next != scanned.size())
+        return nullptr;
     return layout;
 }
 

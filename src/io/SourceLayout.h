@@ -21,7 +21,7 @@ struct SourceLayout {
         std::size_t leadStart = 0;   // the whitespace before it begins here
     };
     std::string text;
-    std::unique_ptr<tinyxml2::XMLDocument> pristine;  // the tree as loaded
+    std::unique_ptr<tinyxml2::XMLDocument> pristine;           // the tree as loaded
     std::unordered_map<const tinyxml2::XMLNode*, Span> spans;  // of pristine's nodes
 };
 

@@ -311,29 +311,30 @@ struct TutorialCurve {
 };
 const TutorialCurve kTutorialCurves[] = {
     {"activeforcelengthcurve",
-        "-5. 0.\n0. 0.\n4.01E-1 0.\n4.02E-1 0.\n4.035E-1 0.\n"
-        "5.2725E-1 2.2667E-1\n6.2875E-1 6.3667E-1\n7.1875E-1 8.5667E-1\n"
-        "8.6125E-1 9.5E-1\n1.045 9.9333E-1\n1.2175 7.7E-1\n1.4387 2.4667E-1\n"
-        "1.6187 0.\n1.62 0.\n1.621 0.\n2.2 0.\n5. 0.\n"},
+     "-5. 0.\n0. 0.\n4.01E-1 0.\n4.02E-1 0.\n4.035E-1 0.\n"
+     "5.2725E-1 2.2667E-1\n6.2875E-1 6.3667E-1\n7.1875E-1 8.5667E-1\n"
+     "8.6125E-1 9.5E-1\n1.045 9.9333E-1\n1.2175 7.7E-1\n1.4387 2.4667E-1\n"
+     "1.6187 0.\n1.62 0.\n1.621 0.\n2.2 0.\n5. 0.\n"},
     {"passiveforcelengthcurve",
-        "-5. 0.\n9.98E-1 0.\n9.99E-1 0.\n1. 0.\n1.1 3.5E-2\n1.2 1.2E-1\n"
-        "1.3 2.6E-1\n1.4 5.5E-1\n1.5 1.17\n1.6 2.\n1.601 2.\n1.602 2.\n5. 2.\n"},
+     "-5. 0.\n9.98E-1 0.\n9.99E-1 0.\n1. 0.\n1.1 3.5E-2\n1.2 1.2E-1\n"
+     "1.3 2.6E-1\n1.4 5.5E-1\n1.5 1.17\n1.6 2.\n1.601 2.\n1.602 2.\n5. 2.\n"},
     {"velocityforcecurve",
-        "-1. 0.\n-9.5E-1 1.0417E-2\n-9.E-1 2.1739E-2\n-8.5E-1 3.4091E-2\n"
-        "-8.E-1 4.7619E-2\n-7.5E-1 6.25E-2\n-7.E-1 7.8947E-2\n"
-        "-6.5E-1 9.7222E-2\n-6.E-1 1.1765E-1\n-5.5E-1 1.4062E-1\n"
-        "-5.E-1 1.6667E-1\n-4.5E-1 1.9643E-1\n-4.E-1 2.3077E-1\n"
-        "-3.5E-1 2.7083E-1\n-3.E-1 3.1818E-1\n-2.5E-1 3.75E-1\n"
-        "-2.E-1 4.4444E-1\n-1.5E-1 5.3125E-1\n-1.E-1 6.4286E-1\n"
-        "-5.E-2 7.9167E-1\n0. 1.\n5.E-2 1.482\n1.E-1 1.6016\n1.5E-1 1.6558\n"
-        "2.E-1 1.6867\n2.5E-1 1.7068\n3.E-1 1.7208\n3.5E-1 1.7311\n"
-        "4.E-1 1.7391\n4.5E-1 1.7454\n5.E-1 1.7505\n5.5E-1 1.7547\n"
-        "6.E-1 1.7583\n6.5E-1 1.7614\n7.E-1 1.764\n7.5E-1 1.7663\n8.E-1 1.7683\n"
-        "8.5E-1 1.7701\n9.E-1 1.7717\n9.5E-1 1.7732\n1. 1.7745\n"},
+     "-1. 0.\n-9.5E-1 1.0417E-2\n-9.E-1 2.1739E-2\n-8.5E-1 3.4091E-2\n"
+     "-8.E-1 4.7619E-2\n-7.5E-1 6.25E-2\n-7.E-1 7.8947E-2\n"
+     "-6.5E-1 9.7222E-2\n-6.E-1 1.1765E-1\n-5.5E-1 1.4062E-1\n"
+     "-5.E-1 1.6667E-1\n-4.5E-1 1.9643E-1\n-4.E-1 2.3077E-1\n"
+     "-3.5E-1 2.7083E-1\n-3.E-1 3.1818E-1\n-2.5E-1 3.75E-1\n"
+     "-2.E-1 4.4444E-1\n-1.5E-1 5.3125E-1\n-1.E-1 6.4286E-1\n"
+     "-5.E-2 7.9167E-1\n0. 1.\n5.E-2 1.482\n1.E-1 1.6016\n1.5E-1 1.6558\n"
+     "2.E-1 1.6867\n2.5E-1 1.7068\n3.E-1 1.7208\n3.5E-1 1.7311\n"
+     "4.E-1 1.7391\n4.5E-1 1.7454\n5.E-1 1.7505\n5.5E-1 1.7547\n"
+     "6.E-1 1.7583\n6.5E-1 1.7614\n7.E-1 1.764\n7.5E-1 1.7663\n8.E-1 1.7683\n"
+     "8.5E-1 1.7701\n9.E-1 1.7717\n9.5E-1 1.7732\n1. 1.7745\n"},
 };
 
 // Root sections in the order the shipped files use, for a section a file lacks.
-const char* const kSectionOrder[] = {"Functions", "Parameters", "Bodies", "Environment", "Muscles", "Neurons"};
+const char* const kSectionOrder[] = {"Functions",   "Parameters", "Bodies",
+                                     "Environment", "Muscles",    "Neurons"};
 
 XMLElement* section(io::Document& doc, const char* tag) {
     XMLElement* root = doc.root();
@@ -352,11 +353,13 @@ XMLElement* section(io::Document& doc, const char* tag) {
     XMLElement* e = doc.xml().NewElement(tag);
     if (!before) return root->InsertEndChild(e)->ToElement();
     XMLNode* previous = before->PreviousSibling();
-    return (previous ? root->InsertAfterChild(previous, e) : root->InsertFirstChild(e))->ToElement();
+    return (previous ? root->InsertAfterChild(previous, e) : root->InsertFirstChild(e))
+        ->ToElement();
 }
 
 // Every element with this tag in the root's sections of that kind (Bodies/RigidBody, ...).
-std::vector<const XMLElement*> allOf(const io::Document& doc, const char* sectionTag, const char* tag) {
+std::vector<const XMLElement*> allOf(const io::Document& doc, const char* sectionTag,
+                                     const char* tag) {
     std::vector<const XMLElement*> out;
     if (!doc.root()) return out;
     for (const auto* sec : io::children(doc.root(), sectionTag))
@@ -399,8 +402,8 @@ XMLElement* refuse(std::string* error, const std::string& message) {
 }
 
 // A name a new element of `kind` (words for messages) may take.
-bool checkNewName(const io::Document& doc, const char* tag, const char* kind, const std::string& name,
-                  std::string* error) {
+bool checkNewName(const io::Document& doc, const char* tag, const char* kind,
+                  const std::string& name, std::string* error) {
     if (!doc.root()) return fail(error, "the document has no <NeuromechanicFile> root");
     if (name.empty()) return fail(error, std::string("a ") + kind + " needs a name");
     for (char c : name)
@@ -408,7 +411,8 @@ bool checkNewName(const io::Document& doc, const char* tag, const char* kind, co
             return fail(error, "'" + name + "': a name cannot hold spaces");
     if (io::equalsIgnoreCase(tag, "RigidBody") && io::equalsIgnoreCase(name, "ground"))
         return fail(error, "'ground' is the reserved name of the world frame");
-    if (taken(doc, tag, name)) return fail(error, std::string("there is already a ") + kind + " named '" + name + "'");
+    if (taken(doc, tag, name))
+        return fail(error, std::string("there is already a ") + kind + " named '" + name + "'");
     return true;
 }
 
@@ -467,25 +471,30 @@ std::string freeName(const io::Document& doc, const char* tag, const std::string
 }
 
 std::string motorNeuronName(const std::string& muscle) {
-    if (muscle.size() > 6 && io::equalsIgnoreCase(muscle.substr(0, 6), "Muscle")) return "Neuron" + muscle.substr(6);
+    if (muscle.size() > 6 && io::equalsIgnoreCase(muscle.substr(0, 6), "Muscle"))
+        return "Neuron" + muscle.substr(6);
     return "Neuron" + muscle;
 }
 
 XMLElement* addBody(io::Document& doc, const BodySpec& spec, std::string* error) {
     if (!checkNewName(doc, "RigidBody", "body", spec.name, error)) return nullptr;
     if (!bodyExists(doc, spec.parent))
-        return refuse(error, "there is no body '" + spec.parent + "' to attach '" + spec.name + "' to");
+        return refuse(error,
+                      "there is no body '" + spec.parent + "' to attach '" + spec.name + "' to");
     XMLElement* b = section(doc, "Bodies")->InsertNewChildElement("RigidBody");
     b->SetAttribute("Name", spec.name.c_str());
-    child(b, "FrameLocation", vectorText(spec.frameLocation.data(), 3))->SetAttribute("Parent", spec.parent.c_str());
+    child(b, "FrameLocation", vectorText(spec.frameLocation.data(), 3))
+        ->SetAttribute("Parent", spec.parent.c_str());
     child(b, "Mass", formatNumber(spec.mass));
     child(b, "Inertia", vectorText(spec.inertia.data(), 6));
     child(b, "CenterOfMass", vectorText(spec.centerOfMass.data(), 3));
     return b;
 }
 
-XMLElement* addDof(io::Document& doc, const std::string& body, const DofSpec& spec, std::string* error) {
-    if (!checkNewName(doc, "DegreeOfFreedom", "degree of freedom", spec.name, error)) return nullptr;
+XMLElement* addDof(io::Document& doc, const std::string& body, const DofSpec& spec,
+                   std::string* error) {
+    if (!checkNewName(doc, "DegreeOfFreedom", "degree of freedom", spec.name, error))
+        return nullptr;
     XMLElement* b = findOfKind(doc, "RigidBody", body);
     if (!b) return refuse(error, "there is no body '" + body + "'");
     // After the body's last DOF (they act in the listed order), else after its FrameLocation.
@@ -524,7 +533,8 @@ XMLElement* addMuscle(io::Document& doc, const MuscleSpec& spec, std::string* er
             return refuse(error, "'" + neuron + "': a name cannot hold spaces");
     for (const auto& p : spec.path)
         if (!bodyExists(doc, p.body))
-            return refuse(error, "there is no body '" + p.body + "' for a point of '" + spec.name + "'");
+            return refuse(error,
+                          "there is no body '" + p.body + "' for a point of '" + spec.name + "'");
     // The curves: as asked, else the file's, else the tutorial's.
     std::string curves[3] = {spec.activeForceLength, spec.passiveForceLength, spec.forceVelocity};
     const auto splines = allOf(doc, "Functions", "Spline");
@@ -532,11 +542,13 @@ XMLElement* addMuscle(io::Document& doc, const MuscleSpec& spec, std::string* er
     bool addTutorial = false;
     for (int k = 0; k < 3; ++k) {
         if (!curves[k].empty()) {
-            if (!taken(doc, "Spline", curves[k])) return refuse(error, "there is no spline '" + curves[k] + "'");
+            if (!taken(doc, "Spline", curves[k]))
+                return refuse(error, "there is no spline '" + curves[k] + "'");
             continue;
         }
         for (const auto* sp : splines)
-            if (curves[k].empty() && io::toLower(io::nameOf(sp)).find(keys[k]) != std::string::npos &&
+            if (curves[k].empty() &&
+                io::toLower(io::nameOf(sp)).find(keys[k]) != std::string::npos &&
                 (k != 0 || io::toLower(io::nameOf(sp)).find("passive") == std::string::npos))
                 curves[k] = io::nameOf(sp);
         if (curves[k].empty() && splines.size() >= 3) curves[k] = io::nameOf(splines[k]);
@@ -578,7 +590,8 @@ XMLElement* addMuscle(io::Document& doc, const MuscleSpec& spec, std::string* er
     child(refs, "ActiveForceVelocity", curves[2]);
     XMLElement* path = model->InsertNewChildElement("MusclePath");
     for (const auto& p : spec.path)
-        child(path, "Point", vectorText(p.location.data(), 3))->SetAttribute("Parent", p.body.c_str());
+        child(path, "Point", vectorText(p.location.data(), 3))
+            ->SetAttribute("Parent", p.body.c_str());
     return m;
 }
 
@@ -595,8 +608,8 @@ XMLElement* muscleForPoint(io::Document& doc, const std::string& muscle, const P
 
 }  // namespace
 
-bool insertPathPoint(io::Document& doc, const std::string& muscle, int index, const PathPointSpec& point,
-                     std::string* error) {
+bool insertPathPoint(io::Document& doc, const std::string& muscle, int index,
+                     const PathPointSpec& point, std::string* error) {
     XMLElement* m = muscleForPoint(doc, muscle, point, error);
     if (!m) return false;
     XMLElement* path = musclePath(m);
@@ -619,14 +632,15 @@ bool insertPathPoint(io::Document& doc, const std::string& muscle, int index, co
     return true;
 }
 
-bool setPathPoint(io::Document& doc, const std::string& muscle, int index, const PathPointSpec& point,
-                  std::string* error) {
+bool setPathPoint(io::Document& doc, const std::string& muscle, int index,
+                  const PathPointSpec& point, std::string* error) {
     XMLElement* m = muscleForPoint(doc, muscle, point, error);
     if (!m) return false;
     XMLElement* path = musclePath(m);
     const auto points = path ? io::children(path, "Point") : std::vector<XMLElement*>{};
     if (index < 0 || index >= static_cast<int>(points.size()))
-        return fail(error, "muscle '" + muscle + "' has no path point " + std::to_string(index + 1));
+        return fail(error,
+                    "muscle '" + muscle + "' has no path point " + std::to_string(index + 1));
     io::setAttribute(points[index], "Parent", point.body.c_str());
     io::setText(points[index], vectorText(point.location.data(), 3));
     return true;
@@ -647,10 +661,13 @@ std::vector<std::string> referencesTo(const io::Document& doc, const XMLElement*
                     // its own FrameLocation names its parent, not itself
                 } else if (isTag(x, "Point")) {
                     int k = 1;
-                    for (const XMLElement* p = x->PreviousSiblingElement("Point"); p; p = p->PreviousSiblingElement("Point")) ++k;
+                    for (const XMLElement* p = x->PreviousSiblingElement("Point"); p;
+                         p = p->PreviousSiblingElement("Point"))
+                        ++k;
                     for (const XMLNode* n = x; n && n->ToElement(); n = n->Parent())
                         if (isTag(n->ToElement(), "Muscle")) {
-                            out.push_back("Muscle " + io::nameOf(n->ToElement()) + " (path point " + std::to_string(k) + ")");
+                            out.push_back("Muscle " + io::nameOf(n->ToElement()) + " (path point " +
+                                          std::to_string(k) + ")");
                             break;
                         }
                 } else if (isTag(x, "FrameLocation")) {
@@ -659,19 +676,22 @@ std::vector<std::string> referencesTo(const io::Document& doc, const XMLElement*
                     out.push_back(describe(x) + " (" + x->Name() + " Parent)");
                 }
             }
-            for (const XMLElement* c = x->FirstChildElement(); c; c = c->NextSiblingElement()) walk(c);
+            for (const XMLElement* c = x->FirstChildElement(); c; c = c->NextSiblingElement())
+                walk(c);
         };
         walk(root);
     } else if (isTag(e, "Neuron")) {
         for (const auto* m : allOf(doc, "Muscles", "Muscle"))
             for (const auto* ref : io::children(m, "MotorNeuron"))
-                if (io::equalsIgnoreCase(trimmed(io::textOf(ref)), name) || io::equalsIgnoreCase(io::nameOf(ref), name))
+                if (io::equalsIgnoreCase(trimmed(io::textOf(ref)), name) ||
+                    io::equalsIgnoreCase(io::nameOf(ref), name))
                     out.push_back("Muscle " + io::nameOf(m) + " (its MotorNeuron)");
     } else if (isTag(e, "Spline")) {
         for (const auto* m : allOf(doc, "Muscles", "Muscle"))
             for (const auto* model : io::children(m, "Model"))
                 for (const auto* refs : io::children(model, "FunctionReferences"))
-                    for (const XMLElement* ref = refs->FirstChildElement(); ref; ref = ref->NextSiblingElement())
+                    for (const XMLElement* ref = refs->FirstChildElement(); ref;
+                         ref = ref->NextSiblingElement())
                         if (io::equalsIgnoreCase(trimmed(io::textOf(ref)), name))
                             out.push_back("Muscle " + io::nameOf(m) + " (its " + ref->Name() + ")");
     }
@@ -684,9 +704,12 @@ bool removeElement(io::Document& doc, XMLElement* e, std::string* error, bool wi
     if (!refs.empty()) {
         std::string list;
         for (std::size_t i = 0; i < refs.size(); ++i) list += (i ? ", " : "") + refs[i];
-        return fail(error, std::string(e->Name()) + " " + io::nameOf(e) + " cannot be deleted: " +
-                               (refs.size() == 1 ? "1 element refers" : std::to_string(refs.size()) + " elements refer") +
-                               " to it: " + list + ". Delete or change " + (refs.size() == 1 ? "it" : "them") + " first.");
+        return fail(error,
+                    std::string(e->Name()) + " " + io::nameOf(e) + " cannot be deleted: " +
+                        (refs.size() == 1 ? "1 element refers"
+                                          : std::to_string(refs.size()) + " elements refer") +
+                        " to it: " + list + ". Delete or change " +
+                        (refs.size() == 1 ? "it" : "them") + " first.");
     }
     XMLElement* neuron = nullptr;
     if (withNeuron && isTag(e, "Muscle")) {

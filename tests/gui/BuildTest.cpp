@@ -38,15 +38,18 @@ constexpr double kDegree = 3.14159265358979323846 / 180;
 // A pixel (widget coordinates) showing `object` with the same object all around it.
 QPoint pixelOf(ViewportWidget* v, const char* object) {
     const QSize s = v->frameSize();
-    const std::vector<int> ids = v->renderer()->objectIds(v->scene(), v->camera(), s.width(), s.height());
+    const std::vector<int> ids =
+        v->renderer()->objectIds(v->scene(), v->camera(), s.width(), s.height());
     const int id = v->scene().findObject(object);
     const qreal dpr = v->devicePixelRatioF();
     long sx = 0, sy = 0, n = 0;
     for (int k = 3; k >= 1 && n == 0; k -= 2)  // well inside; for a small object, just inside
         for (int i = 0; i < static_cast<int>(ids.size()); ++i) {
             const int x = i % s.width(), y = i / s.width();
-            if (ids[i] != id || x < k || y < k || x >= s.width() - k || y >= s.height() - k) continue;
-            if (ids[i - k] == id && ids[i + k] == id && ids[i - k * s.width()] == id && ids[i + k * s.width()] == id)
+            if (ids[i] != id || x < k || y < k || x >= s.width() - k || y >= s.height() - k)
+                continue;
+            if (ids[i - k] == id && ids[i + k] == id && ids[i - k * s.width()] == id &&
+                ids[i + k * s.width()] == id)
                 sx += x, sy += y, ++n;
         }
     if (n == 0) return {-1, -1};
@@ -72,10 +75,12 @@ private slots:
         const int before = w->session()->undoStack()->count();
         for (const model::MuscleSpec& m : testsupport::tutorialMuscles()) QVERIFY(b->addMuscle(m));
         QCOMPARE(w->session()->undoStack()->count(), before + 10);  // one step each
-        QCOMPARE(QString(w->action("Undo")->text()).remove('&'), QStringLiteral("Undo Add Muscle MuscleLink23B"));
+        QCOMPARE(QString(w->action("Undo")->text()).remove('&'),
+                 QStringLiteral("Undo Add Muscle MuscleLink23B"));
         QCOMPARE(w->session()->model()->muscles.size(), std::size_t(10));
         QCOMPARE(w->session()->model()->neurons.size(), std::size_t(10));
-        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"}) QVERIFY(w->applyDofSetting(s));
+        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"})
+            QVERIFY(w->applyDofSetting(s));
         QVERIFY(w->equilibrate());
         // The same activations as the shipped model's equilibrium at 20 degrees.
         model::LoadedModel shipped = model::loadModel(modelPath().toStdString());
@@ -88,8 +93,9 @@ private slots:
         for (std::size_t n = 0; n < sim.model().neurons.size(); ++n) {
             const int mine = m->findNeuron(sim.model().neurons[n].name);
             QVERIFY(mine >= 0);
-            QVERIFY2(std::abs(m->neurons[mine].synapse - sim.neuronSynapse(static_cast<int>(n))) < 1e-9,
-                     qPrintable(QString::fromStdString(sim.model().neurons[n].name)));
+            QVERIFY2(
+                std::abs(m->neurons[mine].synapse - sim.neuronSynapse(static_cast<int>(n))) < 1e-9,
+                qPrintable(QString::fromStdString(sim.model().neurons[n].name)));
         }
         // Undo takes them back one by one.
         for (int i = 0; i < 3 + 1 + 10; ++i) w->action("Undo")->trigger();
@@ -136,8 +142,10 @@ private slots:
         const Eigen::Vector3d p = mu->path[1].location;
         const double r = v->scene().linkRadius;
         QVERIFY2(p.y() > -r && p.y() < 0.24 + r, qPrintable(QString::number(p.y())));
-        QVERIFY2(std::abs(std::hypot(p.x(), p.z()) - r) < 0.25 * r + 2e-4,
-                 qPrintable(QStringLiteral("%1 %2 %3, radius %4").arg(p.x()).arg(p.y()).arg(p.z()).arg(r)));
+        QVERIFY2(
+            std::abs(std::hypot(p.x(), p.z()) - r) < 0.25 * r + 2e-4,
+            qPrintable(
+                QStringLiteral("%1 %2 %3, radius %4").arg(p.x()).arg(p.y()).arg(p.z()).arg(r)));
         QVERIFY(p.z() > 0);
         // The muscle is selected, in the tree and the view.
         QCOMPARE(v->highlight(), QStringLiteral("MuscleClick"));
@@ -170,7 +178,8 @@ private slots:
         const model::Muscle* mu = muscleNamed(m, "MuscleLink12A");
         QCOMPARE(mu->path.size(), std::size_t(3));
         QCOMPARE(mu->path[1].body, m->findBody("link1"));  // between base and link2
-        QCOMPARE(QString(w->action("Undo")->text()).remove('&'), QStringLiteral("Undo Add path point to MuscleLink12A"));
+        QCOMPARE(QString(w->action("Undo")->text()).remove('&'),
+                 QStringLiteral("Undo Add path point to MuscleLink12A"));
 
         // Drag the new point 30 pixels to the right: it stays on link1, moves along +X.
         QVERIFY(waitSettled(v));
@@ -184,9 +193,11 @@ private slots:
         m = w->session()->model();
         mu = muscleNamed(m, "MuscleLink12A");
         QCOMPARE(mu->path[1].body, m->findBody("link1"));
-        QVERIFY2(mu->path[1].location.x() > x0 + 0.005, qPrintable(QString::number(mu->path[1].location.x())));
+        QVERIFY2(mu->path[1].location.x() > x0 + 0.005,
+                 qPrintable(QString::number(mu->path[1].location.x())));
         QCOMPARE(w->session()->undoStack()->count(), edits + 1);  // one drag, one step
-        QCOMPARE(QString(w->action("Undo")->text()).remove('&'), QStringLiteral("Undo Move path point 2 of MuscleLink12A"));
+        QCOMPARE(QString(w->action("Undo")->text()).remove('&'),
+                 QStringLiteral("Undo Move path point 2 of MuscleLink12A"));
         QCOMPARE(v->highlight(), QStringLiteral("MuscleLink12A"));
         w->action("Undo")->trigger();
         QCOMPARE(muscleNamed(w->session()->model(), "MuscleLink12A")->path[1].location.x(), x0);
@@ -202,7 +213,8 @@ private slots:
         const int edits = w->session()->undoStack()->count();
         del->trigger();
         QCOMPARE(w.prompts->errors.size(), 1);
-        QVERIFY2(w.prompts->errors[0].contains("RigidBody link2 cannot be deleted: 7 elements refer to it"),
+        QVERIFY2(w.prompts->errors[0].contains(
+                     "RigidBody link2 cannot be deleted: 7 elements refer to it"),
                  qPrintable(w.prompts->errors[0]));
         QVERIFY(w.prompts->errors[0].contains("RigidBody link3 (its FrameLocation Parent)"));
         QCOMPARE(w->session()->undoStack()->count(), edits);
@@ -211,16 +223,19 @@ private slots:
         QMenu* menu = w->builder()->contextMenu(link2, w.window.get());
         QStringList texts;
         for (QAction* a : menu->actions()) texts << a->text();
-        QVERIFY2(texts.contains("Add Body Attached to link2…") && texts.contains("Add Degree of Freedom to link2…") &&
+        QVERIFY2(texts.contains("Add Body Attached to link2…") &&
+                     texts.contains("Add Degree of Freedom to link2…") &&
                      texts.contains("Delete RigidBody link2"),
                  qPrintable(texts.join(" | ")));
         delete menu;
         // A muscle goes with its motor neuron, in one step, from its menu.
-        const QModelIndex muscle = tree->treeModel()->indexForObject(QStringLiteral("MuscleLink1A"));
+        const QModelIndex muscle =
+            tree->treeModel()->indexForObject(QStringLiteral("MuscleLink1A"));
         menu = w->builder()->contextMenu(muscle, w.window.get());
         QAction* remove = nullptr;
         for (QAction* a : menu->actions())
-            if (a->text() == QStringLiteral("Delete Muscle MuscleLink1A (and its motor neuron)")) remove = a;
+            if (a->text() == QStringLiteral("Delete Muscle MuscleLink1A (and its motor neuron)"))
+                remove = a;
         QVERIFY(remove);
         remove->trigger();
         delete menu;
@@ -230,13 +245,15 @@ private slots:
         QVERIFY(muscleNamed(w->session()->model(), "MuscleLink1A"));
         QVERIFY(w->session()->model()->findNeuron("NeuronLink1A") >= 0);
         // The Delete key in the tree deletes a path point; a muscle cannot keep one point.
-        tree->selectPath(QStringLiteral("NeuromechanicFile/Muscles/Muscle[MuscleLink1A]/Model/MusclePath/Point"));
+        tree->selectPath(QStringLiteral(
+            "NeuromechanicFile/Muscles/Muscle[MuscleLink1A]/Model/MusclePath/Point"));
         QVERIFY(tree->currentElement());
         tree->view()->setFocus();
         QTRY_VERIFY(tree->view()->hasFocus());
         QTest::keyClick(tree->view(), Qt::Key_Delete);
         QCOMPARE(w.prompts->errors.size(), 2);
-        QVERIFY2(w.prompts->errors[1].contains("a muscle path needs at least 2 points"), qPrintable(w.prompts->errors[1]));
+        QVERIFY2(w.prompts->errors[1].contains("a muscle path needs at least 2 points"),
+                 qPrintable(w.prompts->errors[1]));
         QCOMPARE(muscleNamed(w->session()->model(), "MuscleLink1A")->path.size(), std::size_t(2));
     }
 
@@ -270,7 +287,8 @@ private slots:
         QCOMPARE(m->bodies[link4].parent, m->findBody("link3"));
         QCOMPARE(m->bodies[link4].dofs.size(), std::size_t(1));
         QCOMPARE(m->bodies[link4].dofs[0].name, std::string("link4rz"));
-        QCOMPARE(QString(w->action("Undo")->text()).remove('&'), QStringLiteral("Undo Add Body link4"));
+        QCOMPARE(QString(w->action("Undo")->text()).remove('&'),
+                 QStringLiteral("Undo Add Body link4"));
         // A body that would not compile (no mass) is refused with the compiler's words.
         answer([](ElementDialog* d) {
             qobject_cast<QLineEdit*>(d->field("mass"))->setText("0");
@@ -278,7 +296,8 @@ private slots:
         });
         w->action("AddBody")->trigger();
         QCOMPARE(w.prompts->errors.size(), 1);
-        QVERIFY2(w.prompts->errors[0].contains("Mass must be > 0"), qPrintable(w.prompts->errors[0]));
+        QVERIFY2(w.prompts->errors[0].contains("Mass must be > 0"),
+                 qPrintable(w.prompts->errors[0]));
         // Add Degree of Freedom: a locked translation of link4.
         w->modelTree()->selectObject(QStringLiteral("link4"));
         answer([](ElementDialog* d) {

@@ -196,9 +196,11 @@ private slots:
         const int edits = w->session()->undoStack()->count();
         e->table()->item(row, EquilibrationEditor::CCostColumn)->setText("abc");
         QCOMPARE(w.prompts->errors.size(), 1);
-        QVERIFY2(w.prompts->errors[0].contains("'abc' is not a number"), qPrintable(w.prompts->errors[0]));
+        QVERIFY2(w.prompts->errors[0].contains("'abc' is not a number"),
+                 qPrintable(w.prompts->errors[0]));
         QVERIFY(w.prompts->errors[0].contains("EqCCost of NeuronLink2A"));
-        QCOMPARE(e->table()->item(row, EquilibrationEditor::CCostColumn)->text(), QStringLiteral("0"));
+        QCOMPARE(e->table()->item(row, EquilibrationEditor::CCostColumn)->text(),
+                 QStringLiteral("0"));
         QCOMPARE(w->session()->undoStack()->count(), edits);
     }
 
@@ -227,8 +229,11 @@ private slots:
         const double fine = m->dof(*m->findDof("link2rz")).position / kDegree;
         const double plain = 40.0 * 360 / slider->width();  // what a plain 40 px drag would do
         QVERIFY2(fine > 0 && std::abs(fine - plain / 10) < 0.2,
-                 qPrintable(QStringLiteral("%1 degrees for a 40 px Shift+drag (plain: %2)").arg(fine).arg(plain)));
-        QCOMPARE(QString(w->action("Undo")->text()).remove('&'), QStringLiteral("Undo Set link2rz"));
+                 qPrintable(QStringLiteral("%1 degrees for a 40 px Shift+drag (plain: %2)")
+                                .arg(fine)
+                                .arg(plain)));
+        QCOMPARE(QString(w->action("Undo")->text()).remove('&'),
+                 QStringLiteral("Undo Set link2rz"));
         w->action("Undo")->trigger();  // one drag, one step
         m = w->session()->model();
         QCOMPARE(m->dof(*m->findDof("link2rz")).position, 0.0);

@@ -89,19 +89,21 @@ private slots:
         QCOMPARE(w->session()->filePath(), modelPath());
         // Said to the user, in words and with the line, not only in the log.
         QCOMPARE(w.prompts->errors.size(), 2);
-        QVERIFY2(w.prompts->errors[0].contains("'eighty' is not a finite number"), qPrintable(w.prompts->errors[0]));
+        QVERIFY2(w.prompts->errors[0].contains("'eighty' is not a finite number"),
+                 qPrintable(w.prompts->errors[0]));
         QVERIFY(w.prompts->errors[0].contains("stays open"));
         const QString xml = w.prompts->errors[1];
-        QVERIFY2(xml.contains(QRegularExpression("junk\\.nmcb:1: error: malformed XML: an end tag does not match "
-                                                 "the open element <Bodies>")),
+        QVERIFY2(xml.contains(QRegularExpression(
+                     "junk\\.nmcb:1: error: malformed XML: an end tag does not match "
+                     "the open element <Bodies>")),
                  qPrintable(xml));
         QVERIFY(!xml.contains("XML_ERROR"));
     }
 
     void recentFileThatFailsLeavesTheListAndNamesShowFolders() {
         QTemporaryDir dir;
-        const QString other = writeVariant(dir, "three_link_pendulum_muscles.nmcb", "<MaxForce>80</MaxForce>",
-                                           "<MaxForce>70</MaxForce>");
+        const QString other = writeVariant(dir, "three_link_pendulum_muscles.nmcb",
+                                           "<MaxForce>80</MaxForce>", "<MaxForce>70</MaxForce>");
         TestWindow w = openWindow();
         QVERIFY(w->openFile(other));
         QVERIFY(w->openFile(modelPath()));
@@ -158,9 +160,11 @@ private slots:
         const QRect right(MainWindow::placeBeside(view, dialog, screen), dialog);
         QVERIFY(!right.intersects(view) && screen.contains(right));
         QVERIFY(right.left() > view.right());
-        const QRect left(MainWindow::placeBeside(QRect(1000, 100, 800, 500), dialog, screen), dialog);
+        const QRect left(MainWindow::placeBeside(QRect(1000, 100, 800, 500), dialog, screen),
+                         dialog);
         QVERIFY(!left.intersects(QRect(1000, 100, 800, 500)) && screen.contains(left));
-        const QRect below(MainWindow::placeBeside(QRect(100, 50, 1700, 400), dialog, screen), dialog);
+        const QRect below(MainWindow::placeBeside(QRect(100, 50, 1700, 400), dialog, screen),
+                          dialog);
         QVERIFY(screen.contains(below));
         QVERIFY(below.top() > 400);
     }

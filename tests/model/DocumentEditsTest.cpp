@@ -25,7 +25,8 @@ std::unique_ptr<io::Document> load(const std::string& file) {
 
 Model compiled(const io::Document& doc) {
     CompileResult r = compile(doc);
-    EXPECT_TRUE(r.ok()) << (r.diagnostics.items().empty() ? "" : r.diagnostics.items().front().format());
+    EXPECT_TRUE(r.ok()) << (r.diagnostics.items().empty() ? ""
+                                                          : r.diagnostics.items().front().format());
     return r.ok() ? *r.model : Model{};
 }
 
@@ -45,12 +46,14 @@ TEST(DocumentEdits, TheTutorialsMusclesGiveTheShippedModel) {
     for (std::size_t i = 0; i < built.splines.size(); ++i) {
         EXPECT_EQ(built.splines[i].name, shipped.splines[i].name);
         for (double x : {-0.5, 0.7, 1.0, 1.3, 2.0})
-            EXPECT_EQ(built.splines[i].curve.value(x), shipped.splines[i].curve.value(x)) << built.splines[i].name;
+            EXPECT_EQ(built.splines[i].curve.value(x), shipped.splines[i].curve.value(x))
+                << built.splines[i].name;
     }
     for (std::size_t i = 0; i < built.muscles.size(); ++i) {
         const Muscle &b = built.muscles[i], &s = shipped.muscles[i];
         EXPECT_EQ(b.name, s.name);
-        EXPECT_EQ(built.neurons[b.neuron].name, shipped.neurons[s.neuron].name);  // NeuronLink1A, ...
+        EXPECT_EQ(built.neurons[b.neuron].name,
+                  shipped.neurons[s.neuron].name);  // NeuronLink1A, ...
         EXPECT_EQ(b.params.maxForce, s.params.maxForce);
         EXPECT_EQ(b.params.tendonSlackLength, s.params.tendonSlackLength);
         EXPECT_EQ(b.params.optimalFiberLength, s.params.optimalFiberLength);
@@ -143,8 +146,10 @@ TEST(DocumentEdits, BodiesAndDofs) {
 TEST(DocumentEdits, PathPointsInOrder) {
     auto doc = load("three_link_pendulum_muscles.nmcb");
     std::string error;
-    ASSERT_TRUE(insertPathPoint(*doc, "MuscleLink12A", 1, {"link1", {-0.04, 0.24, 0}}, &error)) << error;
-    ASSERT_TRUE(insertPathPoint(*doc, "MuscleLink12A", -1, {"link2", {-0.03, 0.05, 0}}, &error)) << error;
+    ASSERT_TRUE(insertPathPoint(*doc, "MuscleLink12A", 1, {"link1", {-0.04, 0.24, 0}}, &error))
+        << error;
+    ASSERT_TRUE(insertPathPoint(*doc, "MuscleLink12A", -1, {"link2", {-0.03, 0.05, 0}}, &error))
+        << error;
     Model m = compiled(*doc);
     const Muscle& mu = m.muscles[m.findMuscle("MuscleLink12A")];
     ASSERT_EQ(mu.path.size(), 4u);
@@ -152,10 +157,12 @@ TEST(DocumentEdits, PathPointsInOrder) {
     EXPECT_EQ(mu.path[1].body, m.findBody("link1"));
     EXPECT_EQ(mu.path[1].location, Eigen::Vector3d(-0.04, 0.24, 0));
     EXPECT_EQ(mu.path[3].location, Eigen::Vector3d(-0.03, 0.05, 0));
-    ASSERT_TRUE(setPathPoint(*doc, "MuscleLink12A", 1, {"base", {0.5, 0.25, 0.125}}, &error)) << error;
+    ASSERT_TRUE(setPathPoint(*doc, "MuscleLink12A", 1, {"base", {0.5, 0.25, 0.125}}, &error))
+        << error;
     m = compiled(*doc);
     EXPECT_EQ(m.muscles[m.findMuscle("MuscleLink12A")].path[1].body, m.findBody("base"));
-    EXPECT_EQ(m.muscles[m.findMuscle("MuscleLink12A")].path[1].location, Eigen::Vector3d(0.5, 0.25, 0.125));
+    EXPECT_EQ(m.muscles[m.findMuscle("MuscleLink12A")].path[1].location,
+              Eigen::Vector3d(0.5, 0.25, 0.125));
     const std::string before = doc->toString();
     EXPECT_FALSE(setPathPoint(*doc, "MuscleLink12A", 9, {"base", {}}, &error));
     EXPECT_FALSE(insertPathPoint(*doc, "MuscleLink12A", 0, {"elbow", {}}, &error));
@@ -179,9 +186,12 @@ TEST(DocumentEdits, DeletingWhatOthersReferToIsRefusedWithTheList) {
     const auto refs = referencesTo(*doc, link2);
     EXPECT_EQ(refs.size(), 1u + 6u);
     EXPECT_EQ(refs.front(), "RigidBody link3 (its FrameLocation Parent)");
-    EXPECT_NE(std::find(refs.begin(), refs.end(), "Muscle MuscleLink12A (path point 2)"), refs.end());
+    EXPECT_NE(std::find(refs.begin(), refs.end(), "Muscle MuscleLink12A (path point 2)"),
+              refs.end());
     EXPECT_FALSE(removeElement(*doc, link2, &error));
-    EXPECT_NE(error.find("RigidBody link2 cannot be deleted: 7 elements refer to it"), std::string::npos) << error;
+    EXPECT_NE(error.find("RigidBody link2 cannot be deleted: 7 elements refer to it"),
+              std::string::npos)
+        << error;
     EXPECT_NE(error.find("Muscle MuscleLink3A (path point 1)"), std::string::npos) << error;
     EXPECT_FALSE(removeElement(*doc, named("Neurons", "Neuron", "NeuronLink1A"), &error));
     EXPECT_NE(error.find("Muscle MuscleLink1A (its MotorNeuron)"), std::string::npos) << error;

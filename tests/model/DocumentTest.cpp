@@ -139,7 +139,8 @@ std::unique_ptr<Document> loaded(const std::string& text) {
 void expectReadsBack(const Document& d) {
     Document again;
     sinew::io::LoadError err;
-    ASSERT_TRUE(again.loadString(d.toString(), "again.nmcb", &err)) << err.message << "\n" << d.toString();
+    ASSERT_TRUE(again.loadString(d.toString(), "again.nmcb", &err)) << err.message << "\n"
+                                                                    << d.toString();
     EXPECT_EQ(listing(again), listing(d)) << d.toString();
 }
 
@@ -203,8 +204,10 @@ TEST(Document, AddedAndDeletedElementsAreIndentedLikeTheirSiblings) {
     ASSERT_NE(muscles, std::string::npos);
     const std::size_t line = saved.rfind('\n', muscles);
     const std::string indent = saved.substr(line + 1, muscles - line - 1);
-    EXPECT_NE(saved.find("\n" + indent + "    <Muscle Name=\"MuscleLink1A\">"), std::string::npos) << saved;
-    EXPECT_NE(saved.find("\n" + indent + "        <MotorNeuron>NeuronLink1A</MotorNeuron>"), std::string::npos);
+    EXPECT_NE(saved.find("\n" + indent + "    <Muscle Name=\"MuscleLink1A\">"), std::string::npos)
+        << saved;
+    EXPECT_NE(saved.find("\n" + indent + "        <MotorNeuron>NeuronLink1A</MotorNeuron>"),
+              std::string::npos);
     // Deleting it again gives the file back, but for the sections it created.
     auto* muscle = sinew::io::firstChild(sinew::io::firstChild(d.root(), "Muscles"), "Muscle");
     ASSERT_TRUE(sinew::model::removeElement(d, muscle, &error)) << error;
@@ -215,7 +218,8 @@ TEST(Document, AddedAndDeletedElementsAreIndentedLikeTheirSiblings) {
 TEST(Document, EverySingleEditReadsBack) {
     // Each element's text or attribute changed in turn, or the element removed: the save
     // always reads back as the edited tree.
-    const std::string text = readFile(fs::path(SINEW_TEST_DATA) / "model" / "unknown_elements.nmcb");
+    const std::string text =
+        readFile(fs::path(SINEW_TEST_DATA) / "model" / "unknown_elements.nmcb");
     int elements = 0;
     for (int edit = 0; edit < 3; ++edit)
         for (int k = 0;; ++k) {
@@ -254,7 +258,9 @@ TEST(Document, RandomEditsReadBackAndOddTextIsKeptAsWritten) {
             tinyxml2::XMLElement* e = all[random() % all.size()];
             switch (random() % 5) {
                 case 0: sinew::io::setText(e, std::to_string(random() % 1000) + "\n  x"); break;
-                case 1: e->SetAttribute(random() % 2 ? "Name" : "New", static_cast<int>(random() % 7)); break;
+                case 1:
+                    e->SetAttribute(random() % 2 ? "Name" : "New", static_cast<int>(random() % 7));
+                    break;
                 case 2: e->InsertNewChildElement("Added")->InsertNewChildElement("Deeper"); break;
                 case 3:
                     if (e != doc->root()) e->Parent()->DeleteChild(e);
@@ -270,7 +276,8 @@ TEST(Document, RandomEditsReadBackAndOddTextIsKeptAsWritten) {
     int kept = 0;
     for (int round = 0; round < 300; ++round) {
         std::string odd = text;
-        for (int k = 0; k < 3; ++k) odd[random() % odd.size()] = " \t\n<>/=\"'a!?-[]&;"[random() % 17];
+        for (int k = 0; k < 3; ++k)
+            odd[random() % odd.size()] = " \t\n<>/=\"'a!?-[]&;"[random() % 17];
         Document d;
         sinew::io::LoadError err;
         if (!d.loadString(odd, "odd.nmcb", &err)) continue;

@@ -72,7 +72,8 @@ struct BodySpec {
     // The tutorial's link: 0.1676 kg, centre of mass half way along its 0.24 m (+Y).
     double mass = 0.1676;
     Vector3 centerOfMass{0, 0.12, 0};
-    std::array<double, 6> inertia{0.00034851, 0.0000268, 0.00034851, 0, 0, 0};  // Ixx Iyy Izz Ixy Iyz Ixz
+    std::array<double, 6> inertia{0.00034851, 0.0000268, 0.00034851,
+                                  0,          0,         0};  // Ixx Iyy Izz Ixy Iyz Ixz
 };
 tinyxml2::XMLElement* addBody(io::Document& doc, const BodySpec& spec, std::string* error);
 
@@ -97,7 +98,7 @@ struct NeuronSpec {
 tinyxml2::XMLElement* addNeuron(io::Document& doc, const NeuronSpec& spec, std::string* error);
 
 struct PathPointSpec {
-    std::string body;   // "ground" or a RigidBody's name
+    std::string body;           // "ground" or a RigidBody's name
     Vector3 location{0, 0, 0};  // in that body's frame
 };
 
@@ -119,10 +120,10 @@ std::string motorNeuronName(const std::string& muscle);
 
 // A muscle's path points (<MusclePath><Point Parent=...>x y z</Point>), in order: inserted
 // before `index` (-1 or past the end: appended), or replaced.
-bool insertPathPoint(io::Document& doc, const std::string& muscle, int index, const PathPointSpec& point,
-                     std::string* error);
-bool setPathPoint(io::Document& doc, const std::string& muscle, int index, const PathPointSpec& point,
-                  std::string* error);
+bool insertPathPoint(io::Document& doc, const std::string& muscle, int index,
+                     const PathPointSpec& point, std::string* error);
+bool setPathPoint(io::Document& doc, const std::string& muscle, int index,
+                  const PathPointSpec& point, std::string* error);
 
 // What refers to an element by its name, one entry per reference, in words:
 // "RigidBody link3 (its FrameLocation Parent)", "Muscle MuscleLink2A (path point 2)",
@@ -130,6 +131,7 @@ bool setPathPoint(io::Document& doc, const std::string& muscle, int index, const
 std::vector<std::string> referencesTo(const io::Document& doc, const tinyxml2::XMLElement* e);
 // Removes an element; refused (false, the message lists what refers to it) while anything
 // does. A muscle's motor neuron goes with it (withNeuron) when no other muscle uses it.
-bool removeElement(io::Document& doc, tinyxml2::XMLElement* e, std::string* error, bool withNeuron = true);
+bool removeElement(io::Document& doc, tinyxml2::XMLElement* e, std::string* error,
+                   bool withNeuron = true);
 
 }  // namespace sinew::model
