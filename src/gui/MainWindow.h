@@ -15,6 +15,7 @@ class QMenu;
 class QProgressBar;
 class QSlider;
 class QToolBar;
+class QUrl;
 class QDockWidget;
 
 namespace sinew::gui {
@@ -23,6 +24,7 @@ class EquilibrationEditor;
 class InspectorDock;
 class JointEditor;
 class LogDock;
+class ModelBuilder;
 class PlotDock;
 class ModelSession;
 class ModelTreeDock;
@@ -48,6 +50,7 @@ public:
     SimulationController* simulation() const { return controller_; }
     ModelTreeDock* modelTree() const { return tree_; }
     InspectorDock* inspector() const { return inspector_; }
+    ModelBuilder* builder() const { return builder_; }
     ViewportWidget* viewport() const { return viewport_; }
     LogDock* log() const { return log_; }
     PlotDock* plots() const { return plots_; }
@@ -79,6 +82,13 @@ public:
     bool applyDofSetting(const QString& text, QString* error = nullptr);
     bool exportResults(const QString& path, QString* error = nullptr);
     QStringList recentFiles() const;
+    // Help: a page of the docs folder ("gui.md"), as a file URL (empty when not installed),
+    // and opening it with the desktop's program for it.
+    static QUrl guideUrl(const QString& page);
+    // Where a dialog of that size goes so it does not cover the view (all global pixels):
+    // right of it, else left of it, else below it, within the screen's room.
+    static QPoint placeBeside(const QRect& view, const QSize& dialog, const QRect& room);
+    bool openGuide(const QString& page);
 
     // View -> Reset Layout: every dock and toolbar back in its place, at its default size.
     void resetLayout();
@@ -116,6 +126,8 @@ private:
     void exportScreenshotDialog();
     void exportResultsDialog();
     void showPreferences();
+    // Moves a dialog that changes the view live next to it, not over it.
+    void placeBesideView(QWidget* dialog) const;
     void showAbout();
     void durationEdited();
     void integratorEdited();
@@ -130,6 +142,7 @@ private:
     ViewportWidget* viewport_;
     ModelTreeDock* tree_;
     InspectorDock* inspector_;
+    ModelBuilder* builder_ = nullptr;
     LogDock* log_;
     PlotDock* plots_;
     JointEditor* joints_;

@@ -62,10 +62,13 @@ QString ModelSession::displayName() const {
     return path.isEmpty() ? tr("untitled") : QFileInfo(path).fileName();
 }
 
-bool ModelSession::open(const QString& path, const std::function<bool()>& mayReplace) {
+bool ModelSession::open(const QString& path, const std::function<bool()>& mayReplace,
+                        QString* error) {
+    if (error) error->clear();
     model::LoadedModel loaded = model::loadModel(path.toStdString());
     const QString diagnostics = formatDiagnostics(loaded.compiled.diagnostics);
     if (!loaded.compiled.ok() || !loaded.document) {
+        if (error) *error = formatDiagnostics(loaded.compiled.diagnostics, /*errorsOnly=*/true);
         QString text = diagnostics;
         if (!text.isEmpty()) text += '\n';
         text += tr("%1: %2 error(s), %3 warning(s); not opened%4")
@@ -80,6 +83,7 @@ bool ModelSession::open(const QString& path, const std::function<bool()>& mayRep
     std::unique_ptr<dynamics::Simulation> sim =
         dynamics::makeSimulation(*loaded.compiled.model, checks);
     if (!sim) {
+        if (error) *error = formatDiagnostics(checks, /*errorsOnly=*/true);
         const QString stays = hasModel() ? tr(", %1 stays open").arg(displayName()) : QString();
         emit logMessage(tr("%1\n%2: the model cannot be simulated; not opened%3")
                             .arg(formatDiagnostics(checks), path, stays));
