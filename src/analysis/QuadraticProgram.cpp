@@ -344,8 +344,11 @@ bool solveKkt(const Eigen::MatrixXd& K, const Eigen::VectorXd& rhs, Eigen::Vecto
 // Aeq x = beq, every active bound's multiplier of the right sign). Interior-point
 // complementarity cannot tell a weakly active bound from a nearly active one; this can.
 // Without a certificate: project onto Aeq x = beq along Ipopt's free variables only.
+// The same method is the solver of small problems (solveActiveSet), started from a warm
+// start or from the middle of the box.
 Polished polish(const QuadraticProgram& qp, const Eigen::VectorXd& xIn, const Eigen::VectorXd& zL,
-                const Eigen::VectorXd& zU, const Eigen::VectorXd& lambdaIn) {
+                const Eigen::VectorXd& zU, const Eigen::VectorXd& lambdaIn, int maxIterations,
+                int* iterationsTaken = nullptr) {
     const int n = qp.variables(), m = qp.constraints();
     Polished out;
     std::vector<int> active(n, 0);  // -1 lower, +1 upper, 0 free
@@ -389,7 +392,8 @@ Polished polish(const QuadraticProgram& qp, const Eigen::VectorXd& xIn, const Ei
         out.accepted = true;
     };
 
-    for (int iteration = 0; iteration < 2 * n + 10; ++iteration) {
+    for (int iteration = 0; iteration < maxIterations; ++iteration) {
+        if (iterationsTaken) *iterationsTaken = iteration + 1;
         const std::vector<int> F = freeSet();
         const int nf = static_cast<int>(F.size());
         Eigen::VectorXd lambda = Eigen::VectorXd::Zero(m);
@@ -407,7 +411,9 @@ Polished polish(const QuadraticProgram& qp, const Eigen::VectorXd& xIn, const Ei
             }
             rhs.tail(m) = qp.beq - qp.Aeq * x;
             Eigen::VectorXd sol;
-            if (!solveKkt(K, rhs, sol)) break;  // singular face (e.g. an LP's): no certificate
+            if (!solveKkt(K, rhs, sol))
+                break;  // singular face (e.g. an LP's): no certificate  // singular face (e.g. an
+                        // LP's): no certificate
             d = sol.head(nf);
             lambda = -sol.tail(m);
         } else {
@@ -473,7 +479,131 @@ Polished polish(const QuadraticProgram& qp, const Eigen::VectorXd& xIn, const Ei
     return out;
 }
 
+// The elastic form of qp: Aeq x - s = beq with s free and rho/2 |s|^2 added to f. Any x in
+// the box is feasible for it (s = Aeq x - beq), so the active-set method started there never
+// meets a face on which Aeq x = beq has no solution; its active bounds are qp's when rho is
+// large (s = lambda / rho is then tiny).
+QuadraticProgram elastic(const QuadraticProgram& qp) {
+    const int n = qp.variables(), m = qp.constraints();
+    const double a = maxAbs(Eigen::Map<const Eigen::VectorXd>(qp.Aeq.data(), qp.Aeq.size()));
+    const double q = maxAbs(Eigen::Map<const Eigen::VectorXd>(qp.Q.data(), qp.Q.size()));
+    const double rho = 1e8 * (q > 0 ? q : 1.0) / (a > 0 ? a * a : 1.0);
+    QuadraticProgram e;
+    e.Q = Eigen::MatrixXd::Zero(n + m, n + m);
+    e.Q.topLeftCorner(n, n) = qp.Q;
+    e.Q.bottomRightCorner(m, m).diagonal().setConstant(rho);
+    e.c = Eigen::VectorXd::Zero(n + m);
+    e.c.head(n) = qp.c;
+    if (qp.x0.size()) {
+        e.x0 = Eigen::VectorXd::Zero(n + m);
+        e.x0.head(n) = qp.x0;
+    }
+    e.Aeq.resize(m, n + m);
+    e.Aeq << qp.Aeq, -Eigen::MatrixXd::Identity(m, m);
+    e.beq = qp.beq;
+    e.lb.resize(n + m);
+    e.ub.resize(n + m);
+    e.lb << qp.lb, Eigen::VectorXd::Constant(m, -kInf);
+    e.ub << qp.ub, Eigen::VectorXd::Constant(m, kInf);
+    return e;
+}
+
+// Small problems: the active-set method on its own. From the warm start when there is one
+// (its active bounds the first guess: one or two iterations when the problem changed a
+// little); else, or when that gives no certificate, from the middle of the box through the
+// elastic problem, whose active bounds then start the method on qp itself. True, with sol
+// filled, only when the result passes the KKT check.
+bool solveActiveSet(const QuadraticProgram& qp, const QpOptions& options, QpSolution& sol) {
+    const int n = qp.variables(), m = qp.constraints();
+    const int maxIterations = 3 * (n + m) + 20;
+    auto accept = [&](const Polished& p) {
+        if (!p.certified ||
+            !kktViolation(qp, p.x, p.lambda, p.zL, p.zU, options.feasibilityTolerance).empty())
+            return false;
+        sol.x = p.x;
+        sol.lambda = p.lambda;
+        sol.zL = p.zL;
+        sol.zU = p.zU;
+        sol.polished = true;
+        sol.solver = "active-set";
+        sol.ipoptStatus = "not run";
+        return true;
+    };
+    int iterations = 0;
+    const std::optional<QpStart>& w = options.warmStart;
+    if (w && w->x.size() == n && w->zL.size() == n && w->zU.size() == n && w->x.allFinite() &&
+        w->zL.allFinite() && w->zU.allFinite()) {
+        const Polished p =
+            polish(qp, w->x, w->zL, w->zU, Eigen::VectorXd::Zero(m), maxIterations, &iterations);
+        sol.activeSetIterations += iterations;
+        if (accept(p)) return true;
+    }
+    const QuadraticProgram e = elastic(qp);
+    Eigen::VectorXd start(n + m);
+    start.head(n) = interiorStart(qp);
+    start.tail(m) = qp.Aeq * start.head(n) - qp.beq;
+    const Eigen::VectorXd empty;
+    const Polished pe =
+        polish(e, start, empty, empty, Eigen::VectorXd::Zero(m), maxIterations, &iterations);
+    sol.activeSetIterations += iterations;
+    if (!pe.accepted) return false;
+    const Polished p = polish(qp, pe.x.head(n), pe.zL.head(n), pe.zU.head(n), pe.lambda,
+                              maxIterations, &iterations);
+    sol.activeSetIterations += iterations;
+    return accept(p);
+}
+
 }  // namespace
+
+QpStart warmStartFrom(const QpSolution& solution) {
+    return QpStart{solution.x, solution.zL, solution.zU};
+}
+
+std::string kktViolation(const QuadraticProgram& qp, const Eigen::VectorXd& x,
+                         const Eigen::VectorXd& lambda, const Eigen::VectorXd& zL,
+                         const Eigen::VectorXd& zU, double feasibilityTolerance, double tol) {
+    const int n = qp.variables(), m = qp.constraints();
+    if (x.size() != n || lambda.size() != m || zL.size() != n || zU.size() != n)
+        return "the solution's sizes do not match the problem";
+    if (!x.allFinite() || !lambda.allFinite() || !zL.allFinite() || !zU.allFinite())
+        return "the solution holds a NaN or an infinity";
+    std::ostringstream e;
+    for (int i = 0; i < n; ++i)
+        if (x[i] < qp.lb[i] || x[i] > qp.ub[i]) {
+            e << "variable " << i + 1 << " = " << x[i] << " is outside [" << qp.lb[i] << ", "
+              << qp.ub[i] << "]";
+            return e.str();
+        }
+    if (const double r = maxAbs(qp.Aeq * x - qp.beq); r > feasibilityTolerance) {
+        e << "|Aeq x - beq| = " << r << " > " << feasibilityTolerance;
+        return e.str();
+    }
+    const Eigen::VectorXd g = qp.gradient(x);
+    const Eigen::VectorXd Atl = qp.Aeq.transpose() * lambda;
+    const double scale = 1 + std::max(maxAbs(g), maxAbs(Atl));
+    if (const double s = maxAbs(g - Atl - zL + zU); s > tol * scale) {
+        e << "stationarity: |grad f - Aeq' lambda - zL + zU| = " << s;
+        return e.str();
+    }
+    for (int i = 0; i < n; ++i) {
+        if (zL[i] < 0 || zU[i] < 0) {
+            e << "bound multiplier of variable " << i + 1 << " is negative";
+            return e.str();
+        }
+        // A multiplier beyond rounding needs its bound exactly active.
+        if (zL[i] > tol * scale && x[i] != qp.lb[i]) {
+            e << "complementarity: variable " << i + 1 << " is off its lower bound by "
+              << x[i] - qp.lb[i] << " with multiplier " << zL[i];
+            return e.str();
+        }
+        if (zU[i] > tol * scale && x[i] != qp.ub[i]) {
+            e << "complementarity: variable " << i + 1 << " is off its upper bound by "
+              << qp.ub[i] - x[i] << " with multiplier " << zU[i];
+            return e.str();
+        }
+    }
+    return {};
+}
 
 double QuadraticProgram::objective(const Eigen::VectorXd& x) const {
     const Eigen::VectorXd d = x0.size() ? Eigen::VectorXd(x - x0) : x;
@@ -577,11 +707,23 @@ QpSolution solveQuadraticProgram(const QuadraticProgram& qp, const QpOptions& op
         sol.status = QpStatus::Infeasible;
         sol.message = "some constraint rows cannot be reached within the bounds";
         sol.ipoptStatus = "not run";
+        sol.solver = "Ipopt";  // its bounded least squares found the closest point
         sol.zL = sol.zU = Eigen::VectorXd::Zero(n);
         sol.lambda = Eigen::VectorXd::Zero(m);
         finish(sol);
         return sol;
     }
+
+    const bool small = n + m <= options.activeSetMaxSize;
+    if (options.method == QpMethod::ActiveSet || (options.method == QpMethod::Automatic && small)) {
+        if (solveActiveSet(qp, options, sol)) {
+            finish(sol);
+            sol.status = QpStatus::Solved;
+            sol.message = "optimal solution found";
+            return sol;
+        }
+    }
+    sol.solver = "Ipopt";
 
     std::vector<int> freeCols;
     for (int j = 0; j < n; ++j)
@@ -610,13 +752,15 @@ QpSolution solveQuadraticProgram(const QuadraticProgram& qp, const QpOptions& op
         if (!succeeded(run.status)) return false;
         sol.polished = false;
         if (options.polish) {
-            Polished p = polish(qp, sol.x, sol.zL, sol.zU, sol.lambda);
+            Polished p = polish(qp, sol.x, sol.zL, sol.zU, sol.lambda, 2 * n + 10);
             if (p.accepted) {
                 sol.x = p.x;
                 sol.lambda = p.lambda;
                 sol.zL = p.zL;
                 sol.zU = p.zU;
-                sol.polished = p.certified;
+                sol.polished = p.certified && kktViolation(qp, p.x, p.lambda, p.zL, p.zU,
+                                                           options.feasibilityTolerance)
+                                                  .empty();
             }
         }
         finish(sol);
