@@ -10,5 +10,19 @@ if(TARGET sinew_render)
 endif()
 target_compile_options(sinew_bench PRIVATE ${SINEW_WARNINGS})
 target_compile_definitions(sinew_bench PRIVATE SINEW_MODELS="${SINEW_MODELS}")
+target_compile_definitions(sinew_bench PRIVATE SINEW_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# MuJoCo beside Sinew (Debian's libmujoco-dev): the comparison is skipped, with a message,
+# where it is missing. Found by header and library rather than find_package(mujoco):
+# Debian 12's mujocoTargets.cmake lists /usr/include/libqhull_r/, which the package does
+# not need or install, and CMake refuses the imported target.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MUJOCO_LIBRARY mujoco)
+if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
+  target_include_directories(sinew_bench SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(sinew_bench PRIVATE ${MUJOCO_LIBRARY})
+  target_compile_definitions(sinew_bench PRIVATE SINEW_BENCH_MUJOCO=1)
+else()
+  message(STATUS "MuJoCo not found: sinew_bench skips the MuJoCo comparison")
+endif()
 # C++20 like the rest: the benchmarks use the layers' public headers only (no Simbody
 # header, which would need C++17), and the render headers need C++20 (defaulted ==).

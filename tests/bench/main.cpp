@@ -3,6 +3,8 @@
 //   --table        print one plain-text table at the end (tools/bench.sh uses this)
 //   --full-chains  simulate the 100-link chain a whole model second with the explicit
 //                  integrator too (about 5 minutes) instead of 0.01 s
+//   --mujoco       only the MuJoCo-beside-Sinew comparison (MujocoComparison.h); --table
+//                  without --benchmark_filter prints it after the table too
 #include <benchmark/benchmark.h>
 
 #include <cstring>
@@ -11,21 +13,31 @@
 #include <vector>
 
 #include "BenchModels.h"
+#include "MujocoComparison.h"
 #include "Benchmarks.h"
 #include "TableReporter.h"
 
 int main(int argc, char** argv) {
-    bool table = false, fullChains = false;
+    bool table = false, fullChains = false, mujoco = false, filtered = false;
     std::vector<char*> args;
     for (int i = 0; i < argc; ++i) {
         if (std::strcmp(argv[i], "--table") == 0) table = true;
         else if (std::strcmp(argv[i], "--full-chains") == 0) fullChains = true;
-        else args.push_back(argv[i]);
+        else if (std::strcmp(argv[i], "--mujoco") == 0) mujoco = true;
+        else {
+            filtered = filtered || std::strncmp(argv[i], "--benchmark_filter", 18) == 0;
+            args.push_back(argv[i]);
+        }
     }
     int count = static_cast<int>(args.size());
     benchmark::Initialize(&count, args.data());
     if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 2;
 
+    const std::vector<std::string> integrators = {"RungeKuttaMerson"};
+    if (mujoco) {
+        sinew::bench::compareWithMujoco(std::cout, integrators);
+        return 0;
+    }
     std::string error;
     if (!sinew::bench::prepareModels(&error)) {
         std::cerr << "sinew_bench: " << error << "\n";
@@ -36,6 +48,7 @@ int main(int argc, char** argv) {
     if (table) {
         sinew::bench::TableReporter reporter;
         benchmark::RunSpecifiedBenchmarks(&reporter);
+        if (!filtered) sinew::bench::compareWithMujoco(std::cout, integrators);
     } else {
         benchmark::RunSpecifiedBenchmarks();
     }
