@@ -3,6 +3,7 @@
 #include <Simbody.h>
 
 #include "ExceptionText.h"
+#include "Stepper.h"
 
 #include <algorithm>
 #include <chrono>
@@ -19,23 +20,6 @@ constexpr double kRunaway = 1e8;
 // Control comes back to us every kStepLimit internal steps (stop flag, runaway check).
 constexpr int kStepLimit = 2000;
 constexpr double kMinimumStep = 1e-12;  // s
-
-std::unique_ptr<SimTK::Integrator> makeIntegrator(const std::string& name,
-                                                  const SimTK::System& system) {
-    const std::string canonical =
-        name.empty() ? model::integratorNames().front() : model::canonicalIntegratorName(name);
-    auto is = [&](const char* n) { return canonical == n; };
-    if (is("RungeKuttaMerson"))
-        return std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
-    if (is("RungeKutta3")) return std::make_unique<SimTK::RungeKutta3Integrator>(system);
-    if (is("RungeKuttaFeldberg"))
-        return std::make_unique<SimTK::RungeKuttaFeldbergIntegrator>(system);
-    if (is("CPodes")) return std::make_unique<SimTK::CPodesIntegrator>(system);
-    if (is("Verlet")) return std::make_unique<SimTK::VerletIntegrator>(system);
-    if (is("SemiExplicitEuler2"))
-        return std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
-    return nullptr;
-}
 
 // Empty when the state is usable, else what is wrong with it.
 std::string badState(const Simulation& sim) {
@@ -171,7 +155,13 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
     const SimulationSettings& set = settings_;
     if (std::string problem = checkSettings(sim); !problem.empty())
         return finish(RunStatus::Failed, problem);
-    auto integ = makeIntegrator(set.integrator, sim.system());
+    const std::string canonical = set.integrator.empty()
+                                      ? model::integratorNames().front()
+                                      : model::canonicalIntegratorName(set.integrator);
+    auto integ = makeStepper(
+        canonical, sim.system(), set.accuracy,
+        static_cast<int>(std::max<long>(1, std::min<long>(kStepLimit, set.maxStepsPerInterval))),
+        kMinimumStep);
     if (!integ) {
         std::string known;
         for (const auto& n : model::integratorNames()) known += (known.empty() ? "" : ", ") + n;
@@ -199,15 +189,6 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         return finish(RunStatus::Failed, "the initial state is unusable: " + bad);
     if (std::string e = record(); !e.empty()) return finish(RunStatus::Failed, e);
 
-    integ->setAccuracy(set.accuracy);
-    // Samples exactly on the trajectory (not interpolated) so they carry the requested
-    // accuracy; costs a few extra steps at each output time.
-    integ->setAllowInterpolation(false);
-    integ->setInternalStepLimit(
-        static_cast<int>(std::max<long>(1, std::min<long>(kStepLimit, set.maxStepsPerInterval))));
-    // No body model needs steps this small; an integrator that wants them is failing (it
-    // then throws, which ends the run as Failed) instead of creeping on for ever.
-    integ->setMinimumStepSize(kMinimumStep);
     const double t0 = sim.time();
     const double tEnd = t0 + set.duration;
     try {
@@ -216,7 +197,7 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         return finish(RunStatus::Failed,
                       std::string("the integrator could not start: ") + e.what());
     }
-    auto countSteps = [&] { result.steps = integ->getNumStepsTaken(); };
+    auto countSteps = [&] { result.steps = integ->steps(); };
 
     long stepsAtLastSample = 0;
     const long count = static_cast<long>(sampleIntervals(set));  // in range: checkSettings
@@ -227,20 +208,20 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         }
         const double t = std::min(t0 + static_cast<double>(k) * set.outputInterval, tEnd);
         try {
-            while (integ->getTime() < t) {
+            while (integ->time() < t) {
                 const auto status = integ->stepTo(t);
-                if (status == SimTK::Integrator::EndOfSimulation) break;
-                if (status != SimTK::Integrator::ReachedStepLimit) continue;
+                if (status == Stepper::Status::End) break;
+                if (status != Stepper::Status::StepLimit) continue;
                 // Many internal steps without reaching the output time: a stiff or runaway
                 // motion. Look at where it got to, and honour the stop flag meanwhile.
-                if (!usable(integ->getAdvancedState()))
+                if (!usable(integ->advancedState()))
                     throw std::runtime_error("the state ran away to NaN or beyond 1e8 near t = " +
-                                             timeText(integ->getAdvancedTime()));
-                if (integ->getNumStepsTaken() - stepsAtLastSample > set.maxStepsPerInterval)
+                                             timeText(integ->advancedTime()));
+                if (integ->steps() - stepsAtLastSample > set.maxStepsPerInterval)
                     throw std::runtime_error(
                         "more than " + std::to_string(set.maxStepsPerInterval) +
                         " integrator steps for one output interval (step size " +
-                        timeText(integ->getPreviousStepSizeTaken()) +
+                        timeText(integ->previousStepSize()) +
                         " s): the model is too stiff or blowing up");
                 if (stop && stop->load()) {
                     countSteps();
@@ -253,7 +234,7 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
                                                  timeText(sim.time()) + ": " +
                                                  oneLine(e.what()) + nonFiniteMuscles(sim));
         }
-        const SimTK::State& next = integ->getState();
+        const SimTK::State& next = integ->state();
         if (!usable(next)) {
             // Name the culprit, then go back to the last good state.
             const SimTK::State good = sim.state();
@@ -266,7 +247,7 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
                                                  timeText(sim.time()) + ": " + bad);
         }
         syncTrajectory(sim.state(), next);
-        stepsAtLastSample = integ->getNumStepsTaken();
+        stepsAtLastSample = integ->steps();
         if (std::string e = record(); !e.empty()) {
             countSteps();
             return finish(RunStatus::Failed, e);

@@ -110,11 +110,14 @@ std::vector<ElementSpec> build() {
                 "relative accuracy of the integrator (ours)"));
     add(numbers("Parameters", "OutputInterval", 1, kInterval, "s", O::Optional, "0.01",
                 "time between recorded samples (ours)"));
-    add({.parent = "Parameters", .tag = "Integrator", .content = Content::Choice,
-         .choices = {"RungeKuttaMerson", "RungeKutta3", "RungeKuttaFeldberg", "CPodes", "Verlet",
-                     "SemiExplicitEuler2"},
+    add({.parent = "Parameters",
+         .tag = "Integrator",
+         .content = Content::Choice,
+         .choices = {"RungeKuttaMerson", "RungeKutta3", "RungeKuttaFeldberg",
+                     "RungeKuttaFehlberg78", "CPodes", "Verlet", "SemiExplicitEuler2"},
          .defaultValue = "RungeKuttaMerson",
-         .meaning = "Simbody's integrator (ours); CPodes (implicit) for stiff models"});
+         .meaning = "the integrator (ours): Simbody's, or Fehlberg 7(8) (Boost.Odeint) for "
+                    "tight accuracies; CPodes (implicit) for stiff models"});
 
     // ---- Environment ----------------------------------------------------------------------
     add(numbers("Environment", "Gravity", 3, kAcceleration, "m/s^2", O::Optional, "0 -9.80665 0",

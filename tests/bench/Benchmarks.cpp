@@ -10,6 +10,7 @@
 //                          stage costs (Runge-Kutta-Merson makes about 5 per step)
 //   simulate               the model falling from its posture with the file's activations,
 //                          default integrator and accuracy; counter rtf = model s / wall s
+//   simulate_rkf78         the same with Fehlberg 7(8) (Boost.Odeint driving Simbody)
 //   simulate_cpodes        the same with Simbody's implicit CPodes integrator
 //   render_720p            snapshot + scene + one 1280x720 frame (the GUI's per-frame work)
 //   render_720p_moving     the same at one sample per pixel, as the viewport draws while the
@@ -327,6 +328,16 @@ void registerBenchmarks(bool fullChainSimulations) {
             ("simulate/ten_muscle/accuracy_" + std::string(accuracy)).c_str(),
             [&ten, a](benchmark::State& s) { simulate(s, ten, 1.0, "RungeKuttaMerson", a); })
             ->Unit(kMillisecond)->UseRealTime();
+    }
+    // Fehlberg 7(8) (Boost.Odeint on the same Simbody system) at the default accuracy; on
+    // the ten-muscle model and the 10-link chain (the longer chains are stiff: CPodes).
+    for (const BenchModel& m : all) {
+        if (m.chain && m.links > 10) continue;
+        auto* b = benchmark::RegisterBenchmark(
+            ("simulate_rkf78/" + m.name).c_str(),
+            [&m](benchmark::State& s) { simulate(s, m, 1.0, "RungeKuttaFehlberg78"); });
+        b->Unit(kMillisecond)->UseRealTime();
+        if (m.chain) b->Iterations(1);
     }
     for (const BenchModel& m : all) {
         auto* b = benchmark::RegisterBenchmark(

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
     benchmark::Initialize(&count, args.data());
     if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 2;
 
-    const std::vector<std::string> integrators = {"RungeKuttaMerson"};
+    const std::vector<std::string> integrators = {"RungeKuttaMerson", "RungeKuttaFehlberg78"};
     if (mujoco) {
         sinew::bench::compareWithMujoco(std::cout, integrators);
         return 0;

@@ -120,7 +120,8 @@ TEST(Simulator, BadSettingsFail) {
 }
 
 TEST(Simulator, OtherIntegratorsRun) {
-    for (const char* name : {"RungeKutta3", "RungeKuttaFeldberg", "CPodes", "Verlet"}) {
+    for (const char* name :
+         {"RungeKutta3", "RungeKuttaFeldberg", "RungeKuttaFehlberg78", "CPodes", "Verlet"}) {
         Simulation sim(pendulum(0.3));
         SimulationSettings set;
         set.duration = 0.2;

@@ -223,7 +223,8 @@ TEST(Diagnostics, BadEnumerationsAndBooleans) {
     expectError(replaced(kBase, "<Functions>",
                          "<Parameters><Integrator>CPode</Integrator></Parameters><Functions>"),
                 "unknown Integrator 'CPode' (expected RungeKuttaMerson, RungeKutta3, "
-                "RungeKuttaFeldberg, CPodes, Verlet or SemiExplicitEuler2); did you mean 'CPodes'?");
+                "RungeKuttaFeldberg, RungeKuttaFehlberg78, CPodes, Verlet or SemiExplicitEuler2); "
+                "did you mean 'CPodes'?");
 }
 
 TEST(Diagnostics, IntegratorParameterIsReadIgnoringCase) {

@@ -55,7 +55,8 @@ std::function<int()> setup(CLI::App& app) {
                          ->check(CLI::Range(1e-15, 0.5));
     auto* integrator =
         cmd->add_option("--integrator", o->integrator,
-                        "RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg, CPodes (implicit: "
+                        "RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg, RungeKuttaFehlberg78 "
+                        "(8th order: fewest steps at tight accuracies), CPodes (implicit: "
                         "for stiff models such as long chains), Verlet or SemiExplicitEuler2 "
                         "(default: Parameters/Integrator, else RungeKuttaMerson)")
             ->check(CLI::IsMember(model::integratorNames(), CLI::ignore_case));

@@ -1,0 +1,162 @@
+#include "Stepper.h"
+
+#include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
+#include <boost/numeric/odeint/stepper/generation.hpp>
+#include <boost/numeric/odeint/stepper/runge_kutta_fehlberg78.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "sinew/model/Model.h"
+
+namespace sinew::dynamics {
+
+namespace {
+
+// One of Simbody's integrators.
+class SimbodyStepper : public Stepper {
+public:
+    explicit SimbodyStepper(std::unique_ptr<SimTK::Integrator> integ) : integ_(std::move(integ)) {}
+    SimTK::Integrator& integrator() { return *integ_; }
+    void initialize(const SimTK::State& s) override { integ_->initialize(s); }
+    Status stepTo(double t) override {
+        while (integ_->getTime() < t) {
+            const auto status = integ_->stepTo(t);
+            if (status == SimTK::Integrator::EndOfSimulation) return Status::End;
+            if (status == SimTK::Integrator::ReachedStepLimit) return Status::StepLimit;
+        }
+        return Status::Reached;
+    }
+    double time() const override { return integ_->getTime(); }
+    const SimTK::State& state() const override { return integ_->getState(); }
+    const SimTK::State& advancedState() const override { return integ_->getAdvancedState(); }
+    double advancedTime() const override { return integ_->getAdvancedTime(); }
+    long steps() const override { return integ_->getNumStepsTaken(); }
+    double previousStepSize() const override { return integ_->getPreviousStepSizeTaken(); }
+
+private:
+    std::unique_ptr<SimTK::Integrator> integ_;
+};
+
+// Fehlberg 7(8) with error control (Boost.Odeint) on Simbody's state vector Y = (q, u, z):
+// each evaluation sets Y and the time in a working State and realises it through
+// accelerations (Simbody's YDot). The error of a step, per entry, is measured against
+// accuracy * (1 + |y_i| + h |y'_i|), the same relative-and-absolute sense as Simbody's.
+// Steps end exactly on every time asked (no interpolation), so samples carry the accuracy.
+class Fehlberg78Stepper : public Stepper {
+public:
+    Fehlberg78Stepper(const SimTK::System& system, double accuracy, int stepLimit,
+                      double minimumStep)
+        : system_(system), accuracy_(accuracy), stepLimit_(stepLimit), minimumStep_(minimumStep) {}
+
+    void initialize(const SimTK::State& s) override {
+        work_ = s;
+        system_.realize(work_, SimTK::Stage::Acceleration);
+        const SimTK::Vector& y = work_.getY();
+        y_.assign(&y[0], &y[0] + y.size());
+        t_ = work_.getTime();
+        // A first step the error control shrinks or grows within a few tries.
+        h_ = 1e-3;
+        steps_ = 0;
+    }
+
+    Status stepTo(double target) override {
+        namespace odeint = boost::numeric::odeint;
+        auto controlled = odeint::make_controlled(accuracy_, accuracy_, Rk78());
+        auto rhs = [this](const std::vector<double>& y, std::vector<double>& dydt, double t) {
+            evaluate(y, dydt, t);
+        };
+        int taken = 0;
+        while (t_ < target) {
+            if (taken >= stepLimit_) return sync(Status::StepLimit);
+            const double wanted = h_;
+            const bool last = t_ + h_ >= target;
+            double h = last ? target - t_ : h_;
+            double t = t_;
+            if (controlled.try_step(rhs, y_, t, h) == odeint::success) {
+                previous_ = last ? target - t_ : wanted;
+                t_ = last ? target : t;
+                h_ = last ? std::max(h, wanted) : h;  // the clipped step does not shrink it
+                ++steps_;
+                ++taken;
+            } else {
+                h_ = h;  // the smaller step the controller suggests
+                if (!(h_ >= minimumStep_))
+                    throw std::runtime_error("Fehlberg 7(8) would need a step below " +
+                                             std::to_string(minimumStep_) + " s");
+            }
+        }
+        return sync(Status::Reached);
+    }
+
+    double time() const override { return t_; }
+    const SimTK::State& state() const override { return work_; }
+    const SimTK::State& advancedState() const override { return work_; }
+    double advancedTime() const override { return t_; }
+    long steps() const override { return steps_; }
+    double previousStepSize() const override { return previous_; }
+
+private:
+    using Rk78 = boost::numeric::odeint::runge_kutta_fehlberg78<std::vector<double>>;
+
+    void load(const std::vector<double>& y, double t) {
+        work_.setTime(t);
+        SimTK::Vector& Y = work_.updY();
+        for (int i = 0; i < Y.size(); ++i) Y[i] = y[static_cast<size_t>(i)];
+    }
+    void evaluate(const std::vector<double>& y, std::vector<double>& dydt, double t) {
+        load(y, t);
+        system_.realize(work_, SimTK::Stage::Acceleration);
+        const SimTK::Vector& yd = work_.getYDot();
+        dydt.resize(static_cast<size_t>(yd.size()));
+        for (int i = 0; i < yd.size(); ++i) dydt[static_cast<size_t>(i)] = yd[i];
+    }
+    // The working State at the current point (the last evaluation may be elsewhere).
+    Status sync(Status s) {
+        load(y_, t_);
+        system_.realize(work_, SimTK::Stage::Velocity);
+        return s;
+    }
+
+    const SimTK::System& system_;
+    double accuracy_;
+    int stepLimit_;
+    double minimumStep_;
+    SimTK::State work_;
+    std::vector<double> y_;
+    double t_ = 0, h_ = 1e-3, previous_ = 0;
+    long steps_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Stepper> makeStepper(const std::string& name, const SimTK::System& system,
+                                     double accuracy, int internalStepLimit, double minimumStep) {
+    auto is = [&](const char* n) { return name == n; };
+    if (is("RungeKuttaFehlberg78"))
+        return std::make_unique<Fehlberg78Stepper>(system, accuracy, internalStepLimit,
+                                                   minimumStep);
+    std::unique_ptr<SimTK::Integrator> integ;
+    if (is("RungeKuttaMerson")) integ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
+    else if (is("RungeKutta3")) integ = std::make_unique<SimTK::RungeKutta3Integrator>(system);
+    else if (is("RungeKuttaFeldberg"))
+        integ = std::make_unique<SimTK::RungeKuttaFeldbergIntegrator>(system);
+    else if (is("CPodes")) integ = std::make_unique<SimTK::CPodesIntegrator>(system);
+    else if (is("Verlet")) integ = std::make_unique<SimTK::VerletIntegrator>(system);
+    else if (is("SemiExplicitEuler2"))
+        integ = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
+    if (!integ) return nullptr;
+    integ->setAccuracy(accuracy);
+    // Samples exactly on the trajectory (not interpolated) so they carry the requested
+    // accuracy; costs a few extra steps at each output time.
+    integ->setAllowInterpolation(false);
+    integ->setInternalStepLimit(internalStepLimit);
+    // No body model needs steps this small; an integrator that wants them is failing (it
+    // then throws, which ends the run as Failed) instead of creeping on for ever.
+    integ->setMinimumStepSize(minimumStep);
+    return std::make_unique<SimbodyStepper>(std::move(integ));
+}
+
+}  // namespace sinew::dynamics

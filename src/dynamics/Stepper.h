@@ -1,0 +1,32 @@
+#pragma once
+// The integrators a Simulator runs, behind one interface: Simbody's own (Runge-Kutta-Merson,
+// ..., CPodes) and Fehlberg 7(8) from Boost.Odeint driving the same Simbody system (fewer
+// evaluations of the equations of motion per simulated second on smooth, non-stiff models
+// at tight accuracies: 13 per step, but steps of 8th order).
+#include <Simbody.h>
+
+#include <memory>
+#include <string>
+
+namespace sinew::dynamics {
+
+class Stepper {
+public:
+    enum class Status { Reached, StepLimit, End };
+    virtual ~Stepper() = default;
+    virtual void initialize(const SimTK::State& s) = 0;
+    // Advances exactly to t (a step ends there), or stops after the internal step limit.
+    virtual Status stepTo(double t) = 0;
+    virtual double time() const = 0;
+    virtual const SimTK::State& state() const = 0;          // at time()
+    virtual const SimTK::State& advancedState() const = 0;  // the furthest point reached
+    virtual double advancedTime() const = 0;
+    virtual long steps() const = 0;  // accepted steps
+    virtual double previousStepSize() const = 0;
+};
+
+// Null when name (canonical, of model::integratorNames()) is none of them.
+std::unique_ptr<Stepper> makeStepper(const std::string& name, const SimTK::System& system,
+                                     double accuracy, int internalStepLimit, double minimumStep);
+
+}  // namespace sinew::dynamics
