@@ -9,7 +9,6 @@
 #include <stdexcept>
 #include <vector>
 
-#include "sinew/model/Model.h"
 
 namespace sinew::dynamics {
 
