@@ -485,24 +485,24 @@ Polished polish(const QuadraticProgram& qp, const Eigen::VectorXd& xIn, const Ei
     return out;
 }
 
-// The elastic form of qp: Aeq x - s = beq with s free and rho/2 |s|^2 added to f. Any x in
+// The elastic form of qp: Aeq x - s = beq with s free and rho/2 |s|^2 added to f (to zero
+// when !keepObjective: the bounded least squares of the infeasibility diagnosis). Any x in
 // the box is feasible for it (s = Aeq x - beq), so the active-set method started there never
 // meets a face on which Aeq x = beq has no solution; its active bounds are qp's when rho is
 // large (s = lambda / rho is then tiny).
-QuadraticProgram elastic(const QuadraticProgram& qp) {
+QuadraticProgram elastic(const QuadraticProgram& qp, bool keepObjective, double rho) {
     const int n = qp.variables(), m = qp.constraints();
-    const double a = maxAbs(Eigen::Map<const Eigen::VectorXd>(qp.Aeq.data(), qp.Aeq.size()));
-    const double q = maxAbs(Eigen::Map<const Eigen::VectorXd>(qp.Q.data(), qp.Q.size()));
-    const double rho = 1e8 * (q > 0 ? q : 1.0) / (a > 0 ? a * a : 1.0);
     QuadraticProgram e;
     e.Q = Eigen::MatrixXd::Zero(n + m, n + m);
-    e.Q.topLeftCorner(n, n) = qp.Q;
     e.Q.bottomRightCorner(m, m).diagonal().setConstant(rho);
     e.c = Eigen::VectorXd::Zero(n + m);
-    e.c.head(n) = qp.c;
-    if (qp.x0.size()) {
-        e.x0 = Eigen::VectorXd::Zero(n + m);
-        e.x0.head(n) = qp.x0;
+    if (keepObjective) {
+        e.Q.topLeftCorner(n, n) = qp.Q;
+        e.c.head(n) = qp.c;
+        if (qp.x0.size()) {
+            e.x0 = Eigen::VectorXd::Zero(n + m);
+            e.x0.head(n) = qp.x0;
+        }
     }
     e.Aeq.resize(m, n + m);
     e.Aeq << qp.Aeq, -Eigen::MatrixXd::Identity(m, m);
@@ -512,6 +512,14 @@ QuadraticProgram elastic(const QuadraticProgram& qp) {
     e.lb << qp.lb, Eigen::VectorXd::Constant(m, -kInf);
     e.ub << qp.ub, Eigen::VectorXd::Constant(m, kInf);
     return e;
+}
+
+// A penalty that makes the elastic problem's s negligible: 1e8 times f's curvature over
+// the rows' scale squared.
+double elasticWeight(const QuadraticProgram& qp) {
+    const double a = maxAbs(Eigen::Map<const Eigen::VectorXd>(qp.Aeq.data(), qp.Aeq.size()));
+    const double q = maxAbs(Eigen::Map<const Eigen::VectorXd>(qp.Q.data(), qp.Q.size()));
+    return 1e8 * (q > 0 ? q : 1.0) / (a > 0 ? a * a : 1.0);
 }
 
 // Small problems: the active-set method on its own. From the warm start when there is one
@@ -544,7 +552,7 @@ bool solveActiveSet(const QuadraticProgram& qp, const QpOptions& options, QpSolu
         sol.activeSetIterations += iterations;
         if (accept(p)) return true;
     }
-    const QuadraticProgram e = elastic(qp);
+    const QuadraticProgram e = elastic(qp, true, elasticWeight(qp));
     Eigen::VectorXd start(n + m);
     start.head(n) = interiorStart(qp);
     start.tail(m) = qp.Aeq * start.head(n) - qp.beq;
@@ -681,17 +689,7 @@ QpSolution solveQuadraticProgram(const QuadraticProgram& qp, const QpOptions& op
     //   min 1/2 |s|^2  s.t.  Aeq x - s = beq,  lb <= x <= ub,  s free
     // rather than with Aeq'Aeq, which would square the conditioning.
     auto diagnose = [&](QpSolution& s) {
-        QuadraticProgram ls;
-        ls.Q = Eigen::MatrixXd::Zero(n + m, n + m);
-        ls.Q.bottomRightCorner(m, m).setIdentity();
-        ls.c = Eigen::VectorXd::Zero(n + m);
-        ls.Aeq.resize(m, n + m);
-        ls.Aeq << qp.Aeq, -Eigen::MatrixXd::Identity(m, m);
-        ls.beq = qp.beq;
-        ls.lb.resize(n + m);
-        ls.ub.resize(n + m);
-        ls.lb << qp.lb, Eigen::VectorXd::Constant(m, -kInf);
-        ls.ub << qp.ub, Eigen::VectorXd::Constant(m, kInf);
+        const QuadraticProgram ls = elastic(qp, false, 1.0);
         std::vector<int> rows(m);
         for (int i = 0; i < m; ++i) rows[i] = i;
         IpoptRun run = runIpopt(ls, rows, interiorStart(ls), 1e-12, options.maxIterations, false,

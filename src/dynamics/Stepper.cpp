@@ -9,7 +9,6 @@
 #include <stdexcept>
 #include <vector>
 
-
 namespace sinew::dynamics {
 
 namespace {

@@ -125,9 +125,9 @@ std::function<int()> setup(CLI::App& app) {
     auto opts = std::make_shared<EquilibrateOptions>();
     auto* cmd = app.add_subcommand(
         "equilibrate",
-        "Choose the muscle activations that hold the posture (a QP solved with Ipopt), print "
-        "the seed's equilibration log and the stability of the equilibrium "
-        "(exit 0: solved, 1: infeasible or failed, 2: usage)");
+        "Choose the muscle activations that hold the posture (a QP: active-set method, "
+        "Ipopt for large ones), print the seed's equilibration log and the stability of the "
+        "equilibrium (exit 0: solved, 1: infeasible or failed, 2: usage)");
     cmd->add_option("FILE", opts->file, "body file (.nmcb)")->required();
     cmd->add_option("--set", opts->sets,
                     "DOF=VALUE: set a DOF position first (radians, or 20deg); repeatable");

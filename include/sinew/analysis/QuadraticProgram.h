@@ -58,8 +58,8 @@ struct QpStart {
 struct QpOptions {
     QpMethod method = QpMethod::Automatic;
     // Automatic: the active-set method when variables + constraints are at most this. Each
-    // of its iterations factorises a dense KKT matrix of that size, so beyond ~60 Ipopt's
-    // sparse factorisation wins (docs/performance.md).
+    // of its iterations factorises a dense KKT matrix of that size: the 10-link chain's QP
+    // (48) is in and 4x faster than Ipopt, the 30-link chain's (148) stays with Ipopt.
     int activeSetMaxSize = 60;
     std::optional<QpStart> warmStart;  // used when its sizes match the problem's
     double tolerance = 1e-8;  // Ipopt's tol for the first try (the polish goes further)
