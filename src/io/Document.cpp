@@ -3,6 +3,7 @@
 #include "sinew/io/AtomicFile.h"
 #include "sinew/io/TextInput.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdint>
 #include <cstdio>
@@ -124,6 +125,45 @@ bool badCharacterReference(const std::string& text, int* line, std::string* mess
                    std::to_string(i - lineStart + 1) + " stands for " + what +
                    ", which XML does not allow";
         return true;
+    }
+    return false;
+}
+
+// The first end tag with no element open (</B> after the root, or before it). tinyxml2
+// stops there without an error and drops the rest of the file. Tags are counted outside
+// comments, CDATA, <?...?> and <!...>, and attribute values are skipped.
+bool strayEndTag(const std::string& text, int* line, std::string* name) {
+    int lineNo = 1, depth = 0;
+    auto skipTo = [&](std::size_t& i, const char* close) {
+        const std::size_t end = text.find(close, i);
+        const std::size_t stop = end == std::string::npos ? text.size() : end;
+        for (; i < stop; ++i)
+            if (text[i] == '\n') ++lineNo;
+    };
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        if (text[i] == '\n') ++lineNo;
+        if (text[i] != '<') continue;
+        if (text.compare(i, 4, "<!--") == 0) skipTo(i, "-->");
+        else if (text.compare(i, 9, "<![CDATA[") == 0) skipTo(i, "]]>");
+        else if (text.compare(i, 2, "<?") == 0) skipTo(i, "?>");
+        else if (text.compare(i, 2, "<!") == 0) skipTo(i, ">");
+        else if (text.compare(i, 2, "</") == 0) {
+            if (--depth >= 0) continue;
+            const std::size_t end = text.find_first_of(">\n\t\r ", i + 2);
+            *line = lineNo;
+            *name = text.substr(i + 2, std::min(end, text.size()) - i - 2);
+            return true;
+        } else {
+            char quote = 0;  // inside an attribute value
+            std::size_t j = i + 1;
+            for (; j < text.size() && (quote || text[j] != '>'); ++j) {
+                if (text[j] == '\n') ++lineNo;
+                if (quote ? text[j] == quote : text[j] == '"' || text[j] == '\'')
+                    quote = quote ? 0 : text[j];
+            }
+            if (j >= text.size() || text[j - 1] != '/') ++depth;
+            i = j;
+        }
     }
     return false;
 }
@@ -271,7 +311,18 @@ bool Document::loadString(const std::string& text, const std::string& path, Load
     const tinyxml2::XMLError rc = xml_->Parse(text.c_str(), text.size());
     if (rc != tinyxml2::XML_SUCCESS)
         return fail(xml_->ErrorLineNum(), "malformed XML: " + parseErrorText(*xml_, rc));
-    // What tinyxml2 lets through and XML does not: a second root element.
+    // What tinyxml2 lets through and XML does not: an end tag with no element open (where
+    // tinyxml2 stops reading without a word), text outside the root element, and a second
+    // root element.
+    if (std::string name; strayEndTag(text, &line, &name))
+        return fail(line, "malformed XML: the end tag </" + name +
+                              "> closes no open element; everything after it would be lost");
+    for (const tinyxml2::XMLNode* n = xml_->FirstChild(); n; n = n->NextSibling())
+        if (const tinyxml2::XMLText* t = n->ToText())
+            if (std::string(t->Value()).find_first_not_of(" \t\r\n") != std::string::npos)
+                return fail(
+                    t->GetLineNum(),
+                    "malformed XML: " + parseErrorText(*xml_, tinyxml2::XML_ERROR_PARSING_TEXT));
     if (const tinyxml2::XMLElement* first = xml_->FirstChildElement())
         if (const tinyxml2::XMLElement* second = first->NextSiblingElement())
             return fail(second->GetLineNum(),

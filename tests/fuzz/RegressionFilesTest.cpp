@@ -92,6 +92,8 @@ TEST(RegressionFiles, TheCrashesOfIssue12GiveTheirErrors) {
         {"simulation_duration_1e300.nmcb", "simulate", 1, "SimulationDuration"},
         {"mismatched_end_tag.nmcb", "check", 1,
          "an end tag does not match the open element <Mass>"},
+        {"end_tag_outside_the_root.nmcb", "check", 1,
+         ":8: error: malformed XML: the end tag </MuscleSpecificTension> closes no open element"},
     };
     for (const Expect& e : expected) {
         const CliResult r = runSinew(std::string(e.command) + " " + quoted(dir / e.file));

@@ -172,6 +172,13 @@ TEST(DocumentLoad, CharacterReferencesToNonCharactersAreRefused) {
                              "<!-- &#0; --><![CDATA[&#1;]]></NeuromechanicFile>",
                              "t", &e))
         << e.message;
+    // Nor do declarations, DOCTYPEs, comments and attribute values hold tags to count.
+    EXPECT_TRUE(
+        d.loadString("<?xml version=\"1.0\"?>\n<!DOCTYPE NeuromechanicFile>\n"
+                     "<!-- </a> -->\n<NeuromechanicFile Name='x/>y' Other=\"a>b\">\n"
+                     "<Bodies/><![CDATA[</c>]]></NeuromechanicFile>\n<!-- end -->\n",
+                     "t", &e))
+        << e.message;
 }
 
 TEST(DocumentLoad, XmlErrorsAreInTheUsersWords) {
@@ -195,6 +202,11 @@ TEST(DocumentLoad, XmlErrorsAreInTheUsersWords) {
         {"<NeuromechanicFile/>\ntrailing words", 2, "text outside the root element"},
         {"", 0, "the file is empty"},
         {"<NeuromechanicFile/>\n<Second/>", 2, "a second top-level element <Second>"},
+        // tinyxml2 stops at an end tag with no element open and drops the rest, silently.
+        {"<NeuromechanicFile/>\n</Extra>\n<More/>", 2,
+         "the end tag </Extra> closes no open element; everything after it would be lost"},
+        {"words</B>\n<NeuromechanicFile/>", 1, "the end tag </B> closes no open element"},
+        {"stray words\n<NeuromechanicFile/>", 1, "text outside the root element"},
     };
     for (const Case& c : cases) {
         const LoadError e = loadError(c.text);
