@@ -39,35 +39,32 @@ bool checkMassMatrix(const Simulation& sim, model::Diagnostics& diagnostics) {
         info.push_back({&m.bodies[order[d].body], &m.bodies[order[d].body].dofs[order[d].dof]});
     const Eigen::Index n = static_cast<Eigen::Index>(unlocked.size());
     if (n == 0) return true;
-    const Eigen::MatrixXd M = sim.massMatrix();
+    // O(DOFs): no n x n matrix unless there is a problem to name (a 10 000-link chain has
+    // a 800 MB mass matrix and its eigenvalues take hours).
+    const std::vector<Simulation::InertiaFelt> felt = sim.inertiaFelt();
     auto describe = [&](Eigen::Index k) {
         const bool rotation = info[k].dof->type == model::DofType::Rotation;
         return "'" + info[k].dof->name + "' (" + (rotation ? "rotation" : "translation") +
                " of body '" + info[k].body->name + "')";
     };
-    if (!M.allFinite()) {
-        diagnostics.error(m.file, info[0].dof->line,
-                          "the mass matrix is not finite at this posture (a mass, inertia or "
-                          "centre of mass so large that products overflow)");
-        return false;
-    }
-    // Each DOF alone: a zero diagonal entry is a DOF that moves no inertia at all.
-    double largest[2] = {0, 0};  // per type: rotations (kg m^2), translations (kg)
-    for (Eigen::Index k = 0; k < n; ++k) {
-        const int type = info[k].dof->type == model::DofType::Rotation ? 0 : 1;
-        largest[type] = std::max(largest[type], M(k, k));
-    }
+    for (Eigen::Index k = 0; k < n; ++k)
+        if (!std::isfinite(felt[k].held)) {
+            diagnostics.error(m.file, info[k].dof->line,
+                              "the mass matrix is not finite at this posture (a mass, inertia "
+                              "or centre of mass so large that products overflow)");
+            return false;
+        }
+    // Each DOF alone: a zero diagonal entry is a DOF that moves no inertia at all. It is
+    // compared with what the DOF carries, not with the largest entry: the tip of a
+    // 10 000-link chain moves 1e-12 of what its base does, and rightly so.
     bool ok = true;
-    std::vector<Eigen::Index> regular;
     for (Eigen::Index k = 0; k < n; ++k) {
         const bool rotation = info[k].dof->type == model::DofType::Rotation;
-        if (M(k, k) > kSingular * largest[rotation ? 0 : 1] && M(k, k) > 0) {
-            regular.push_back(k);
-            continue;
-        }
+        const double held = felt[k].held;
+        if (held > kSingular * felt[k].most && held > 0) continue;
         const std::string& body = info[k].body->name;
         std::string msg = "degree of freedom " + describe(k) + " moves " +
-                          (M(k, k) > 0 ? "almost " : "") +
+                          (held > 0 ? "almost " : "") +
                           "no inertia: the mass matrix is singular, so its acceleration is "
                           "undefined. ";
         msg += rotation ? "Body '" + body + "' (with the bodies it carries) has no moment of "
@@ -78,29 +75,55 @@ bool checkMassMatrix(const Simulation& sim, model::Diagnostics& diagnostics) {
         diagnostics.error(m.file, info[k].dof->line, msg);
         ok = false;
     }
-    if (!ok || regular.size() < 2) return ok;
-    // Together: the matrix scaled to a unit diagonal (unitless), its smallest eigenvalue
-    // and the DOFs of that eigenvector.
-    const Eigen::Index r = static_cast<Eigen::Index>(regular.size());
-    Eigen::MatrixXd S(r, r);
-    for (Eigen::Index a = 0; a < r; ++a)
-        for (Eigen::Index b = 0; b < r; ++b)
-            S(a, b) = M(regular[a], regular[b]) /
-                      std::sqrt(M(regular[a], regular[a]) * M(regular[b], regular[b]));
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S);
-    if (es.info() != Eigen::Success || es.eigenvalues()[0] > kSingular) return true;
-    const Eigen::VectorXd v = es.eigenvectors().col(0);
-    const double vmax = v.cwiseAbs().maxCoeff();
-    std::string names;
-    int first = -1, count = 0;
-    for (Eigen::Index a = 0; a < r; ++a)
-        if (std::abs(v[a]) >= 0.2 * vmax) {
-            if (first < 0) first = static_cast<int>(regular[a]);
-            names += (count++ ? ", " : "") + describe(regular[a]);
+    if (!ok) return false;
+    // Together: det M is the product of the articulated pivots, each at most its diagonal
+    // entry, computed from the tips inwards. A pivot (nearly) zero is a combination of its
+    // DOF and those it carries that moves no inertia; the pivots inboard of it are then
+    // roundoff, so the outermost such DOF is named.
+    auto depth = [&](Eigen::Index k) {
+        int levels = 0;
+        for (int b = order[unlocked[k]].body; b != model::kGround; b = m.bodies[b].parent) ++levels;
+        return std::pair(levels, order[unlocked[k]].dof);
+    };
+    Eigen::Index worst = -1;
+    std::pair<int, int> worstDepth;
+    for (Eigen::Index k = 0; k < n; ++k) {
+        if (felt[k].free > kSingular * felt[k].held) continue;
+        const auto dk = depth(k);
+        if (worst < 0 || dk > worstDepth) worst = k, worstDepth = dk;
+    }
+    if (worst < 0) return true;
+    // Name the DOFs: the eigenvector of the smallest eigenvalue of the matrix scaled to a
+    // unit diagonal (unitless), when the matrix is small enough to decompose.
+    constexpr Eigen::Index kNameLimit = 600;
+    std::string names = describe(worst) + " and the degrees of freedom of the bodies it carries";
+    Eigen::Index first = worst;
+    const double kept = felt[worst].free / felt[worst].held;
+    std::string measure = "the DOF keeps " +
+                          formatNumber(std::isfinite(kept) ? std::max(kept, 0.0) : 0.0) +
+                          " of its inertia when those it carries turn freely";
+    if (n <= kNameLimit) {
+        const Eigen::MatrixXd M = sim.massMatrix();
+        const Eigen::VectorXd d = M.diagonal().cwiseSqrt().cwiseInverse();
+        const Eigen::MatrixXd S = d.asDiagonal() * M * d.asDiagonal();
+        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S);
+        if (es.info() == Eigen::Success) {
+            const Eigen::VectorXd v = es.eigenvectors().col(0);
+            const double vmax = v.cwiseAbs().maxCoeff();
+            names.clear();
+            first = -1;
+            int count = 0;
+            for (Eigen::Index a = 0; a < n; ++a)
+                if (std::abs(v[a]) >= 0.2 * vmax) {
+                    if (first < 0) first = a;
+                    names += (count++ ? ", " : "") + describe(a);
+                }
+            measure =
+                "smallest scaled eigenvalue " + formatNumber(std::max(es.eigenvalues()[0], 0.0));
         }
+    }
     diagnostics.error(m.file, info[first].dof->line,
-                      "the mass matrix is singular (smallest scaled eigenvalue " +
-                          formatNumber(std::max(es.eigenvalues()[0], 0.0)) +
+                      "the mass matrix is singular (" + measure +
                           "): together the degrees of freedom " + names +
                           " move no inertia, so their accelerations are undefined (e.g. two "
                           "rotations about one axis through a centre of mass). Give the bodies "

@@ -421,6 +421,27 @@ Eigen::VectorXd Simulation::accelerations() const {
     return a;
 }
 
+std::vector<Simulation::InertiaFelt> Simulation::inertiaFelt() const {
+    impl_->realize(SimTK::Stage::Position);
+    const auto& state = impl_->state;
+    impl_->matter.realizeCompositeBodyInertias(state);
+    impl_->matter.realizeArticulatedBodyInertias(state);
+    std::vector<InertiaFelt> out;
+    for (int d : impl_->unlocked()) {
+        const MobilizedBodyIndex i = impl_->dofs[d].mobod;
+        // H: the spatial velocity per unit speed; the composite and articulated inertias
+        // of the body and all it carries, about its origin, in Ground like H.
+        const SimTK::SpatialVec H = impl_->mobod(i).getHCol(state, SimTK::MobilizerUIndex(0));
+        const SimTK::SpatialInertia& carried = impl_->matter.getCompositeBodyInertia(state, i);
+        const SimTK::SpatialVec held = carried * H;
+        const SimTK::SpatialVec free = impl_->matter.getArticulatedBodyInertia(state, i) * H;
+        const double most = impl_->dofs[d].rotation ? 0.5 * carried.calcInertia().getMoments().sum()
+                                                    : carried.getMass();
+        out.push_back({~H[0] * held[0] + ~H[1] * held[1], ~H[0] * free[0] + ~H[1] * free[1], most});
+    }
+    return out;
+}
+
 Eigen::MatrixXd Simulation::massMatrix() const {
     impl_->realize(SimTK::Stage::Position);
     SimTK::Matrix M;

@@ -87,6 +87,58 @@ TEST(MakeSimulation, TwoRotationsAboutOneAxisAreSingularTogether) {
     EXPECT_EQ(errorsOf(m), "");
 }
 
+TEST(MakeSimulation, TheInertiaEachDofFeelsIsTheMassMatrixDiagonalAndItsPivots) {
+    // Held: M_kk. Free: the articulated-body pivots, each at most M_kk, whose product is
+    // det M. A translation among the rotations checks the units of both.
+    model::Model slider = threeLink(0.3, -0.2, 0.1);
+    slider.bodies[2].dofs.push_back(trans("link2tx", {1, 0.2, 0}, 0.01));
+    for (const model::Model& m :
+         {threeLink(0.3, -0.2, 0.1), slider, threeLinkMuscles(0.3, -0.2, 0.1)}) {
+        model::Diagnostics d;
+        const auto sim = makeSimulation(m, d);
+        ASSERT_TRUE(sim) << d.format();
+        const Eigen::MatrixXd M = sim->massMatrix();
+        const auto felt = sim->inertiaFelt();
+        ASSERT_EQ(static_cast<Eigen::Index>(felt.size()), M.rows());
+        double det = 1;
+        for (Eigen::Index k = 0; k < M.rows(); ++k) {
+            EXPECT_NEAR(felt[k].held, M(k, k), 1e-12 * M(k, k)) << k;
+            EXPECT_GT(felt[k].free, 0) << k;
+            EXPECT_LE(felt[k].free, felt[k].held * (1 + 1e-12)) << k;
+            EXPECT_LE(felt[k].held, felt[k].most * (1 + 1e-12)) << k;
+            det *= felt[k].free;
+        }
+        EXPECT_NEAR(det, M.determinant(), 1e-9 * std::abs(M.determinant()));
+    }
+}
+
+TEST(MakeSimulation, ASingularityInALongChainIsFoundWithoutItsMassMatrix) {
+    // 700 links (beyond the size whose mass matrix is decomposed to name the DOFs): the
+    // last link's second rotation about its first one's axis is found from the pivots.
+    model::Model m;
+    for (int i = 0; i < 700; ++i) {
+        auto b = body("l" + std::to_string(i), i - 1, {0, i ? -0.5 : 0.0, 0}, 1, {0, -0.25, 0},
+                      inertia6(0.02, 1e-4, 0.02));
+        b.dofs.push_back(rot("l" + std::to_string(i) + "rz", {0, 0, 1}, 0.01));
+        b.dofs.back().line = 10 + i;
+        m.bodies.push_back(b);
+    }
+    m.file = "long.nmcb";
+    EXPECT_EQ(errorsOf(m), "");
+    // A light tip moves 1e-15 of what the base does: still no singularity of its own.
+    m.bodies.back().mass = 1e-6;
+    m.bodies.back().inertia = inertia6(1e-8, 1e-10, 1e-8);
+    EXPECT_EQ(errorsOf(m), "");
+    m.bodies.back().dofs.push_back(rot("l699rz2", {0, 0, 1}));
+    m.bodies.back().dofs.back().line = 9999;
+    const std::string e = errorsOf(m);
+    EXPECT_NE(e.find("long.nmcb:709: error: the mass matrix is singular"), std::string::npos) << e;
+    EXPECT_NE(e.find("'l699rz' (rotation of body 'l699') and the degrees of freedom of the "
+                     "bodies it carries"),
+              std::string::npos)
+        << e;
+}
+
 TEST(MakeSimulation, MassPropertiesThatOverflowAreRefused) {
     model::Model m = pendulum(0.2);
     m.bodies[0].centerOfMass = {0, 1e200, 0};

@@ -82,6 +82,15 @@ public:
     // --- Dynamics at the current state ---
     Eigen::VectorXd accelerations() const;          // all DOFs, locked ones 0
     Eigen::MatrixXd massMatrix() const;             // unlocked DOFs only
+    // Per unlocked DOF, in O(DOFs): its diagonal entry of the mass matrix (the inertia it
+    // moves when every DOF it carries is held), its articulated-body pivot (the inertia it
+    // moves when they turn freely; det M is their product, so a zero pivot is a singular
+    // matrix), and the most any axis could move of what it carries (for a rotation, half
+    // the trace of that inertia about the joint; for a translation, its mass).
+    struct InertiaFelt {
+        double held = 0, free = 0, most = 0;  // kg m^2 for rotations, kg for translations
+    };
+    std::vector<InertiaFelt> inertiaFelt() const;
     Eigen::VectorXd gravityForces() const;          // unlocked DOFs only, generalised
     // Accelerations of the unlocked DOFs per unit tension of each muscle
     // (unlocked x muscles): M_uu^-1 * moment arms.
