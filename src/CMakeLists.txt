@@ -14,3 +14,5 @@ foreach(layer io model physiology dynamics analysis render gui)
     add_subdirectory(${layer})
   endif()
 endforeach()
+# The Python module (import sinew, from build/python).
+add_subdirectory(python)

@@ -25,3 +25,5 @@ foreach(area model dynamics analysis render cli gui bench chain)
   endif()
 endforeach()
 add_subdirectory(setup)
+# pytest suites of the Python module (tests/python/test_*.py).
+add_subdirectory(python)

@@ -27,6 +27,6 @@ $SUDO apt-get install -y --no-install-recommends \
   libgtest-dev libbenchmark-dev \
   xvfb xauth openbox xdotool x11-utils \
   clang-14 libclang-rt-14-dev clang-format \
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed \
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed python3-matplotlib \
   libmujoco-dev libboost-dev
 if [ -z "${SINEW_SETUP_ONLY:-}" ]; then ./tools/build.sh; fi

@@ -1,0 +1,203 @@
+#include "ModelObject.h"
+
+#include <cmath>
+#include <utility>
+
+#include "sinew/model/ClosestName.h"
+#include "sinew/model/Compiler.h"
+#include "sinew/model/DocumentEdits.h"
+#include "sinew/render/OffscreenRenderer.h"
+
+namespace sinew::python {
+
+namespace {
+
+std::string joinDiagnostics(const std::vector<model::Diagnostic>& items) {
+    std::string out;
+    for (const auto& d : items) {
+        if (d.severity != model::Severity::Error) continue;
+        if (!out.empty()) out += "\n";
+        out += d.format();
+    }
+    return out;
+}
+
+// "no degree of freedom named 'x' (closest: 'link1rz'; the model has: a, b, c)".
+std::string unknown(const char* what, const std::string& name,
+                    const std::vector<std::string>& names) {
+    std::string out = std::string("no ") + what + " named '" + name + "'";
+    const std::string hint = model::closestName(name, names);
+    if (!hint.empty()) out += " (did you mean '" + hint + "'?)";
+    out += names.empty() ? "; the model has none" : "; the model has ";
+    for (size_t i = 0; i < names.size(); ++i) out += (i ? ", " : "") + names[i];
+    return out;
+}
+
+void requireFinite(const char* what, double value) {
+    if (!std::isfinite(value))
+        throw std::invalid_argument(std::string(what) + " must be a finite number, got " +
+                                    std::to_string(value));
+}
+
+}  // namespace
+
+ModelError::ModelError(const model::Diagnostics& d)
+    : std::runtime_error(joinDiagnostics(d.items())), diagnostics_(d.items()) {}
+
+ModelError::ModelError(const std::string& file, const std::string& message)
+    : std::runtime_error(file + ": error: " + message),
+      diagnostics_{{model::Severity::Error, file, 0, message}} {}
+
+ModelObject::ModelObject(std::unique_ptr<io::Document> document, model::Model compiled,
+                         model::Diagnostics diagnostics)
+    : document_(std::move(document)),
+      loaded_(std::move(compiled)),
+      diagnostics_(std::move(diagnostics)) {
+    // Only Simbody itself can still refuse a model that compiled.
+    try {
+        sim_ = std::make_unique<dynamics::Simulation>(loaded_);
+    } catch (const std::exception& e) {
+        throw ModelError(path(), std::string("cannot build the multibody system: ") + e.what());
+    }
+}
+
+ModelObject::~ModelObject() = default;
+
+std::unique_ptr<ModelObject> ModelObject::load(const std::string& path) {
+    model::LoadedModel loaded = model::loadModel(path);
+    if (!loaded.compiled.ok()) throw ModelError(loaded.compiled.diagnostics);
+    return std::unique_ptr<ModelObject>(new ModelObject(std::move(loaded.document),
+                                                        std::move(*loaded.compiled.model),
+                                                        loaded.compiled.diagnostics));
+}
+
+std::unique_ptr<ModelObject> ModelObject::loads(const std::string& xml, const std::string& path) {
+    auto document = std::make_unique<io::Document>();
+    io::LoadError error;
+    if (!document->loadString(xml, path, &error)) {
+        model::Diagnostics d;
+        d.error(path, error.line, error.message);
+        throw ModelError(d);
+    }
+    model::CompileResult compiled = model::compile(*document);
+    if (!compiled.ok()) throw ModelError(compiled.diagnostics);
+    return std::unique_ptr<ModelObject>(
+        new ModelObject(std::move(document), std::move(*compiled.model), compiled.diagnostics));
+}
+
+int ModelObject::dof(const std::string& name) const {
+    const int d = sim_->findDof(name);
+    if (d < 0) throw UnknownName(unknown("degree of freedom", name, dofNames()));
+    return d;
+}
+
+int ModelObject::muscle(const std::string& name) const {
+    const int m = loaded_.findMuscle(name);
+    if (m < 0) throw UnknownName(unknown("muscle", name, muscleNames()));
+    return m;
+}
+
+int ModelObject::neuron(const std::string& name) const {
+    const int n = loaded_.findNeuron(name);
+    if (n >= 0) return n;
+    const int m = loaded_.findMuscle(name);
+    if (m >= 0 && loaded_.muscles[m].neuron >= 0)
+        throw UnknownName("'" + name + "' is a muscle; its motor neuron is '" +
+                          loaded_.neurons[loaded_.muscles[m].neuron].name + "'");
+    throw UnknownName(unknown("neuron", name, neuronNames()));
+}
+
+std::vector<std::string> ModelObject::dofNames() const {
+    std::vector<std::string> out;
+    for (int d = 0; d < sim_->dofCount(); ++d) out.push_back(sim_->dofName(d));
+    return out;
+}
+
+std::vector<std::string> ModelObject::muscleNames() const {
+    std::vector<std::string> out;
+    for (const auto& m : loaded_.muscles) out.push_back(m.name);
+    return out;
+}
+
+std::vector<std::string> ModelObject::neuronNames() const {
+    std::vector<std::string> out;
+    for (const auto& n : loaded_.neurons) out.push_back(n.name);
+    return out;
+}
+
+void ModelObject::setPosition(int dof, double value) {
+    requireFinite(("the position of '" + sim_->dofName(dof) + "'").c_str(), value);
+    sim_->setPosition(dof, value);
+}
+
+void ModelObject::setVelocity(int dof, double value) {
+    requireFinite(("the velocity of '" + sim_->dofName(dof) + "'").c_str(), value);
+    if (sim_->isLocked(dof) && value != 0)
+        throw std::invalid_argument("'" + sim_->dofName(dof) +
+                                    "' is locked: its velocity is 0 (unlock it first)");
+    sim_->setVelocity(dof, value);
+}
+
+void ModelObject::setSynapse(int neuron, double value) {
+    requireFinite(("the synapse of '" + loaded_.neurons[neuron].name + "'").c_str(), value);
+    sim_->setNeuronSynapse(neuron, value);
+}
+
+void ModelObject::writeState(io::Document& doc) const {
+    const auto order = loaded_.dofOrder();
+    for (int d = 0; d < sim_->dofCount(); ++d) {
+        const model::DegreeOfFreedom& was = loaded_.dof(order[d]);
+        const double q = sim_->position(d), u = sim_->velocity(d);
+        if (q != was.position || u != was.velocity) model::setDofState(doc, was.name, q, u);
+        if (sim_->isLocked(d) != was.locked) model::setDofLocked(doc, was.name, sim_->isLocked(d));
+    }
+    for (size_t n = 0; n < loaded_.neurons.size(); ++n) {
+        const double s = sim_->neuronSynapse(static_cast<int>(n));
+        if (s != loaded_.neurons[n].synapse)
+            model::setNeuronSynapse(doc, loaded_.neurons[n].name, s);
+    }
+}
+
+std::string ModelObject::documentText() const {
+    io::Document doc;
+    doc.copyFrom(*document_);
+    writeState(doc);
+    return doc.toString();
+}
+
+void ModelObject::save(const std::string& path) const {
+    io::Document doc;
+    doc.copyFrom(*document_);
+    doc.setPath(document_->path());
+    writeState(doc);
+    std::string error;
+    if (!doc.saveFile(path, &error)) throw FileError(error);
+}
+
+std::unique_ptr<ModelObject> ModelObject::copy() const {
+    auto out = loads(documentText(), path());
+    out->sim_->setTime(sim_->time());
+    out->sim_->saveInitialState();
+    return out;
+}
+
+render::OffscreenRenderer& ModelObject::renderer() {
+    if (!renderer_) {
+        auto r = std::make_unique<render::OffscreenRenderer>();
+        if (!r->valid())
+            throw std::runtime_error("no off-screen OpenGL context (OSMesa): " + r->error());
+        renderer_ = std::move(r);
+    }
+    return *renderer_;
+}
+
+ModelObject::Use::Use(ModelObject& m) : model_(m) {
+    if (model_.busy_.exchange(true))
+        throw std::runtime_error(
+            "this sinew.Model is in use by another thread; give each thread its own model "
+            "(model.copy())");
+}
+
+ModelObject::Use::~Use() { model_.busy_ = false; }
+
+}  // namespace sinew::python
