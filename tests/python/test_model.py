@@ -308,3 +308,29 @@ def test_no_memory_growth_over_many_runs():
         cycle()
     grown = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - rss
     assert grown < 8 * 1024, f"max RSS grew by {grown} KiB over twenty cycles"
+
+
+def test_ctrl_c_and_a_failing_progress_function_stop_a_run(capsys):
+    import signal
+    import threading
+
+    m = sinew.load(TUTORIAL)
+    m.set("link1rz=20deg")
+    threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+    with pytest.raises(KeyboardInterrupt):
+        m.simulate(60.0, accuracy=1e-10)
+    assert 0 < m.time < 60  # stopped where it was, the model still usable
+    m.reset()
+
+    def give_up(fraction):
+        if fraction > 0:
+            raise ValueError("enough")
+
+    with pytest.raises(ValueError, match="enough"):
+        m.simulate(60.0, accuracy=1e-10, progress=give_up)
+    assert 0 < m.time < 60
+    m.reset()
+    m.simulate(1.0, interval=1e-4, accuracy=1e-9, progress=True)
+    assert "simulating: completed" in capsys.readouterr().err
+    with pytest.raises(ValueError, match="progress must be"):
+        m.simulate(0.1, progress="yes")
