@@ -252,44 +252,44 @@ Raises sinew.ModelError as load() does.)");
         "neurons", [](const ModelObject& o) { return o.neuronNames(); },
         "Every motor neuron's name, in file order.");
 
-    model.def(
-        "position",
-        [](ModelObject& o, const std::string& dof, bool degrees) {
-            ModelObject::Use use(o);
-            const int d = o.dof(dof);
-            return toUnit(o, d, o.sim().position(d), degrees, false);
-        },
-        py::arg("dof"), py::kw_only(), py::arg("degrees") = false,
-        "A DOF's position: radians or metres (degrees=True: degrees, rotations only).");
-    model.def(
-        "set_position",
-        [](ModelObject& o, const std::string& dof, double value, bool degrees) {
-            ModelObject::Use use(o);
-            const int d = o.dof(dof);
-            o.setPosition(d, toUnit(o, d, value, degrees, true));
-        },
-        py::arg("dof"), py::arg("value"), py::kw_only(), py::arg("degrees") = false,
-        "Set a DOF's position: radians or metres (degrees=True: degrees, rotations only).\n"
-        "A locked DOF may be moved too (its velocity stays 0).");
-    model.def(
-        "velocity",
-        [](ModelObject& o, const std::string& dof, bool degrees) {
-            ModelObject::Use use(o);
-            const int d = o.dof(dof);
-            return toUnit(o, d, o.sim().velocity(d), degrees, false);
-        },
-        py::arg("dof"), py::kw_only(), py::arg("degrees") = false,
-        "A DOF's velocity: rad/s or m/s (degrees=True: degrees per second).");
-    model.def(
-        "set_velocity",
-        [](ModelObject& o, const std::string& dof, double value, bool degrees) {
-            ModelObject::Use use(o);
-            const int d = o.dof(dof);
-            o.setVelocity(d, toUnit(o, d, value, degrees, true));
-        },
-        py::arg("dof"), py::arg("value"), py::kw_only(), py::arg("degrees") = false,
-        "Set a DOF's velocity: rad/s or m/s (degrees=True: degrees per second). A locked\n"
-        "DOF's velocity is 0: anything else raises ValueError.");
+    // position / set_position and velocity / set_velocity: one DOF by name.
+    struct DofValue {
+        const char *get, *set, *getDoc, *setDoc;
+        bool velocity;
+    };
+    for (const DofValue& v :
+         {DofValue{"position", "set_position",
+                   "A DOF's position: radians or metres (degrees=True: degrees, rotations "
+                   "only).",
+                   "Set a DOF's position: radians or metres (degrees=True: degrees, rotations "
+                   "only).\nA locked DOF may be moved too (its velocity stays 0).",
+                   false},
+          DofValue{"velocity", "set_velocity",
+                   "A DOF's velocity: rad/s or m/s (degrees=True: degrees per second).",
+                   "Set a DOF's velocity: rad/s or m/s (degrees=True: degrees per second). A "
+                   "locked\nDOF's velocity is 0: anything else raises ValueError.",
+                   true}}) {
+        const bool velocity = v.velocity;
+        model.def(
+            v.get,
+            [velocity](ModelObject& o, const std::string& dof, bool degrees) {
+                ModelObject::Use use(o);
+                const int d = o.dof(dof);
+                const double value = velocity ? o.sim().velocity(d) : o.sim().position(d);
+                return toUnit(o, d, value, degrees, false);
+            },
+            py::arg("dof"), py::kw_only(), py::arg("degrees") = false, v.getDoc);
+        model.def(
+            v.set,
+            [velocity](ModelObject& o, const std::string& dof, double value, bool degrees) {
+                ModelObject::Use use(o);
+                const int d = o.dof(dof);
+                value = toUnit(o, d, value, degrees, true);
+                if (velocity) o.setVelocity(d, value);
+                else o.setPosition(d, value);
+            },
+            py::arg("dof"), py::arg("value"), py::kw_only(), py::arg("degrees") = false, v.setDoc);
+    }
     model.def(
         "set",
         [](ModelObject& o, const py::args& assignments, const py::kwargs& named) {
