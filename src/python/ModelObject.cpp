@@ -3,6 +3,7 @@
 #include <cmath>
 #include <utility>
 
+#include "sinew/dynamics/MakeSimulation.h"
 #include "sinew/model/ClosestName.h"
 #include "sinew/model/Compiler.h"
 #include "sinew/model/DocumentEdits.h"
@@ -12,14 +13,9 @@ namespace sinew::python {
 
 namespace {
 
-std::string joinDiagnostics(const std::vector<model::Diagnostic>& items) {
-    std::string out;
-    for (const auto& d : items) {
-        if (d.severity != model::Severity::Error) continue;
-        if (!out.empty()) out += "\n";
-        out += d.format();
-    }
-    return out;
+std::string withoutFinalNewline(std::string text) {
+    if (!text.empty() && text.back() == '\n') text.pop_back();
+    return text;
 }
 
 // "no degree of freedom named 'x' (closest: 'link1rz'; the model has: a, b, c)".
@@ -41,8 +37,9 @@ void requireFinite(const char* what, double value) {
 
 }  // namespace
 
+// Every diagnostic, warnings too: a warning is often what explains the error after it.
 ModelError::ModelError(const model::Diagnostics& d)
-    : std::runtime_error(joinDiagnostics(d.items())), diagnostics_(d.items()) {}
+    : std::runtime_error(withoutFinalNewline(d.format())), diagnostics_(d.items()) {}
 
 ModelError::ModelError(const std::string& file, const std::string& message)
     : std::runtime_error(file + ": error: " + message),
@@ -53,22 +50,16 @@ ModelObject::ModelObject(std::unique_ptr<io::Document> document, model::Model co
     : document_(std::move(document)),
       loaded_(std::move(compiled)),
       diagnostics_(std::move(diagnostics)) {
-    // Only Simbody itself can still refuse a model that compiled.
-    try {
-        sim_ = std::make_unique<dynamics::Simulation>(loaded_);
-    } catch (const std::exception& e) {
-        throw ModelError(path(), std::string("cannot build the multibody system: ") + e.what());
-    }
+    // makeSimulation never throws: a model Simbody refuses comes back as diagnostics.
+    sim_ = dynamics::makeSimulation(loaded_, diagnostics_);
+    if (!sim_) throw ModelError(diagnostics_);
 }
 
 ModelObject::~ModelObject() = default;
 
 std::unique_ptr<ModelObject> ModelObject::load(const std::string& path) {
     model::LoadedModel loaded = model::loadModel(path);
-    if (!loaded.compiled.ok()) throw ModelError(loaded.compiled.diagnostics);
-    return std::unique_ptr<ModelObject>(new ModelObject(std::move(loaded.document),
-                                                        std::move(*loaded.compiled.model),
-                                                        loaded.compiled.diagnostics));
+    return fromCompiled(std::move(loaded.document), std::move(loaded.compiled));
 }
 
 std::unique_ptr<ModelObject> ModelObject::loads(const std::string& xml, const std::string& path) {
@@ -80,6 +71,11 @@ std::unique_ptr<ModelObject> ModelObject::loads(const std::string& xml, const st
         throw ModelError(d);
     }
     model::CompileResult compiled = model::compile(*document);
+    return fromCompiled(std::move(document), std::move(compiled));
+}
+
+std::unique_ptr<ModelObject> ModelObject::fromCompiled(std::unique_ptr<io::Document> document,
+                                                       model::CompileResult compiled) {
     if (!compiled.ok()) throw ModelError(compiled.diagnostics);
     return std::unique_ptr<ModelObject>(
         new ModelObject(std::move(document), std::move(*compiled.model), compiled.diagnostics));

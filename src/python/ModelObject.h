@@ -10,6 +10,7 @@
 
 #include "sinew/dynamics/Simulation.h"
 #include "sinew/io/Document.h"
+#include "sinew/model/Compiler.h"
 #include "sinew/model/Diagnostic.h"
 #include "sinew/model/Model.h"
 
@@ -98,6 +99,8 @@ public:
 private:
     ModelObject(std::unique_ptr<io::Document> document, model::Model compiled,
                 model::Diagnostics diagnostics);
+    static std::unique_ptr<ModelObject> fromCompiled(std::unique_ptr<io::Document> document,
+                                                     model::CompileResult compiled);
     void writeState(io::Document& doc) const;
 
     std::unique_ptr<io::Document> document_;

@@ -170,9 +170,9 @@ PYBIND11_MODULE(_sinew, m) {
 
     modelError = PyErr_NewExceptionWithDoc(
         "sinew.ModelError",
-        "A body file that cannot be used. str(error) holds every error as\n"
-        "'file:line: error: message', one per line; error.diagnostics lists them (and any\n"
-        "warnings) as dicts with severity, file, line and message.",
+        "A body file that cannot be used. str(error) holds every diagnostic, errors and\n"
+        "warnings, as 'file:line: error: message', one per line; error.diagnostics lists\n"
+        "them as dicts with severity, file, line and message.",
         PyExc_ValueError, nullptr);
     modelWarning = PyErr_NewExceptionWithDoc(
         "sinew.ModelWarning", "A warning about a body file that still loads ('file:line: ...').",
@@ -217,8 +217,9 @@ PYBIND11_MODULE(_sinew, m) {
     m.def("load", &load, py::arg("path"), R"(Load a body file (.nmcb or .nmco).
 
 Returns a Model at the file's state. Raises FileNotFoundError when there is no such file,
-and sinew.ModelError when it does not compile: its message holds every error with file and
-line ('model.nmcb:42: error: ...'). Warnings are issued as sinew.ModelWarning.)");
+and sinew.ModelError when it does not compile or cannot be simulated (a singular mass
+matrix, say): its message holds every diagnostic with file and line
+('model.nmcb:42: error: ...'). Warnings are issued as sinew.ModelWarning.)");
     m.def("loads", &loads, py::arg("text"), py::arg("path") = "<string>",
           R"(Load a body file from its XML text.
 

@@ -11,7 +11,7 @@ import numpy
 import pytest
 
 import sinew
-from conftest import TUTORIAL, cli
+from conftest import SOURCE, TUTORIAL, cli
 
 
 def test_load_gives_the_tutorial_model():
@@ -54,14 +54,47 @@ def test_bad_file_raises_model_error_with_every_diagnostic(tmp_path):
         sinew.load(str(path))
     message = str(e.value)
     lines = message.splitlines()
-    assert len(lines) >= 2, message
-    assert all(line.startswith(f"{path}:") and ": error: " in line for line in lines)
+    errors = [line for line in lines if ": error: " in line]
+    assert len(errors) >= 2, message
+    assert all(line.startswith(f"{path}:") for line in lines)
     assert "NeuronLink1Z" in message and "did you mean 'NeuronLink1A'" in message
     assert "MaxForce" in message
-    errors = [d for d in e.value.diagnostics if d["severity"] == "error"]
-    assert len(errors) == len(lines)
-    assert all(d["file"] == str(path) and d["line"] > 0 for d in errors)
+    # Every diagnostic, warnings too, one line each, in the order of the list.
+    assert [f"{d['file']}:{d['line']}: {d['severity']}: {d['message']}"
+            for d in e.value.diagnostics] == lines
+    assert all(d["line"] > 0 for d in e.value.diagnostics if d["severity"] == "error")
     assert isinstance(e.value, ValueError)
+
+
+def test_a_model_simbody_cannot_simulate_is_a_model_error_at_its_line():
+    # Compiles, but its mass matrix is singular: refused by dynamics::makeSimulation.
+    path = os.path.join(SOURCE, "tests/fuzz/regressions/singular_mass_matrix.nmcb")
+    with pytest.raises(sinew.ModelError) as e:
+        sinew.load(path)
+    assert "moves no inertia" in str(e.value)
+    error = [d for d in e.value.diagnostics if d["severity"] == "error"][0]
+    assert error["file"] == path and error["line"] > 0
+    assert str(e.value).startswith(f"{path}:")
+
+
+@pytest.mark.parametrize("name", sorted(os.listdir(os.path.join(SOURCE, "tests/fuzz/regressions"))))
+def test_every_regression_file_loads_or_raises_model_error(name):
+    # The files of every bug found by fuzzing (tests/fuzz/regressions): a clear exception
+    # or a model whose analyses return, never a crash.
+    path = os.path.join(SOURCE, "tests/fuzz/regressions", name)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            m = sinew.load(path)
+    except sinew.ModelError as e:
+        assert str(e).startswith(path), str(e)
+        return
+    m.inspect()
+    m.equilibrate()
+    m.stability()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m.simulate(0.05)
 
 
 @pytest.mark.parametrize("text,where", [
@@ -235,6 +268,23 @@ def test_save_is_lossless_and_keeps_the_state(tmp_path):
     with pytest.raises(OSError):
         m.save(tmp_path / "no-such-folder" / "x.nmcb")
     assert not (tmp_path / "no-such-folder").exists()
+
+
+def test_a_save_that_fails_leaves_the_old_file_untouched(tmp_path):
+    # The file's name is as long as a name may be, so the temporary file the atomic save
+    # writes first (name.tmp-PID-N) cannot be made: a real failure, even for root.
+    m = sinew.load(TUTORIAL)
+    old = tmp_path / ("x" * 250)
+    old.write_text("what was there before")
+    m.set("link1rz=20deg")
+    with pytest.raises(OSError, match="cannot write"):
+        m.save(old)
+    assert old.read_text() == "what was there before"
+    assert os.listdir(tmp_path) == [old.name]
+    m.save(tmp_path / "a.nmcb")
+    m.save(tmp_path / "a.nmcb")  # replaces, leaving no temporary behind
+    assert sorted(os.listdir(tmp_path)) == sorted([old.name, "a.nmcb"])
+    assert sinew.load(str(tmp_path / "a.nmcb")).position("link1rz") == m.position("link1rz")
 
 
 def test_copies_and_pickles_are_independent():
