@@ -266,10 +266,28 @@ _MODELS = OrderedDict()  # text digest -> Model: each worker process loads a mod
 _MODELS_KEPT = 4
 
 
+def _keep_some_free_heap():
+    """Dask's nanny starts workers with MALLOC_TRIM_THRESHOLD_=65536, which also fixes
+    glibc's mmap threshold at 128 KiB: every equilibration then maps and unmaps its
+    matrices afresh (3,000 page faults per 100 points instead of 30, twice the CPU time).
+    Up to 4 MiB of free heap is kept instead; memory still goes back to the system."""
+    if "MALLOC_TRIM_THRESHOLD_" not in os.environ or not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
+    libc = ctypes.CDLL(None)
+    if hasattr(libc, "mallopt"):
+        m_trim_threshold, m_mmap_threshold = -1, -3  # <malloc.h>
+        libc.mallopt(m_trim_threshold, 4 << 20)
+        libc.mallopt(m_mmap_threshold, 2 << 20)
+
+
 def _model(text, path):
     key = hashlib.sha256(text.encode()).hexdigest()
     model = _MODELS.get(key)
     if model is None:
+        if not _MODELS:
+            _keep_some_free_heap()
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", sinew.ModelWarning)  # the client showed them
             model = sinew.loads(text, path)
