@@ -373,15 +373,17 @@ py::dict stability(ModelObject& m) {
         r = analysis::analyzeStability(m.sim());
         // The report lists eigenvalues as classified (tiny parts set to zero) and sorted;
         // each one's eigenvector is that of the nearest eigenvalue of A not yet taken.
+        // A solver that fails (an A with NaN in it) leaves no modes and no eigenvectors.
         const Eigen::Index size = r.A.rows();
-        vectors.resize(size, size);
-        if (size > 0) {
-            Eigen::EigenSolver<Eigen::MatrixXd> solver(r.A, true);
+        const auto modes = static_cast<Eigen::Index>(r.modes.size());
+        vectors.resize(size, std::min(size, modes));
+        Eigen::EigenSolver<Eigen::MatrixXd> solver;
+        if (size > 0 && modes > 0) solver.compute(r.A, true);
+        if (size > 0 && modes > 0 && solver.info() == Eigen::Success) {
             const Eigen::VectorXcd values = solver.eigenvalues();
             const Eigen::MatrixXcd all = solver.eigenvectors();
             std::vector<bool> taken(static_cast<size_t>(size), false);
-            for (Eigen::Index k = 0; k < size && k < static_cast<Eigen::Index>(r.modes.size());
-                 ++k) {
+            for (Eigen::Index k = 0; k < vectors.cols(); ++k) {
                 const std::complex<double> want(r.modes[k].re, r.modes[k].im);
                 Eigen::Index best = -1;
                 for (Eigen::Index i = 0; i < size; ++i)

@@ -139,6 +139,22 @@ void ModelObject::setSynapse(int neuron, double value) {
     sim_->setNeuronSynapse(neuron, value);
 }
 
+void ModelObject::setLocked(const std::vector<int>& dofs, bool locked) {
+    std::vector<int> changed;
+    for (int d : dofs)
+        if (sim_->isLocked(d) != locked) {
+            sim_->setLocked(d, locked);
+            changed.push_back(d);
+        }
+    model::Diagnostics why;
+    if (locked || changed.empty() || dynamics::checkMassMatrix(*sim_, why)) return;
+    for (int d : changed) sim_->setLocked(d, true);
+    std::string names;
+    for (int d : changed) names += (names.empty() ? "'" : ", '") + sim_->dofName(d) + "'";
+    throw std::invalid_argument("cannot unlock " + names + ": " + withoutFinalNewline(why.format()) +
+                                " (the DOFs stay locked)");
+}
+
 void ModelObject::writeState(io::Document& doc) const {
     const auto order = loaded_.dofOrder();
     for (int d = 0; d < sim_->dofCount(); ++d) {

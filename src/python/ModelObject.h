@@ -71,6 +71,10 @@ public:
     void setPosition(int dof, double value);
     void setVelocity(int dof, double value);
     void setSynapse(int neuron, double value);
+    // Locks or unlocks DOFs; an unlock that would leave the mass matrix singular (a DOF
+    // that moves no inertia) is undone and refused with std::invalid_argument, as
+    // dynamics::makeSimulation refuses such a file.
+    void setLocked(const std::vector<int>& dofs, bool locked);
 
     // The body file as save() writes it: the loaded Document, unchanged but for what
     // differs from the file now: DOF states and locks, constant synapses.

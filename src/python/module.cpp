@@ -341,14 +341,15 @@ so the numbers are the same to the last bit.)");
         std::vector<int> found;
         for (const auto& d : dofs) found.push_back(o.dof(py::str(d).cast<std::string>()));
         py::gil_scoped_release release;
-        for (int d : found) o.sim().setLocked(d, locked);
+        o.setLocked(found, locked);
     };
     model.def(
         "lock", [setLocked](ModelObject& o, const py::args& dofs) { setLocked(o, dofs, true); },
         "lock(*dofs): lock DOFs at their positions (their velocities become 0).");
     model.def(
         "unlock", [setLocked](ModelObject& o, const py::args& dofs) { setLocked(o, dofs, false); },
-        "unlock(*dofs): unlock DOFs.");
+        "unlock(*dofs): unlock DOFs. An unlock that would leave the mass matrix singular (a\n"
+        "DOF that moves no inertia) raises ValueError and the DOFs stay locked.");
     model.def(
         "synapse",
         [](ModelObject& o, const std::string& neuron) {

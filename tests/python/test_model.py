@@ -219,6 +219,23 @@ def test_lock_and_unlock():
     assert m.position("base1ty") == 0.1
 
 
+def test_an_unlock_that_makes_the_mass_matrix_singular_is_refused():
+    # The singular regression model with its inertia-less DOF locked loads; unlocking it
+    # is refused as makeSimulation refuses the file, and every analysis still works.
+    text = open(os.path.join(SOURCE, "tests/fuzz/regressions/singular_mass_matrix.nmcb")).read()
+    start = text.index('<DegreeOfFreedom Name="link1rz"')
+    end = text.index("</DegreeOfFreedom>", start)
+    locked = text[:start] + text[start:end].replace("<Locked>false</Locked>",
+                                                    "<Locked>true</Locked>") + text[end:]
+    m = sinew.loads(locked, "locked.nmcb")
+    with pytest.raises(ValueError, match="cannot unlock 'link1rz': .*moves no inertia"):
+        m.unlock("link1rz")
+    assert m.is_locked("link1rz")
+    assert numpy.all(numpy.isfinite(m.inspect()["accelerations"]))
+    s = m.stability()
+    assert s["eigenvectors"].shape == (len(s["states"]), len(s["eigenvalues"]))
+
+
 def test_simulation_advances_and_reset_goes_back():
     m = sinew.load(TUTORIAL)
     m.set("link1rz=20deg")
