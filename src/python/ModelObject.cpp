@@ -1,12 +1,14 @@
 #include "ModelObject.h"
 
 #include <cmath>
+#include <sstream>
 #include <utility>
 
 #include "sinew/dynamics/MakeSimulation.h"
 #include "sinew/model/ClosestName.h"
 #include "sinew/model/Compiler.h"
 #include "sinew/model/DocumentEdits.h"
+#include "sinew/model/Vocabulary.h"
 #include "sinew/render/OffscreenRenderer.h"
 
 namespace sinew::python {
@@ -29,10 +31,17 @@ std::string unknown(const char* what, const std::string& name,
     return out;
 }
 
-void requireFinite(const char* what, double value) {
-    if (!std::isfinite(value))
-        throw std::invalid_argument(std::string(what) + " must be a finite number, got " +
-                                    std::to_string(value));
+// A value the body file could not hold is refused here, not at the next load of a save:
+// the range of <parent><tag> in the vocabulary (finite, e.g. a State within 1e6).
+void requireInRange(const std::string& what, double value, std::string_view parent,
+                    std::string_view tag) {
+    const model::ElementSpec* spec = model::findElement(parent, tag);
+    if (std::isfinite(value) && (!spec || spec->range.contains(value))) return;
+    std::ostringstream out;
+    out << what << " must be a finite number";
+    if (spec) out << " " << spec->range.describe() << (spec->unit.empty() ? "" : " ") << spec->unit;
+    out << ", got " << value;
+    throw std::invalid_argument(out.str());
 }
 
 }  // namespace
@@ -122,12 +131,14 @@ std::vector<std::string> ModelObject::neuronNames() const {
 }
 
 void ModelObject::setPosition(int dof, double value) {
-    requireFinite(("the position of '" + sim_->dofName(dof) + "'").c_str(), value);
+    requireInRange("the position of '" + sim_->dofName(dof) + "'", value, "DegreeOfFreedom",
+                   "State");
     sim_->setPosition(dof, value);
 }
 
 void ModelObject::setVelocity(int dof, double value) {
-    requireFinite(("the velocity of '" + sim_->dofName(dof) + "'").c_str(), value);
+    requireInRange("the velocity of '" + sim_->dofName(dof) + "'", value, "DegreeOfFreedom",
+                   "State");
     if (sim_->isLocked(dof) && value != 0)
         throw std::invalid_argument("'" + sim_->dofName(dof) +
                                     "' is locked: its velocity is 0 (unlock it first)");
@@ -135,7 +146,8 @@ void ModelObject::setVelocity(int dof, double value) {
 }
 
 void ModelObject::setSynapse(int neuron, double value) {
-    requireFinite(("the synapse of '" + loaded_.neurons[neuron].name + "'").c_str(), value);
+    requireInRange("the synapse of '" + loaded_.neurons[neuron].name + "'", value, "Neuron",
+                   "Synapse");
     sim_->setNeuronSynapse(neuron, value);
 }
 

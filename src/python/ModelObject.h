@@ -67,7 +67,8 @@ public:
     std::vector<std::string> muscleNames() const;
     std::vector<std::string> neuronNames() const;
 
-    // Finite values only (std::invalid_argument otherwise), so no NaN reaches Simbody.
+    // Values the body file can hold only (std::invalid_argument otherwise): finite, in the
+    // vocabulary's range, so no NaN reaches Simbody and a save always loads again.
     void setPosition(int dof, double value);
     void setVelocity(int dof, double value);
     void setSynapse(int neuron, double value);

@@ -175,6 +175,15 @@ def test_wrong_shapes_and_values_are_value_errors():
         m.set_position("link1rz", float("nan"))
     with pytest.raises(ValueError, match="finite"):
         m.positions = [float("inf")] * 9
+    # What the body file cannot hold is refused now, not at the next load of a save.
+    with pytest.raises(ValueError, match="position of 'link1rz' .*between -1e6 and 1e6.*1e\\+300"):
+        m.set_position("link1rz", 1e300)
+    with pytest.raises(ValueError, match="velocity of 'link2rz'"):
+        m.set_velocity("link2rz", -1e7)
+    with pytest.raises(ValueError, match="synapse of 'NeuronLink1A'"):
+        m.set_synapse("NeuronLink1A", 1e300)
+    with pytest.raises(ValueError, match="position of 'link1rz'"):
+        m.set("link1rz=1e300")
     with pytest.raises(ValueError, match="DOF=VALUE"):
         m.set("link1rz")
     with pytest.raises(ValueError, match="not a finite number"):
