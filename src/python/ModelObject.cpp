@@ -163,8 +163,8 @@ void ModelObject::setLocked(const std::vector<int>& dofs, bool locked) {
     for (int d : changed) sim_->setLocked(d, true);
     std::string names;
     for (int d : changed) names += (names.empty() ? "'" : ", '") + sim_->dofName(d) + "'";
-    throw std::invalid_argument("cannot unlock " + names + ": " + withoutFinalNewline(why.format()) +
-                                " (the DOFs stay locked)");
+    throw std::invalid_argument("cannot unlock " + names + ": " +
+                                withoutFinalNewline(why.format()) + " (the DOFs stay locked)");
 }
 
 void ModelObject::writeState(io::Document& doc) const {
