@@ -169,3 +169,24 @@ def test_local_cluster_gives_the_single_process_table(run_sweep, tmp_path):
                      "--progress")
     assert local.read_bytes() == single.read_bytes()
     assert "12/12 points (100%)" in done.stderr and "2 workers" in done.stderr
+
+
+def test_a_worker_does_not_grow_over_many_chunks():
+    # A worker evaluates chunk after chunk of one model for hours: its memory after twenty
+    # chunks is its memory after two.
+    import resource
+
+    m = sinew.load(TUTORIAL)
+    s = sweep.Sweep.grid(m, [sweep.parse_grid("link1rz=-20deg:20deg:4"),
+                             sweep.parse_grid("link2rz=0deg,10deg")])
+    for task in ("equilibrate", "simulate"):
+        def chunk():
+            return sweep.evaluate_chunk(s.model_text, s.path, task, s.axes, s.points,
+                                        {"duration": 0.05} if task == "simulate" else {})
+        for _ in range(2):
+            chunk()
+        rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        for _ in range(20):
+            chunk()
+        grown = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - rss
+        assert grown < 8 * 1024, f"{task}: max RSS grew by {grown} KiB over twenty chunks"
