@@ -1,5 +1,6 @@
 #include "sinew/model/Compiler.h"
 #include "sinew/model/ClosestName.h"
+#include "sinew/model/FeedbackPath.h"
 #include "sinew/model/Vocabulary.h"
 
 #include "sinew/io/Document.h"
@@ -156,7 +157,13 @@ private:
         return io::firstChild(parent, tag);
     }
 
-    static const ElementSpec& specOf(const XMLElement* e) { return element(parentTag(e), e->Name()); }
+    // e's vocabulary entry; the one for its Type when the element has one per type.
+    static const ElementSpec& specOf(const XMLElement* e) {
+        const char* type = io::attribute(e, "Type");
+        if (const ElementSpec* s = findElement(parentTag(e), e->Name(), type ? type : ""))
+            return *s;
+        return element(parentTag(e), e->Name());
+    }
 
     // ---- values ------------------------------------------------------------------------
     // e's numbers, checked against its vocabulary entry: count (or rows of columns),
@@ -180,11 +187,18 @@ private:
             return false;
         }
         for (size_t i = 0; i < out.size(); ++i) {
-            if (spec.range.contains(out[i])) continue;
+            const NumberField* field = i < spec.fields.size() ? &spec.fields[i] : nullptr;
+            const Range& range = field ? field->range : spec.range;
+            if (range.contains(out[i])) continue;
             std::string which(spec.tag);
-            if (out.size() > 1) which += " (number " + std::to_string(i + 1) + ")";
-            error(e, where(e) + ": " + which + " must be " + spec.range.describe() +
-                         (spec.unit.empty() ? "" : " " + std::string(spec.unit)) + ", got " +
+            if (out.size() > 1)
+                which += " (number " + std::to_string(i + 1) +
+                         (field ? ", the " + std::string(field->name) : std::string()) + ")";
+            const std::string_view unit = field ? field->unit : spec.unit;
+            // A field's unit may be words ("neuron output per ..."): only short ones follow.
+            const bool symbol = unit.find(' ') == std::string_view::npos;
+            error(e, where(e) + ": " + which + " must be " + range.describe() +
+                         (unit.empty() || !symbol ? "" : " " + std::string(unit)) + ", got " +
                          formatValue(out[i]));
             return false;
         }
@@ -303,6 +317,39 @@ private:
         resolveBodies();
         for (auto* s : io::children(root, "Neurons")) compileNeurons(s);
         for (auto* s : io::children(root, "Muscles")) compileMuscles(s);
+        resolveFeedback();
+    }
+
+    // Feedback paths name DOFs, muscles and neurons: resolved once all are read. Then the
+    // neurons must not read each other at the same instant in a loop (no output could be
+    // computed first).
+    void resolveFeedback() {
+        for (auto& [neuron, element, synapse] : pendingFeedback_) {
+            std::string why;
+            const auto source = resolveFeedbackPath(model_, synapse.path, &why);
+            if (!source) {
+                error(element, where(element) + ": " + why);
+                continue;
+            }
+            synapse.source = *source;
+            model_.neurons[neuron].feedback.push_back(synapse);
+        }
+        std::vector<int> loop;
+        if (!model_.neurons.empty() && neuronEvaluationOrder(model_, &loop).empty()) {
+            std::string names;
+            for (int n : loop) names += model_.neurons[n].name + " -> ";
+            names += model_.neurons[loop.front()].name;
+            // Reported at the first synapse of the loop.
+            int line = model_.neurons[loop.front()].line;
+            const int next = loop.size() > 1 ? loop[1] : loop[0];
+            for (const auto& s : model_.neurons[loop.front()].feedback)
+                if (instantNeuronInput(model_, s) == next) line = s.line;
+            error(line, "the neurons " + names +
+                            " read each other with no delay, so no output can be computed "
+                            "first; give one of these synapses a delay > 0, or the neuron "
+                            "whose muscle's activation or force is read an "
+                            "ActivationTimeConstant");
+        }
     }
 
     void compileFunctions(const XMLElement* section) {
@@ -528,17 +575,34 @@ private:
             }
             bounds(e, "EqBounds", n.eqLower, n.eqUpper);
             bounds(e, "OutputBounds", n.outputLower, n.outputUpper);
+            if (const XMLElement* t = single(e, "ActivationTimeConstant")) {
+                double v = 0;
+                if (scalar(t, v)) n.activationTimeConstant = v;
+            }
             for (auto* s : io::children(e, "Synapse")) {
                 const char* type = io::attribute(s, "Type");
                 const AttributeSpec* spec = specOf(s).attribute("Type");
-                if (!type || !matchChoice(*spec, type)) {
-                    warning(s, where(s) + ": synapse Type '" + shorten(type ? type : "") +
-                                   "' is not simulated yet (only " + listChoices(spec->choices) +
-                                   "); it contributes 0");
+                const auto kind = type ? matchChoice(*spec, type) : std::nullopt;
+                if (!kind) {
+                    warning(s, where(s) + ": unknown synapse Type '" + shorten(type ? type : "") +
+                                   "' (Sinew simulates " + listChoices(spec->choices) +
+                                   "); kept in the file, it contributes 0");
                     continue;
                 }
                 std::vector<double> v;
                 if (!numbers(s, v)) continue;
+                if (*kind == "treevalue") {
+                    const std::string path = io::nameOf(s);
+                    if (path.empty()) {
+                        error(s, where(s) + ": a treevalue synapse names what it reads in its "
+                                            "Name attribute, e.g. Name=\"dof:link1rz.position\"");
+                        continue;
+                    }
+                    pendingFeedback_.push_back({static_cast<int>(model_.neurons.size()), s,
+                                                FeedbackSynapse{path, {}, v[0], v[1],
+                                                                s->GetLineNum()}});
+                    continue;
+                }
                 if (v.empty()) {
                     error(s, where(s) + ": a constant synapse needs a value");
                 } else if (n.hasConstantSynapse) {
@@ -651,6 +715,12 @@ private:
     Diagnostics diags_;
     Model model_;
     std::vector<std::pair<std::string, const XMLElement*>> parents_;
+    struct PendingFeedback {
+        int neuron;
+        const XMLElement* element;
+        FeedbackSynapse synapse;
+    };
+    std::vector<PendingFeedback> pendingFeedback_;
     NameIndex bodyIndex_{"body"}, dofIndex_{"degree of freedom"}, splineIndex_{"spline"},
         muscleIndex_{"muscle"}, neuronIndex_{"neuron"};
 };

@@ -42,6 +42,10 @@ constexpr Range kSpecificTension{0, 1e9, true, false};
 constexpr Range kDuration{0, 1e6, true, false};
 constexpr Range kInterval{1e-6, 1e3};
 constexpr Range kAccuracy{1e-14, 1};
+constexpr Range kGain{-1e6, 1e6};
+// Sensory delays are tens to hundreds of milliseconds; 10 s bounds the history a run keeps.
+constexpr Range kDelay{0, 10};
+constexpr Range kActivationTime{1e-4, 10};
 
 const AttributeSpec kName{.name = "Name", .content = Content::Reference, .required = true,
                           .meaning = "the object's name, unique within its kind (any case)"};
@@ -191,11 +195,27 @@ std::vector<ElementSpec> build() {
                 "lower upper: the output equilibration may choose"));
     add(numbers("Neuron", "OutputBounds", 2, kNeuronBound, "neuron output", O::Optional, "0 1",
                 "lower upper: the output saturates into these"));
-    add({.parent = "Neuron", .tag = "Synapse", .content = Content::Numbers, .count = 0,
-         .range = kNeuronValue, .occurs = O::Repeated,
-         .attributes = {{.name = "Type", .choices = {"constant"}, .required = true,
-                         .meaning = "constant: the first number is the input"}},
-         .meaning = "an input of the neuron"});
+    add(numbers("Neuron", "ActivationTimeConstant", 1, kActivationTime, "s", O::Optional, "",
+                "first-order activation dynamics: the muscle's activation follows the output "
+                "with this time constant (ours); none: activation = output"));
+    const AttributeSpec synapseType{.name = "Type", .choices = {"constant", "treevalue"},
+                                    .required = true,
+                                    .meaning = "constant: a fixed input; treevalue: feedback"};
+    add({.parent = "Neuron", .tag = "Synapse", .type = "constant", .content = Content::Numbers,
+         .count = 0, .range = kNeuronValue, .occurs = O::Repeated,
+         .attributes = {{.name = "Name", .content = Content::Reference,
+                         .meaning = "a label, not used"},
+                        synapseType},
+         .meaning = "a constant input: the first number"});
+    add({.parent = "Neuron", .tag = "Synapse", .type = "treevalue", .content = Content::Numbers,
+         .count = 2,
+         .fields = {{"gain", kGain, "neuron output per unit of the source"}, {"delay", kDelay, "s"}},
+         .occurs = O::Repeated,
+         .attributes = {{.name = "Name", .content = Content::Reference,
+                         .refers = Refers::FeedbackSource, .required = true,
+                         .meaning = "the PATH of the source it reads"},
+                        synapseType},
+         .meaning = "feedback: gain x (the source, delay seconds ago)"});
     return v;
 }
 
@@ -260,6 +280,17 @@ const ElementSpec* findElement(std::string_view parent, std::string_view tag) {
     for (const auto& s : vocabulary())
         if (sameIgnoringCase(s.tag, tag) && sameIgnoringCase(s.parent, parent)) return &s;
     return nullptr;
+}
+
+const ElementSpec* findElement(std::string_view parent, std::string_view tag,
+                               std::string_view type) {
+    const ElementSpec* any = nullptr;
+    for (const auto& s : vocabulary()) {
+        if (!sameIgnoringCase(s.tag, tag) || !sameIgnoringCase(s.parent, parent)) continue;
+        if (s.type.empty() || sameIgnoringCase(s.type, type)) return &s;
+        if (!any) any = &s;
+    }
+    return any;
 }
 
 std::vector<const ElementSpec*> childrenOf(std::string_view parent) {

@@ -63,11 +63,13 @@ bool hasHeading(const std::vector<Section>& all, std::string_view parent, std::s
 }
 
 // The table row of `tag` in a section: the line starting "| `tag" (or listing it first
-// among several tags in the row's first cell).
-std::string rowOf(const std::string& section, std::string_view tag) {
+// among several tags in the row's first cell). An element with one entry per Type
+// attribute has one row per type: "| `Synapse Type="treevalue" ...`".
+std::string rowOf(const std::string& section, std::string_view tag, std::string_view type = {}) {
     std::istringstream in(section);
     std::string line;
-    const std::string key = "`" + std::string(tag);
+    const std::string key = "`" + std::string(tag) +
+                            (type.empty() ? "" : " Type=\"" + std::string(type) + "\"");
     while (std::getline(in, line)) {
         if (line.rfind("|", 0) != 0) continue;
         const std::string first = line.substr(0, line.find('|', 1));
@@ -129,9 +131,15 @@ TEST(Vocabulary, EveryElementIsDocumentedWithItsRangeAndChoices) {
         if (hasHeading(all, s.parent, s.tag)) continue;
         const Section* where = s.parent == "NeuromechanicFile" ? top : sectionOf(all, s.parent);
         ASSERT_NE(where, nullptr) << "docs/body-file.md has no heading for <" << s.parent << ">";
-        const std::string row = rowOf(where->text, s.tag);
-        ASSERT_FALSE(row.empty()) << "docs/body-file.md: no row for <" << s.tag << "> under <"
-                                  << s.parent << "> (in the section '" << where->title << "')";
+        const std::string row = rowOf(where->text, s.tag, s.type);
+        ASSERT_FALSE(row.empty()) << "docs/body-file.md: no row for <" << s.tag
+                                  << (s.type.empty() ? "" : " Type=\"" + std::string(s.type) + "\"")
+                                  << "> under <" << s.parent << "> (in the section '"
+                                  << where->title << "')";
+        for (const auto& f : s.fields)
+            EXPECT_NE(row.find(f.range.describe()), std::string::npos)
+                << "the row of <" << s.tag << "> should state the range of its " << f.name
+                << ", '" << f.range.describe() << "':\n" << row;
         if (s.content == Content::Numbers && (s.range.min > -1e300 || s.range.max < 1e300)) {
             EXPECT_NE(row.find(s.range.describe()), std::string::npos)
                 << "the row of <" << s.tag << "> should state its range '" << s.range.describe()

@@ -72,6 +72,33 @@ struct Muscle {
     int line = 0;
 };
 
+// A quantity of the model a feedback synapse reads (FeedbackPath.h parses its PATH).
+enum class SignalKind {
+    DofPosition,        // rad or m
+    DofVelocity,        // rad/s or m/s
+    MuscleLength,       // L_M (m)
+    MuscleVelocity,     // dL_M/dt (m/s), positive when lengthening
+    MuscleFiberLength,  // L_F / L_F0 (normalised)
+    MuscleForce,        // tension (N)
+    MuscleActivation,   // a
+    NeuronOutput,       // the neuron's output
+};
+struct Signal {
+    SignalKind kind = SignalKind::DofPosition;
+    int index = -1;  // a DOF in state order (Model::dofOrder), a muscle or a neuron
+    bool operator==(const Signal& o) const { return kind == o.kind && index == o.index; }
+};
+
+// <Synapse Type="treevalue" Name="PATH">GAIN DELAY</Synapse>: adds GAIN x (the source,
+// DELAY seconds ago) to the neuron's input.
+struct FeedbackSynapse {
+    std::string path;  // as written
+    Signal source;
+    double gain = 0;   // neuron output per unit of the source
+    double delay = 0;  // s, >= 0
+    int line = 0;
+};
+
 struct Neuron {
     std::string name;
     double eqCCost = 0;
@@ -80,6 +107,10 @@ struct Neuron {
     double outputLower = 0, outputUpper = 1;  // OutputBounds
     double synapse = 0;             // constant synapse value (first number)
     bool hasConstantSynapse = false;
+    std::vector<FeedbackSynapse> feedback;  // treevalue synapses, in file order
+    // ActivationTimeConstant (s): the muscle's activation follows the output through
+    // da/dt = (output - a) / T. None: the activation is the output.
+    std::optional<double> activationTimeConstant;
     int line = 0;
 };
 

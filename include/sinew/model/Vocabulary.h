@@ -25,7 +25,7 @@ enum class Content {
 };
 
 // What a Reference (or a Parent attribute) names.
-enum class Refers { Nothing, Body, BodyOrGround, Spline, Neuron };
+enum class Refers { Nothing, Body, BodyOrGround, Spline, Neuron, FeedbackSource };
 
 enum class Occurs { Optional, Required, Repeated };
 
@@ -43,6 +43,13 @@ struct Range {
     std::string describe() const;
 };
 
+// One number of an element whose numbers mean different things (a synapse's gain and delay).
+struct NumberField {
+    std::string_view name;
+    Range range;
+    std::string_view unit;
+};
+
 struct AttributeSpec {
     std::string_view name;
     Content content = Content::Choice;  // Choice or Reference
@@ -55,10 +62,14 @@ struct AttributeSpec {
 struct ElementSpec {
     std::string_view parent;  // the parent's tag; "NeuromechanicFile" for sections
     std::string_view tag;     // spelt as the format spells it
+    // The Type attribute this entry describes, "" for any: an element whose content differs
+    // by type (Synapse) has one entry per type.
+    std::string_view type;
     Content content = Content::Elements;
     int count = 0;    // Numbers: exactly this many; 0: any number of rows of `columns`
     int columns = 1;  // Numbers: numbers per row (control points: 2)
-    Range range;      // every number
+    Range range;      // every number, unless fields are given
+    std::vector<NumberField> fields;  // Numbers: number i is fields[i] (count == fields.size())
     std::string_view unit;  // "kg", "m", "rad or m", "" (unitless)
     std::vector<std::string_view> choices;  // Choice, in the order of the matching enum
     Refers refers = Refers::Nothing;
@@ -74,8 +85,11 @@ struct ElementSpec {
 
 // Every element, parents before their children.
 const std::vector<ElementSpec>& vocabulary();
-// The spec of <tag> inside <parent> (both any case); null when the format has none.
+// The spec of <tag> inside <parent> (both any case); null when the format has none. With a
+// type, the entry for that Type attribute (any case) when the element has one per type.
 const ElementSpec* findElement(std::string_view parent, std::string_view tag);
+const ElementSpec* findElement(std::string_view parent, std::string_view tag,
+                               std::string_view type);
 // The specs of the children <parent> may have, in vocabulary order.
 std::vector<const ElementSpec*> childrenOf(std::string_view parent);
 // The canonical spelling of `text` among `spec`'s choices (any case), or nullopt.
