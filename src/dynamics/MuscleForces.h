@@ -1,12 +1,16 @@
 #pragma once
-// Every Zajac muscle of a model as one Simbody force element, with the constant synapses
-// of their motor neurons as one discrete State variable. One element for all muscles so
-// each evaluation reads every body's motion once and allocates nothing: the muscles are
-// evaluated several times per integrator step.
+// Every Zajac muscle of a model as one Simbody force element, with the neurons that drive
+// them: the constant synapses are one discrete State variable, the activation states (of
+// neurons with an ActivationTimeConstant) continuous ones, and feedback synapses read the
+// sensors at the present state or, with a delay, the Past the Simulation keeps. One element
+// for all muscles so each evaluation reads every body's motion once and allocates nothing:
+// the muscles are evaluated several times per integrator step.
 #include <Simbody.h>
 
 #include <vector>
 
+#include "sinew/dynamics/DelayLine.h"
+#include "sinew/physiology/NeuronNetwork.h"
 #include "sinew/physiology/ZajacMuscle.h"
 
 namespace sinew::dynamics {
@@ -20,8 +24,20 @@ struct PathStation {
 struct MuscleModel {
     std::vector<PathStation> path;
     physiology::ZajacMuscle law;
-    int neuron = -1;  // -1: no neuron, activation 0
-    double outputLower = 0, outputUpper = 1;
+};
+
+// Where a DOF's position and velocity are read: its mobilizer, or the lock's position.
+struct DofSensor {
+    bool locked = false;
+    double lockedPosition = 0;
+    SimTK::MobilizedBodyIndex mobod;  // unlocked only
+};
+
+// The recent past of the delayed signals during a run. Outside a run (not active, or
+// empty) the past is the present held constant.
+struct Past {
+    DelayLine line;
+    bool active = false;
 };
 
 // Where a body is and how it moves, in Ground.
@@ -41,16 +57,34 @@ public:
     MuscleForces(const SimTK::SimbodyMatterSubsystem& matter,
                  const SimTK::GeneralForceSubsystem& forces,
                  std::vector<SimTK::MobilizedBodyIndex> bodies, std::vector<MuscleModel> muscles,
-                 std::vector<double> synapses);
+                 std::vector<DofSensor> dofs, physiology::NeuronNetwork network,
+                 std::vector<double> synapses, std::vector<double> activationStates, Past* past);
 
     int muscleCount() const { return static_cast<int>(muscles_.size()); }
-    int neuronCount() const { return static_cast<int>(initialSynapses_.size()); }
+    int neuronCount() const { return network_.neuronCount(); }
     const MuscleModel& muscle(int i) const { return muscles_[i]; }
     const std::vector<SimTK::MobilizedBodyIndex>& bodies() const { return bodies_; }
+    const physiology::NeuronNetwork& network() const { return network_; }
 
     double synapse(const SimTK::State& s, int neuron) const;
     void setSynapse(SimTK::State& s, int neuron, double value) const;
-    double activation(const SimTK::State& s, int muscle) const;
+    double activationState(const SimTK::State& s, int state) const;
+    void setActivationState(SimTK::State& s, int state, double value) const;
+    double activationRate(const SimTK::State& s, int state) const;  // Stage::Acceleration
+
+    // The sensors and every neuron at state s (Stage::Velocity): delayed inputs from the
+    // override (linearisation), else the Past, else the present.
+    void evaluate(const SimTK::State& s, physiology::SensorReadings& now,
+                  physiology::NetworkState& out) const;
+    // Every muscle's activation at s.
+    void activations(const SimTK::State& s, std::vector<double>& out) const;
+    // The values the delayed inputs take at s.
+    std::vector<double> delayedInputValues(const SimTK::State& s) const;
+    // Replaces the delayed inputs by fixed values (one per NeuronNetwork::delayedInputs());
+    // null: back to the Past.
+    void setDelayedOverride(SimTK::State& s, const std::vector<double>* values) const;
+    // Appends state s (an accepted step, realised to Stage::Acceleration) to the Past.
+    void recordPast(const SimTK::State& s) const;
 
     // The motion of every body in bodies(); needs Stage::Velocity.
     void readMotions(const SimTK::State& s, std::vector<BodyMotion>& out) const;
@@ -71,14 +105,23 @@ public:
 
 private:
     const SimTK::Vector& synapseValues(const SimTK::State& s) const;  // every neuron's
-    static double activation(const MuscleModel& m, const SimTK::Vector& synapses);
+    const SimTK::Vector& overrideValues(const SimTK::State& s) const;
+    // The sensors at s; motions (read once per evaluation) are filled too.
+    void readSensors(const SimTK::State& s, std::vector<BodyMotion>& motions,
+                     physiology::SensorReadings& now) const;
+    void evaluate(const SimTK::State& s, std::vector<BodyMotion>& motions,
+                  physiology::SensorReadings& now, physiology::NetworkState& out) const;
 
     const SimTK::SimbodyMatterSubsystem& matter_;
     const SimTK::GeneralForceSubsystem& forces_;
     std::vector<SimTK::MobilizedBodyIndex> bodies_;
     std::vector<MuscleModel> muscles_;
-    std::vector<double> initialSynapses_;
-    mutable SimTK::DiscreteVariableIndex synapses_;
+    std::vector<DofSensor> dofs_;
+    physiology::NeuronNetwork network_;
+    std::vector<double> initialSynapses_, initialStates_;
+    Past* past_;
+    mutable SimTK::DiscreteVariableIndex synapses_, override_;
+    mutable SimTK::ZIndex states_;
 };
 
 }  // namespace sinew::dynamics

@@ -55,6 +55,7 @@ std::vector<std::string> recordingColumns(const model::Model& model) {
     for (const auto& r : order) cols.push_back(model.dof(r).name + "_velocity");
     for (const auto& m : model.muscles) cols.push_back(m.name + "_force");
     for (const auto& m : model.muscles) cols.push_back(m.name + "_activation");
+    for (const auto& n : model.neurons) cols.push_back(n.name + "_output");
     return cols;
 }
 
@@ -65,7 +66,8 @@ Recording makeRecording(const model::Model& model, const std::vector<Sample>& sa
         std::vector<double> row;
         row.reserve(rec.columns.size());
         row.push_back(s.time);
-        for (const Eigen::VectorXd* v : {&s.positions, &s.velocities, &s.forces, &s.activations})
+        for (const Eigen::VectorXd* v :
+             {&s.positions, &s.velocities, &s.forces, &s.activations, &s.outputs})
             for (Eigen::Index i = 0; i < v->size(); ++i) row.push_back((*v)[i]);
         row.resize(rec.columns.size(), 0.0);
         rec.rows.push_back(std::move(row));
@@ -90,10 +92,18 @@ bool samplesFromRecording(const model::Model& model, const Recording& rec,
             if (io::equalsIgnoreCase(wanted[i], wanted[j]))
                 return fail("the model has two columns named '" + wanted[i] +
                             "' (a DOF or muscle name that clashes with another column)");
+    // The neuron outputs may be missing (recordings made before Sinew wrote them): then the
+    // samples have none.
+    const size_t required = wanted.size() - model.neurons.size();
     std::vector<int> at;
-    for (const auto& name : wanted) {
-        const int c = rec.column(name);
-        if (c < 0) return fail("the samples have no column '" + name + "'");
+    bool outputs = true;
+    for (size_t i = 0; i < wanted.size(); ++i) {
+        const int c = rec.column(wanted[i]);
+        if (c < 0 && i >= required) {
+            outputs = false;
+            break;
+        }
+        if (c < 0) return fail("the samples have no column '" + wanted[i] + "'");
         at.push_back(c);
     }
     const auto order = model.dofOrder();
@@ -117,8 +127,10 @@ bool samplesFromRecording(const model::Model& model, const Recording& rec,
         s.velocities.resize(nd);
         s.forces.resize(nm);
         s.activations.resize(nm);
+        s.outputs.resize(outputs ? static_cast<Eigen::Index>(model.neurons.size()) : 0);
         int k = 1;
-        for (Eigen::VectorXd* v : {&s.positions, &s.velocities, &s.forces, &s.activations})
+        for (Eigen::VectorXd* v :
+             {&s.positions, &s.velocities, &s.forces, &s.activations, &s.outputs})
             for (Eigen::Index i = 0; i < v->size(); ++i) (*v)[i] = row[at[k++]];
         samples.push_back(std::move(s));
     }

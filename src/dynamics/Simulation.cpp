@@ -78,6 +78,7 @@ struct Simulation::Setup {
     std::vector<double> positions, velocities;  // DOFs, state order
     std::vector<bool> locked;
     std::vector<double> synapses;  // neurons, Model order
+    std::vector<double> activationStates;
     double time = 0;
 };
 
@@ -98,6 +99,7 @@ struct Simulation::Impl {
     SimTK::GeneralForceSubsystem forces{system};
     SimTK::Force::Gravity gravity;
     MuscleForces* muscles = nullptr;  // owned by its Force::Custom
+    Past past;                        // what delayed feedback reads during a run
     std::vector<std::vector<bool>> spans;  // per muscle, per DOF: see spannedDofs
     std::vector<Dof> dofs;            // state order
     std::vector<MobilizedBodyIndex> bodyMobod;        // the mobod carrying the body's mass
@@ -229,12 +231,7 @@ Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
         MuscleModel mm{{},
                        physiology::ZajacMuscle(mu.params, spline(mu.activeForceLength),
                                                spline(mu.passiveForceLength),
-                                               spline(mu.forceVelocity)),
-                       mu.neuron, 0, 1};
-        if (mu.neuron >= 0) {
-            mm.outputLower = m.neurons[mu.neuron].outputLower;
-            mm.outputUpper = m.neurons[mu.neuron].outputUpper;
-        }
+                                               spline(mu.forceVelocity))};
         if (mu.path.size() < 2)
             throw std::invalid_argument("muscle '" + mu.name + "': a path needs two points");
         for (const auto& p : mu.path)
@@ -243,8 +240,13 @@ Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
                  toVec3(p.location)});
         models.push_back(std::move(mm));
     }
+    std::vector<DofSensor> sensors;
+    for (const auto& d : dofs) sensors.push_back({d.locked, d.lockedPosition, d.mobod});
+    physiology::NeuronNetwork network(m);
+    past.line.reset(static_cast<int>(network.channels().size()), network.longestDelay());
     muscles = new MuscleForces(matter, forces, std::move(muscleBodies), std::move(models),
-                               setup.synapses);
+                               std::move(sensors), std::move(network), setup.synapses,
+                               setup.activationStates, &past);
     std::vector<int> dofBody;
     for (const auto& d : dofs) dofBody.push_back(d.body);
     for (const auto& mu : m.muscles) spans.push_back(spannedDofs(m, mu, dofBody));
@@ -273,11 +275,17 @@ Simulation::Setup Simulation::setup() const {
         s.locked.push_back(isLocked(i));
     }
     for (int n = 0; n < impl_->muscles->neuronCount(); ++n) s.synapses.push_back(neuronSynapse(n));
+    for (int k = 0; k < activationStateCount(); ++k) s.activationStates.push_back(activationState(k));
     s.time = time();
     return s;
 }
 
-void Simulation::rebuild(const Setup& s) { impl_ = std::make_unique<Impl>(model_, s); }
+void Simulation::rebuild(const Setup& s) {
+    impl_ = std::make_unique<Impl>(model_, s);
+    settleActivations();
+}
+
+void Simulation::forgetPast() { impl_->past.active = false; }
 
 Simulation::Simulation(model::Model model) : model_(std::move(model)) {
     Setup s;
@@ -311,6 +319,7 @@ double Simulation::velocity(int dof) const {
     return d.locked ? 0.0 : impl_->state.getU()[d.u];
 }
 void Simulation::setPosition(int dof, double q) {
+    forgetPast();
     const auto& d = impl_->dofs.at(dof);
     if (!d.locked) {
         impl_->state.updQ()[d.q] = q;
@@ -321,6 +330,7 @@ void Simulation::setPosition(int dof, double q) {
     }
 }
 void Simulation::setVelocity(int dof, double u) {
+    forgetPast();
     const auto& d = impl_->dofs.at(dof);
     if (!d.locked) impl_->state.updU()[d.u] = u;
 }
@@ -338,12 +348,17 @@ int Simulation::muscleCount() const { return impl_->muscles->muscleCount(); }
 double Simulation::activation(int muscle) const {
     if (muscle < 0 || muscle >= muscleCount())
         throw std::out_of_range("activation: no muscle " + std::to_string(muscle));
-    return impl_->muscles->activation(impl_->state, muscle);
+    impl_->realize(SimTK::Stage::Velocity);
+    std::vector<double> a;
+    impl_->muscles->activations(impl_->state, a);
+    return a[muscle];
 }
 void Simulation::setNeuronSynapse(int neuron, double value) {
     if (neuron < 0 || neuron >= impl_->muscles->neuronCount())
         throw std::out_of_range("setNeuronSynapse: no neuron " + std::to_string(neuron));
+    forgetPast();
     impl_->muscles->setSynapse(impl_->state, neuron, value);
+    settleActivations();
 }
 double Simulation::neuronSynapse(int neuron) const {
     if (neuron < 0 || neuron >= impl_->muscles->neuronCount())
@@ -386,9 +401,11 @@ void Simulation::muscleForces(Eigen::VectorXd& forces, Eigen::VectorXd& activati
     activations.resize(n);
     if (n == 0) return;
     const auto motions = impl_->motions();
+    std::vector<double> a;
+    impl_->muscles->activations(impl_->state, a);
     for (int m = 0; m < n; ++m) {
         const auto k = impl_->muscles->kinematics(m, motions);
-        activations[m] = activation(m);
+        activations[m] = a[m];
         forces[m] = impl_->muscles->muscle(m).law.force(k.length, k.velocity, activations[m]);
     }
 }
@@ -444,7 +461,10 @@ double Simulation::potentialEnergy() const {
 }
 
 double Simulation::time() const { return impl_->state.getTime(); }
-void Simulation::setTime(double t) { impl_->state.setTime(t); }
+void Simulation::setTime(double t) {
+    forgetPast();
+    impl_->state.setTime(t);
+}
 
 Snapshot Simulation::snapshot() const {
     impl_->realize(SimTK::Stage::Velocity);
@@ -478,13 +498,15 @@ Snapshot Simulation::snapshot() const {
     }
     const auto motions = impl_->motions();
     std::vector<Vec3> points;
+    std::vector<double> activations;
+    impl_->muscles->activations(s, activations);
     for (int m = 0; m < muscleCount(); ++m) {
         const auto k = impl_->muscles->kinematics(m, motions, &points);
         MuscleSnapshot ms;
         ms.name = model_.muscles[m].name;
         for (const auto& p : points) ms.path.push_back(toEigen(p));
         ms.maxForce = model_.muscles[m].params.maxForce;
-        ms.activation = activation(m);
+        ms.activation = activations[m];
         ms.force = impl_->muscles->muscle(m).law.force(k.length, k.velocity, ms.activation);
         snap.muscles.push_back(std::move(ms));
     }
@@ -507,8 +529,131 @@ void Simulation::resetToInitialState() {
         setVelocity(i, s.velocities[i]);
     }
     for (size_t n = 0; n < s.synapses.size(); ++n)
-        setNeuronSynapse(static_cast<int>(n), s.synapses[n]);
+        impl_->muscles->setSynapse(impl_->state, static_cast<int>(n), s.synapses[n]);
     impl_->state.setTime(s.time);
+    forgetPast();
+    settleActivations();
+}
+
+int Simulation::neuronCount() const { return impl_->muscles->neuronCount(); }
+
+Eigen::VectorXd Simulation::neuronOutputs() const {
+    impl_->realize(SimTK::Stage::Velocity);
+    physiology::SensorReadings now;
+    physiology::NetworkState net;
+    impl_->muscles->evaluate(impl_->state, now, net);
+    return Eigen::Map<const Eigen::VectorXd>(net.output.data(), static_cast<Eigen::Index>(net.output.size()));
+}
+
+double Simulation::neuronOutput(int neuron) const {
+    if (neuron < 0 || neuron >= neuronCount())
+        throw std::out_of_range("neuronOutput: no neuron " + std::to_string(neuron));
+    return neuronOutputs()[neuron];
+}
+
+Eigen::VectorXd Simulation::neuronFeedback() const {
+    const int n = neuronCount();
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
+    if (!network().hasFeedback()) return f;
+    impl_->realize(SimTK::Stage::Velocity);
+    physiology::SensorReadings now;
+    physiology::NetworkState net;
+    impl_->muscles->evaluate(impl_->state, now, net);
+    for (int k = 0; k < n; ++k) f[k] = net.input[k] - neuronSynapse(k);
+    return f;
+}
+
+const physiology::NeuronNetwork& Simulation::network() const { return impl_->muscles->network(); }
+
+int Simulation::activationStateCount() const { return network().activationStateCount(); }
+
+double Simulation::activationState(int k) const {
+    if (k < 0 || k >= activationStateCount())
+        throw std::out_of_range("activationState: no state " + std::to_string(k));
+    return impl_->muscles->activationState(impl_->state, k);
+}
+
+void Simulation::setActivationState(int k, double value) {
+    if (k < 0 || k >= activationStateCount())
+        throw std::out_of_range("setActivationState: no state " + std::to_string(k));
+    forgetPast();
+    impl_->muscles->setActivationState(impl_->state, k, value);
+}
+
+Eigen::VectorXd Simulation::activationRates() const {
+    const int nz = activationStateCount();
+    Eigen::VectorXd r(nz);
+    if (nz == 0) return r;
+    impl_->realize(SimTK::Stage::Acceleration);
+    for (int k = 0; k < nz; ++k) r[k] = impl_->muscles->activationRate(impl_->state, k);
+    return r;
+}
+
+void Simulation::settleActivations() {
+    const int nz = activationStateCount();
+    if (nz == 0) return;
+    const physiology::NeuronNetwork& net = network();
+    physiology::SensorReadings now;
+    physiology::NetworkState out;
+    // An activation may feed back on itself with no delay: iterate to the fixed point.
+    for (int pass = 0; pass < 200; ++pass) {
+        impl_->realize(SimTK::Stage::Velocity);
+        impl_->muscles->evaluate(impl_->state, now, out);
+        double change = 0;
+        for (int k = 0; k < nz; ++k) {
+            const double a = out.output[net.activationStateNeuron(k)];
+            change = std::max(change, std::abs(a - activationState(k)));
+            impl_->muscles->setActivationState(impl_->state, k, a);
+        }
+        if (!(change > 1e-15)) break;
+    }
+}
+
+void Simulation::beginRun() {
+    Past& p = impl_->past;
+    if (p.line.channels() == 0) return;
+    if (p.active && !p.line.empty() && p.line.lastTime() == time()) return;  // a continued run
+    p.line.clear();
+    p.active = true;
+    impl_->realize(SimTK::Stage::Acceleration);
+    impl_->muscles->recordPast(impl_->state);  // evaluated with the present held constant
+}
+
+void Simulation::recordStep(const SimTK::State& s) {
+    Past& p = impl_->past;
+    if (!p.active || p.line.channels() == 0) return;
+    if (!p.line.empty() && !(s.getTime() > p.line.lastTime())) return;
+    impl_->system.realize(s, SimTK::Stage::Acceleration);
+    impl_->muscles->recordPast(s);
+}
+
+Eigen::VectorXd Simulation::delayedInputValues() const {
+    impl_->realize(SimTK::Stage::Velocity);
+    const std::vector<double> w = impl_->muscles->delayedInputValues(impl_->state);
+    return Eigen::Map<const Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size()));
+}
+
+void Simulation::setDelayedInputs(const Eigen::VectorXd* values) {
+    if (!values) {
+        impl_->muscles->setDelayedOverride(impl_->state, nullptr);
+        return;
+    }
+    if (values->size() != static_cast<Eigen::Index>(network().delayedInputs().size()))
+        throw std::invalid_argument("setDelayedInputs: one value per delayed input");
+    const std::vector<double> w(values->data(), values->data() + values->size());
+    impl_->muscles->setDelayedOverride(impl_->state, &w);
+}
+
+Eigen::VectorXd Simulation::delayedSourceValues() const {
+    impl_->realize(SimTK::Stage::Velocity);
+    physiology::SensorReadings now;
+    physiology::NetworkState out;
+    impl_->muscles->evaluate(impl_->state, now, out);
+    const auto& inputs = network().delayedInputs();
+    Eigen::VectorXd v(static_cast<Eigen::Index>(inputs.size()));
+    for (size_t k = 0; k < inputs.size(); ++k)
+        v[static_cast<Eigen::Index>(k)] = network().signal(inputs[k].source, now, out);
+    return v;
 }
 
 SimTK::MultibodySystem& Simulation::system() { return impl_->system; }
@@ -516,6 +661,9 @@ const SimTK::MultibodySystem& Simulation::system() const { return impl_->system;
 const SimTK::SimbodyMatterSubsystem& Simulation::matter() const { return impl_->matter; }
 SimTK::State& Simulation::state() { return impl_->state; }
 const SimTK::State& Simulation::state() const { return impl_->state; }
-void Simulation::setState(const SimTK::State& s) { impl_->state = s; }
+void Simulation::setState(const SimTK::State& s) {
+    forgetPast();
+    impl_->state = s;
+}
 
 }  // namespace sinew::dynamics

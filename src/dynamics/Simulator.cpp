@@ -123,6 +123,7 @@ Sample Simulator::sample(const Simulation& sim) {
         s.velocities[i] = sim.velocity(i);
     }
     sim.muscleForces(s.forces, s.activations);
+    s.outputs = sim.neuronOutputs();
     return s;
 }
 
@@ -155,6 +156,7 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         result.samples.push_back(sample(sim));
         if (onSample) onSample(result.samples.back());
     };
+    sim.beginRun();  // the past delayed feedback reads: the initial state held constant
     try {
         sim.system().realize(sim.state(), SimTK::Stage::Acceleration);
     } catch (const std::exception& e) {
@@ -174,6 +176,11 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
     // No body model needs steps this small; an integrator that wants them is failing (it
     // then throws, which ends the run as Failed) instead of creeping on for ever.
     integ->setMinimumStepSize(kMinimumStep);
+    const bool delays = sim.network().shortestDelay() > 0;
+    if (delays) {  // see the header: every step recorded, none longer than a delay
+        integ->setReturnEveryInternalStep(true);
+        integ->setMaximumStepSize(sim.network().shortestDelay());
+    }
     const double t0 = sim.time();
     const double tEnd = t0 + set.duration;
     try {
@@ -195,8 +202,14 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         try {
             while (integ->getTime() < t) {
                 const auto status = integ->stepTo(t);
+                if (delays) sim.recordStep(integ->getState());
                 if (status == SimTK::Integrator::EndOfSimulation) break;
-                if (status != SimTK::Integrator::ReachedStepLimit) continue;
+                // Returning after every step (delays), the checks below come every kStepLimit.
+                const bool checkpoint =
+                    status == SimTK::Integrator::ReachedStepLimit ||
+                    (delays && status == SimTK::Integrator::TimeHasAdvanced &&
+                     integ->getNumStepsTaken() % kStepLimit == 0);
+                if (!checkpoint) continue;
                 // Many internal steps without reaching the output time: a stiff or runaway
                 // motion. Look at where it got to, and honour the stop flag meanwhile.
                 if (!usable(integ->getAdvancedState()))

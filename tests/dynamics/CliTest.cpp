@@ -113,7 +113,7 @@ TEST(SimulateCli, CsvOutputParsesWithEveryColumn) {
     std::string error;
     ASSERT_TRUE(dynamics::readCsv(out, rec, &error)) << error;
     ASSERT_EQ(rec.rows.size(), 21u);
-    ASSERT_EQ(rec.columns.size(), 1u + 9 + 9 + 10 + 10);
+    ASSERT_EQ(rec.columns.size(), 1u + 9 + 9 + 10 + 10 + 10);
     EXPECT_EQ(rec.columns[0], "time");
     const int q1 = rec.column("link1rz"), u1 = rec.column("link1rz_velocity");
     const int f = rec.column("MuscleLink1A_force"), a = rec.column("MuscleLink1A_activation");

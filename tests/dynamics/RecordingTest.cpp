@@ -36,14 +36,16 @@ std::string tempPath(const std::string& name) {
 
 TEST(Recording, ColumnsInTheDocumentedOrder) {
     const auto cols = recordingColumns(threeLinkMuscles(0, 0, 0));
-    ASSERT_EQ(cols.size(), 1u + 9 + 9 + 10 + 10);
+    ASSERT_EQ(cols.size(), 1u + 9 + 9 + 10 + 10 + 10);
     EXPECT_EQ(cols[0], "time");
     EXPECT_EQ(cols[1], "base1tx");
     EXPECT_EQ(cols[9], "link3rz");
     EXPECT_EQ(cols[10], "base1tx_velocity");
     EXPECT_EQ(cols[19], "MuscleLink1A_force");
     EXPECT_EQ(cols[29], "MuscleLink1A_activation");
-    EXPECT_EQ(cols.back(), "MuscleLink23B_activation");
+    EXPECT_EQ(cols[38], "MuscleLink23B_activation");
+    EXPECT_EQ(cols[39], "NeuronLink1A_output");
+    EXPECT_EQ(cols.back(), "NeuronLink23B_output");
 }
 
 TEST(Recording, CsvRoundTripsExactly) {

@@ -13,7 +13,7 @@
 //    row per line (readers reshape by the column count, so line breaks are optional).
 // Columns, in order: time; every DOF position (column = DOF name, state order); every DOF
 // velocity (<dof>_velocity); every muscle force (<muscle>_force, N); every muscle
-// activation (<muscle>_activation).
+// activation (<muscle>_activation); every neuron output (<neuron>_output).
 #include <string>
 #include <vector>
 
@@ -35,7 +35,8 @@ std::vector<std::string> recordingColumns(const model::Model& model);
 Recording makeRecording(const model::Model& model, const std::vector<Sample>& samples);
 // The samples a Recording holds, for `model` (the inverse of makeRecording). Columns are
 // matched by name, ignoring case, so their order does not matter and extra columns are
-// ignored. False with a message when a column the model needs is missing, a value is not a
+// ignored; the neuron outputs may be missing (older recordings: then the samples have
+// none). False with a message when a column the model needs is missing, a value is not a
 // number or the times do not increase.
 bool samplesFromRecording(const model::Model& model, const Recording& rec,
                           std::vector<Sample>& out, std::string* error);

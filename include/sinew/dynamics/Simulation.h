@@ -3,7 +3,9 @@
 // (Pin for a rotation, Slider for a translation, chained through massless bodies), locked
 // DOFs folded into the fixed frames between them (a body with every DOF locked is welded),
 // gravity, and one force element for the Zajac muscles, each activated by its motor
-// neuron's output. Owns the MultibodySystem and the current State.
+// neuron's output (NeuronNetwork.h: constant and feedback synapses, activation dynamics).
+// Owns the MultibodySystem, the current State and, during runs, the past that delayed
+// feedback reads (outside a run the past is the present held constant).
 //
 // Locked DOFs are built in, not constrained: they cost nothing per step. Locking,
 // unlocking or moving a locked DOF rebuilds the Simbody system (well under a millisecond
@@ -15,6 +17,7 @@
 
 #include "sinew/dynamics/Snapshot.h"
 #include "sinew/model/Model.h"
+#include "sinew/physiology/NeuronNetwork.h"
 
 namespace SimTK {
 class MultibodySystem;
@@ -61,9 +64,41 @@ public:
     // --- Muscles and neurons (indices as in the Model) ---
     int muscleCount() const;
     double activation(int muscle) const;
-    // Sets the motor neuron's constant synapse; the activation is its saturated output.
+    // Sets the neuron's constant synapse (and settles the activation states, below).
     void setNeuronSynapse(int neuron, double value);
     double neuronSynapse(int neuron) const;
+    int neuronCount() const;
+    // Every neuron's output at the current state, in Model order.
+    Eigen::VectorXd neuronOutputs() const;
+    double neuronOutput(int neuron) const;
+    // What the feedback synapses add to each neuron's input now: the input less its
+    // constant synapse (before saturation), in Model order.
+    Eigen::VectorXd neuronFeedback() const;
+    const physiology::NeuronNetwork& network() const;
+
+    // --- Activation states: one per neuron with an ActivationTimeConstant, Model order ---
+    int activationStateCount() const;
+    double activationState(int state) const;
+    void setActivationState(int state, double value);  // as given: not settled
+    Eigen::VectorXd activationRates() const;           // da/dt of every activation state
+    // Sets every activation state to its neuron's output at the current state, so that a
+    // state edited outside a run starts with its activations at rest. Construction, a
+    // rebuild, setNeuronSynapse and resetToInitialState do it; setPosition and
+    // setVelocity do not (a linearisation moves positions alone).
+    void settleActivations();
+
+    // --- Delayed feedback ---
+    // The Simulator calls beginRun() before integrating: the past becomes the current
+    // state held constant, unless the run continues the last one (nothing was set since).
+    // Then recordStep() after every step the integrator accepts (s realised or not).
+    void beginRun();
+    void recordStep(const SimTK::State& s);
+    // For a linearisation: the values of the delayed inputs (NeuronNetwork::delayedInputs)
+    // at the current state, fixed values in their place (null: back to the past), and the
+    // present values of their sources (what those inputs will read a delay later).
+    Eigen::VectorXd delayedInputValues() const;
+    void setDelayedInputs(const Eigen::VectorXd* values);
+    Eigen::VectorXd delayedSourceValues() const;
     MuscleState muscleState(int muscle) const;
     // Every muscle's tension (N) and activation at the current state, in Model order.
     void muscleForces(Eigen::VectorXd& forces, Eigen::VectorXd& activations) const;
@@ -99,6 +134,7 @@ public:
 private:
     struct Impl;
     struct Setup;  // what a rebuild carries over: DOF values, locks, synapses, time
+    void forgetPast();
     Setup setup() const;
     void rebuild(const Setup& s);
     model::Model model_;

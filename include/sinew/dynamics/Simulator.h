@@ -1,7 +1,9 @@
 #pragma once
 // Forward simulation with error control (Runge-Kutta-Merson by default), sampled at a
 // fixed output interval. Stoppable from another thread; a blow-up ends the run with a
-// message and keeps the last good sample.
+// message and keeps the last good sample. With delayed feedback every accepted step is
+// recorded for the delays to read (Simulation::recordStep), and no step is longer than the
+// shortest delay, so a delayed value is always read from steps already taken.
 #include <atomic>
 #include <functional>
 #include <string>
@@ -19,6 +21,7 @@ struct Sample {
     Eigen::VectorXd velocities;   // all DOFs, state order
     Eigen::VectorXd forces;       // per muscle (N)
     Eigen::VectorXd activations;  // per muscle
+    Eigen::VectorXd outputs;      // per neuron
 };
 
 struct SimulationSettings {
