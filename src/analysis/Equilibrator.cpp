@@ -115,7 +115,7 @@ QuadraticProgram buildProblems(const dynamics::Simulation& sim,
         e.neuronIndex = mu.neuron;
         current[i] = ms.force;
         e.x = ms.force;
-        e.activation = kNaN;
+        e.activation = e.synapse = kNaN;
         if (mu.neuron >= 0) {
             const model::Neuron& n = m.neurons[mu.neuron];
             e.neuron = n.name;
@@ -325,11 +325,38 @@ EquilibrationResult equilibrate(dynamics::Simulation& sim, const EquilibrationOp
             v = act;
         }
     };
+    // Each motor neuron's constant synapse so its output is neuronValue: the value less its
+    // feedback at this state. Feedback between neurons makes that a fixed point.
+    const bool feedback = sim.network().hasFeedback();
+    result.feedback = feedback;
+    std::vector<double> constant(m.neurons.size(), kNaN);
     auto setSynapses = [&]() {
-        for (size_t n = 0; n < neuronValue.size(); ++n)
-            if (std::isfinite(neuronValue[n])) sim.setNeuronSynapse(static_cast<int>(n), neuronValue[n]);
+        for (int pass = 0; pass < 50; ++pass) {
+            const Eigen::VectorXd fb = sim.neuronFeedback();
+            for (size_t n = 0; n < neuronValue.size(); ++n) {
+                if (!std::isfinite(neuronValue[n])) continue;
+                constant[n] = neuronValue[n] - fb[static_cast<Eigen::Index>(n)];
+                sim.setNeuronSynapse(static_cast<int>(n), constant[n]);
+            }
+            if (!feedback) return;
+            const Eigen::VectorXd out = sim.neuronOutputs();
+            double worst = 0;
+            for (size_t n = 0; n < neuronValue.size(); ++n)
+                if (std::isfinite(neuronValue[n]))
+                    worst = std::max(worst, std::abs(out[static_cast<Eigen::Index>(n)] - neuronValue[n]) /
+                                                (1 + std::abs(neuronValue[n])));
+            if (worst < 1e-15) return;
+        }
     };
     computeActivations(true);
+    if (!options.apply) {  // what the synapses would be, the feedback evaluated as it is now
+        const Eigen::VectorXd fb = sim.neuronFeedback();
+        for (auto& e : result.muscles)
+            if (e.neuronIndex >= 0) {
+                e.feedback = fb[e.neuronIndex];
+                e.synapse = e.activation - e.feedback;
+            }
+    }
     result.status = EquilibrationStatus::Solved;
     result.message = "Solved: the muscles balance every unlocked degree of freedom.";
     if (options.apply) {
@@ -375,6 +402,12 @@ EquilibrationResult equilibrate(dynamics::Simulation& sim, const EquilibrationOp
             }
             amax = anew;
         }
+        const Eigen::VectorXd fb = sim.neuronFeedback();
+        for (auto& e : result.muscles) {
+            if (e.neuronIndex < 0) continue;
+            e.synapse = sim.neuronSynapse(e.neuronIndex);
+            e.feedback = fb[e.neuronIndex];
+        }
         Eigen::VectorXd x(nm);
         for (int i = 0; i < nm; ++i) x[i] = result.muscles[i].x;
         result.f = qp.objective(x);
@@ -397,8 +430,9 @@ bool writeEquilibrium(const EquilibrationResult& result, io::Document& doc) {
     bool ok = true;
     // In muscle order, like the Simulation: a neuron shared by muscles keeps the last value.
     for (const auto& e : result.muscles) {
-        if (e.neuron.empty() || !std::isfinite(e.activation)) continue;
-        ok = model::setNeuronSynapse(doc, e.neuron, e.activation) && ok;
+        const double value = std::isfinite(e.synapse) ? e.synapse : e.activation;
+        if (e.neuron.empty() || !std::isfinite(value)) continue;
+        ok = model::setNeuronSynapse(doc, e.neuron, value) && ok;
     }
     return ok;
 }

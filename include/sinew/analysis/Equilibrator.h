@@ -7,7 +7,9 @@
 // everything but the muscles, and Q, c, LB, UB from the EquilibrationType and each motor
 // neuron's EqQCost, EqCCost and EqBounds (converted from neuron output to force by the
 // muscle's own force law at the current state). On success every motor neuron's constant
-// synapse is set so its muscle makes exactly x_i.
+// synapse is set so its muscle makes exactly x_i: its output there (the constant synapse
+// plus its feedback synapses evaluated at the equilibrium, the past held constant) is the
+// activation that makes x_i, so the posture stays an equilibrium with the loop closed.
 #include <Eigen/Core>
 #include <optional>
 #include <string>
@@ -54,7 +56,11 @@ struct MuscleEquilibrium {
     double q = 0;            // Q's diagonal entry
     double c = 0, lb = 0, ub = 0;  // force units (N)
     double x = 0;            // the force found (N); the current force when not solved
-    double activation = 0;   // the synapse that makes x (neuron output); NaN when unset
+    double activation = 0;   // the neuron output that makes x; NaN when unset
+    // The constant synapse that gives that output with the feedback evaluated at the
+    // equilibrium (= activation without feedback); NaN when unset.
+    double synapse = 0;
+    double feedback = 0;     // what the feedback synapses add there (neuron output)
     bool outsideOutputBounds = false;  // the neuron saturates: the muscle will not make x
 };
 
@@ -81,6 +87,7 @@ struct EquilibrationResult {
     std::vector<std::string> warnings;
     int iterations = 0;     // Ipopt iterations
     bool polished = false;  // the active-set polish certified the optimum
+    bool feedback = false;  // the model has feedback synapses (the log shows them)
     std::string ipoptStatus;
     double seconds = 0;     // wall time of equilibrate()
     bool solved() const { return status == EquilibrationStatus::Solved; }
