@@ -137,6 +137,7 @@ std::string formatStability(const StabilityReport& r) {
                "\n";
     }
     out += kUnderscores + "\n";
+    if (!r.method.empty()) out += "Modes: " + r.method + "\n";
     for (const auto& w : r.warnings) out += "WARNING: " + w + "\n";
     return out;
 }
@@ -184,6 +185,14 @@ nlohmann::json toJson(const StabilityReport& r) {
                          {"natural_frequency", number(m.naturalFrequency)}});
     j["modes"] = modes;
     j["dofs"] = r.dofs;
+    j["activation_states"] = r.activationStates;
+    j["method"] = r.method;
+    nlohmann::json delays = nlohmann::json::array();
+    for (const auto& d : r.delayed) delays.push_back(number(d.delay));
+    j["delays"] = delays;
+    j["discretisation_nodes"] = r.nodes;
+    j["max_relative_residual"] = number(r.maxResidual);
+    j["converged"] = r.converged;
     j["at_equilibrium"] = r.atEquilibrium;
     j["max_acceleration"] = number(r.maxAcceleration);
     j["tolerance"] = number(r.tolerance);
@@ -220,6 +229,8 @@ nlohmann::json toJson(const EquilibrationResult& result, const StabilityReport* 
                            {"ub", number(m.ub)},
                            {"x", number(m.x)},
                            {"activation", number(m.activation)},
+                           {"synapse", number(m.synapse)},
+                           {"feedback", number(m.feedback)},
                            {"outside_output_bounds", m.outsideOutputBounds}});
     j["muscles"] = muscles;
     j["f"] = number(result.f);

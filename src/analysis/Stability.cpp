@@ -88,38 +88,92 @@ StabilityReport classifyEigenvalues(const Eigen::VectorXcd& eigenvalues,
     return r;
 }
 
-Eigen::MatrixXd linearize(dynamics::Simulation& sim, const StabilityOptions& options) {
+LinearDelaySystem linearize(dynamics::Simulation& sim, const StabilityOptions& options,
+                            std::vector<std::string>* warnings) {
     const std::vector<int> dofs = sim.unlockedDofs();
     const int n = static_cast<int>(dofs.size());
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
-    if (n == 0) return A;
-    A.topRightCorner(n, n).setIdentity();  // dq/dt = u (one Pin or Slider per DOF)
-    Eigen::VectorXd q0(n), u0(n);
+    const int nz = sim.activationStateCount();
+    const int dim = 2 * n + nz;
+    LinearDelaySystem sys;
+    sys.A0 = Eigen::MatrixXd::Zero(dim, dim);
+    if (dim == 0) return sys;
+    sys.A0.block(0, n, n, n).setIdentity();  // dq/dt = u (one Pin or Slider per DOF)
+    // The delayed inputs are held at their values here while the state moves (their effect
+    // comes a delay later, through their sources).
+    const auto& inputs = sim.network().delayedInputs();
+    const int m = static_cast<int>(inputs.size());
+    const Eigen::VectorXd w0 = sim.delayedInputValues();
+    if (m > 0) sim.setDelayedInputs(&w0);
+    Eigen::VectorXd x0(dim);
     for (int k = 0; k < n; ++k) {
-        q0[k] = sim.position(dofs[k]);
-        u0[k] = sim.velocity(dofs[k]);
+        x0[k] = sim.position(dofs[k]);
+        x0[n + k] = sim.velocity(dofs[k]);
     }
-    // d(udot)/dq_j and d(udot)/du_j by central differences. The step actually taken is
-    // (x + h) - (x - h) as represented, so the quotient has no representation error.
-    for (int j = 0; j < n; ++j) {
-        for (int which = 0; which < 2; ++which) {
-            const bool position = which == 0;
-            const double x = position ? q0[j] : u0[j];
-            const double h = options.relativeStep * std::max(1.0, std::abs(x));
-            const double xp = x + h, xm = x - h;
-            auto set = [&](double v) {
-                if (position) sim.setPosition(dofs[j], v);
-                else sim.setVelocity(dofs[j], v);
-            };
-            set(xp);
-            const Eigen::VectorXd ap = unlockedAccelerations(sim, dofs);
-            set(xm);
-            const Eigen::VectorXd am = unlockedAccelerations(sim, dofs);
-            set(x);
-            A.block(n, (position ? 0 : n) + j, n, 1) = (ap - am) / (xp - xm);
+    for (int k = 0; k < nz; ++k) x0[2 * n + k] = sim.activationState(k);
+    auto set = [&](int j, double v) {
+        if (j < n) sim.setPosition(dofs[j], v);
+        else if (j < 2 * n) sim.setVelocity(dofs[j - n], v);
+        else sim.setActivationState(j - 2 * n, v);
+    };
+    // The rates of u and a (dq/dt = u is exact).
+    auto rates = [&]() {
+        Eigen::VectorXd f(n + nz);
+        f.head(n) = unlockedAccelerations(sim, dofs);
+        if (nz > 0) f.tail(nz) = sim.activationRates();
+        return f;
+    };
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(m, dim);  // d(delayed sources)/dx
+    // By central differences. The step actually taken is (x + h) - (x - h) as represented,
+    // so the quotient has no representation error.
+    for (int j = 0; j < dim; ++j) {
+        const double x = x0[j];
+        const double h = options.relativeStep * std::max(1.0, std::abs(x));
+        const double xp = x + h, xm = x - h;
+        set(j, xp);
+        const Eigen::VectorXd fp = rates();
+        const Eigen::VectorXd sp = m > 0 ? sim.delayedSourceValues() : Eigen::VectorXd();
+        set(j, xm);
+        const Eigen::VectorXd fm = rates();
+        const Eigen::VectorXd sm = m > 0 ? sim.delayedSourceValues() : Eigen::VectorXd();
+        set(j, x);
+        sys.A0.block(n, j, n + nz, 1) = (fp - fm) / (xp - xm);
+        if (m > 0) C.col(j) = (sp - sm) / (xp - xm);
+    }
+    // d(udot, adot)/dw_k, and whether a source depends on the delayed inputs itself.
+    Eigen::MatrixXd B = Eigen::MatrixXd::Zero(dim, m);
+    double coupling = 0;
+    for (int k = 0; k < m; ++k) {
+        const double h = options.relativeStep * std::max(1.0, std::abs(w0[k]));
+        Eigen::VectorXd w = w0;
+        w[k] = w0[k] + h;
+        const double wp = w[k];
+        sim.setDelayedInputs(&w);
+        const Eigen::VectorXd fp = rates(), sp = sim.delayedSourceValues();
+        w[k] = w0[k] - h;
+        const double wm = w[k];
+        sim.setDelayedInputs(&w);
+        const Eigen::VectorXd fm = rates(), sm = sim.delayedSourceValues();
+        B.block(n, k, n + nz, 1) = (fp - fm) / (wp - wm);
+        coupling = std::max(coupling, ((sp - sm) / (wp - wm)).cwiseAbs().maxCoeff());
+    }
+    if (m > 0) sim.setDelayedInputs(nullptr);
+    if (coupling > 1e-6 && warnings)
+        warnings->push_back(
+            "A delayed synapse reads a value (a neuron's output, or a muscle's force or "
+            "activation without ActivationTimeConstant) that itself depends on delayed inputs; "
+            "the stability analysis leaves that dependence out, so its modes are approximate.");
+    // Grouped by delay: A_tau = sum over the inputs with that delay of B_k C_k.
+    for (int k = 0; k < m; ++k) {
+        const double tau = inputs[k].delay;
+        auto it = std::find_if(sys.delayed.begin(), sys.delayed.end(),
+                               [&](const DelayTerm& t) { return t.delay == tau; });
+        if (it == sys.delayed.end()) {
+            sys.delayed.push_back({tau, Eigen::MatrixXd::Zero(dim, dim)});
+            it = sys.delayed.end() - 1;
         }
+        it->A += B.col(k) * C.row(k);
     }
-    return A;
+    return sys;
 }
 
 namespace {
@@ -128,17 +182,46 @@ StabilityReport linearizeAndClassify(dynamics::Simulation& sim, const StabilityO
     const std::vector<int> dofs = sim.unlockedDofs();
     const Eigen::VectorXd a = unlockedAccelerations(sim, dofs);
     const double maxAcc = a.size() ? a.cwiseAbs().maxCoeff() : 0.0;
-    const Eigen::MatrixXd A = linearize(sim, options);
+    std::vector<std::string> warnings;
+    const LinearDelaySystem sys = linearize(sim, options, &warnings);
+    const Eigen::MatrixXd& A = sys.A0;
     Eigen::VectorXcd lambda(0);
-    if (A.rows() > 0) {
+    DelayEigenResult roots;
+    if (!sys.delayed.empty()) {
+        roots = rightmostEigenvalues(sys, options.delay);
+        lambda = roots.eigenvalues;
+    } else if (A.rows() > 0) {
         Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
         if (es.info() == Eigen::Success) lambda = es.eigenvalues();
     }
     StabilityReport r = classifyEigenvalues(lambda, options);
     r.A = A;
+    r.delayed = sys.delayed;
     for (int d : dofs) r.dofs.push_back(sim.dofName(d));
+    for (int k = 0; k < sim.activationStateCount(); ++k)
+        r.activationStates.push_back(
+            sim.model().neurons[sim.network().activationStateNeuron(k)].name);
     r.maxAcceleration = maxAcc;
     r.atEquilibrium = maxAcc <= options.equilibriumTolerance;
+    if (!sys.delayed.empty()) {
+        std::ostringstream m;
+        m << roots.method << ". Shown: the " << options.delay.count
+          << " rightmost roots and every one with real part above "
+          << -options.delay.cutoffPerDelay / sys.longestDelay() << " 1/s (-"
+          << options.delay.cutoffPerDelay << " / the longest delay).";
+        r.method = m.str();
+        r.nodes = roots.nodes;
+        r.maxResidual = roots.maxResidual;
+        r.converged = roots.converged;
+        if (!roots.converged)
+            r.warnings.push_back("The delay equation's roots did not converge (the "
+                                 "discretisations disagree): the table may miss modes.");
+    } else if (sim.network().hasFeedback() || !r.activationStates.empty()) {
+        r.method = "eigenvalues of the state matrix (positions, velocities" +
+                   std::string(r.activationStates.empty() ? "" : ", activations") +
+                   "; the feedback has no delay)";
+    }
+    r.warnings.insert(r.warnings.end(), warnings.begin(), warnings.end());
     if (dofs.empty()) r.warnings.push_back("Every degree of freedom is locked: no modes.");
     if (A.rows() > 0 && lambda.size() == 0)
         r.warnings.push_back("The eigenvalue solver did not converge.");
@@ -160,6 +243,8 @@ StabilityReport analyzeStability(dynamics::Simulation& sim, const StabilityOptio
         q.push_back(sim.position(d));
         u.push_back(sim.velocity(d));
     }
+    std::vector<double> z;
+    for (int k = 0; k < sim.activationStateCount(); ++k) z.push_back(sim.activationState(k));
     try {
         return linearizeAndClassify(sim, options);
     } catch (const std::exception& e) {
@@ -168,6 +253,8 @@ StabilityReport analyzeStability(dynamics::Simulation& sim, const StabilityOptio
             sim.setPosition(d, q[d]);
             sim.setVelocity(d, u[d]);
         }
+        for (size_t k = 0; k < z.size(); ++k) sim.setActivationState(static_cast<int>(k), z[k]);
+        sim.setDelayedInputs(nullptr);
         StabilityReport r;
         for (int d : sim.unlockedDofs()) r.dofs.push_back(sim.dofName(d));
         r.atEquilibrium = false;

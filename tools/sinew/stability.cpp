@@ -1,7 +1,8 @@
 // sinew stability FILE [--set DOF=VALUE ...] [--json]
 // The stability analysis alone, at the state as the file (and --set) give it: the
-// linearised modes of the unlocked DOFs with the neuron outputs held. Warns when the
-// state is not an equilibrium: then the modes are no stability verdict.
+// linearised modes of the unlocked DOFs (and activation states) with the neurons' feedback
+// in the loop; with delayed feedback, the rightmost roots of the delay equation. Warns
+// when the state is not an equilibrium: then the modes are no stability verdict.
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -42,8 +43,11 @@ std::function<int()> setup(CLI::App& app) {
     auto opts = std::make_shared<StabilityOptions>();
     auto* cmd = app.add_subcommand(
         "stability",
-        "Linearise the unlocked DOFs at the state as it is (neuron outputs held) and classify "
-        "the eigenvalues (RBM, POM, SNM, SOM, UNM, UOM); warns away from equilibrium");
+        "Linearise the unlocked DOFs at the state as it is, the neurons' feedback included, and "
+        "classify the eigenvalues (RBM, POM, SNM, SOM, UNM, UOM); with delayed feedback the 20 "
+        "rightmost roots of the delay equation and every one with Re > -1/(longest delay); "
+        "warns away "
+        "from equilibrium");
     cmd->add_option("FILE", opts->file, "body file (.nmcb)")->required();
     cmd->add_option("--set", opts->sets,
                     "DOF=VALUE: set a DOF position first (radians, or 20deg); repeatable");

@@ -1,8 +1,13 @@
 #pragma once
-// Stability of a Simulation's current state: the state equations of the unlocked DOFs
-// (x = positions then velocities of the unlocked DOFs, neuron outputs held) linearised
-// by central differences on Simbody's accelerations, their eigenvalues, and each
-// eigenvalue (or conjugate pair) classified the way the seed's log does:
+// Stability of a Simulation's current state: the state equations (x = positions then
+// velocities of the unlocked DOFs, then the activation states of neurons with activation
+// dynamics) linearised by central differences on Simbody's accelerations, with the
+// neurons' feedback in it: instantaneous feedback in A, each delayed input w_k = s_k(x(t -
+// tau_k)) through dx/dt/dw_k times ds_k/dx, grouped by delay into
+//   dx/dt = A x(t) + sum_k A_k x(t - tau_k).
+// Without delays the modes are A's eigenvalues; with them, the rightmost roots of the delay
+// equation (DelayEigenvalues.h). Each eigenvalue (or conjugate pair) is classified the way
+// the seed's log does:
 //   RBM rigid-body mode (zero), POM pure oscillatory pair (imaginary),
 //   SNM / UNM stable / unstable non-oscillatory (real), SOM / UOM stable / unstable
 //   oscillatory pair (complex).
@@ -11,6 +16,8 @@
 #include <complex>
 #include <string>
 #include <vector>
+
+#include "sinew/analysis/DelayEigenvalues.h"
 
 namespace sinew::dynamics {
 class Simulation;
@@ -43,11 +50,21 @@ struct StabilityOptions {
     double absoluteTolerance = 1e-8;
     // The state is "an equilibrium" when every unlocked |acceleration| is at most this.
     double equilibriumTolerance = 1e-6;
+    // With delays: which roots (DelayEigenOptions: the 20 rightmost and every one with
+    // Re > -1 / the longest delay).
+    DelayEigenOptions delay;
 };
 
 struct StabilityReport {
     std::vector<std::string> dofs;  // the unlocked DOFs, state order (x = [q; u] of these)
-    Eigen::MatrixXd A;              // 2n x 2n: dx/dt = A (x - x_eq)
+    std::vector<std::string> activationStates;  // their neurons (x = [q; u; a])
+    Eigen::MatrixXd A;              // dx/dt = A (x - x_eq) + sum delayed[k].A (x(t - tau_k) - x_eq)
+    std::vector<DelayTerm> delayed;  // one per distinct delay; empty without delayed feedback
+    // How the modes were found; empty for a model without feedback (the seed's log).
+    std::string method;
+    int nodes = 0;             // the delay equation's discretisation (0: none)
+    double maxResidual = 0;    // the largest relative residual of a reported root
+    bool converged = true;     // the delay equation's roots passed their convergence check
     std::vector<Mode> modes;        // every eigenvalue, the seed's order (see sortModes)
     // Counts as in the log's header: RBM, SNM, UNM per eigenvalue; POM, SOM, UOM per pair.
     std::array<int, kModeTypeCount> counts{};
@@ -66,11 +83,17 @@ struct StabilityReport {
 StabilityReport classifyEigenvalues(const Eigen::VectorXcd& eigenvalues,
                                     const StabilityOptions& options = {});
 
-// The linearisation alone (2n x 2n); sim is restored to its state afterwards.
-Eigen::MatrixXd linearize(dynamics::Simulation& sim, const StabilityOptions& options = {});
+// The linearisation alone: A (2n + activation states square) and the delayed terms; sim is
+// restored to its state afterwards. warnings (optional) gets what the linearisation leaves
+// out: a delayed input whose source itself depends on delayed inputs (a neuron's output,
+// a muscle's force or activation without activation dynamics, read with a delay by a
+// neuron that has delayed synapses) is linearised with that dependence dropped.
+LinearDelaySystem linearize(dynamics::Simulation& sim, const StabilityOptions& options = {},
+                            std::vector<std::string>* warnings = nullptr);
 
-// Linearise, take the eigenvalues (Eigen::EigenSolver), classify. Warns when the state is
-// not an equilibrium (the linearisation of a moving state is no stability verdict).
+// Linearise, take the eigenvalues (Eigen::EigenSolver) or the delay equation's rightmost
+// roots, classify. Warns when the state is not an equilibrium (the linearisation of a
+// moving state is no stability verdict).
 StabilityReport analyzeStability(dynamics::Simulation& sim, const StabilityOptions& options = {});
 
 }  // namespace sinew::analysis
