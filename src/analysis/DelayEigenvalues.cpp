@@ -116,7 +116,8 @@ std::vector<Complex> rootsAt(const LinearDelaySystem& sys, int N, const DelayEig
         if (std::abs(lambda.imag()) <= 1e-10 * (1 + std::abs(lambda))) lambda.imag(0);
         if (lambda.imag() < 0) continue;
         if (characteristicResidual(sys, lambda) > o.residualTolerance) continue;
-        if (std::any_of(found.begin(), found.end(), [&](Complex f) { return same(f, lambda, 1e-8); }))
+        if (std::any_of(found.begin(), found.end(),
+                        [&](Complex f) { return same(f, lambda, 1e-8); }))
             continue;
         found.push_back(lambda);
     }

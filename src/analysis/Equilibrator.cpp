@@ -345,8 +345,9 @@ EquilibrationResult solveAndApply(dynamics::Simulation& sim, const Equilibration
             double worst = 0;
             for (size_t n = 0; n < neuronValue.size(); ++n)
                 if (std::isfinite(neuronValue[n]))
-                    worst = std::max(worst, std::abs(out[static_cast<Eigen::Index>(n)] - neuronValue[n]) /
-                                                (1 + std::abs(neuronValue[n])));
+                    worst = std::max(worst,
+                                     std::abs(out[static_cast<Eigen::Index>(n)] - neuronValue[n]) /
+                                         (1 + std::abs(neuronValue[n])));
             if (worst < 1e-15) return;
         }
     };

@@ -214,8 +214,9 @@ StabilityReport linearizeAndClassify(dynamics::Simulation& sim, const StabilityO
         r.maxResidual = roots.maxResidual;
         r.converged = roots.converged;
         if (!roots.converged)
-            r.warnings.push_back("The delay equation's roots did not converge (the "
-                                 "discretisations disagree): the table may miss modes.");
+            r.warnings.push_back(
+                "The delay equation's roots did not converge (the "
+                "discretisations disagree): the table may miss modes.");
     } else if (sim.network().hasFeedback() || !r.activationStates.empty()) {
         r.method = "eigenvalues of the state matrix (positions, velocities" +
                    std::string(r.activationStates.empty() ? "" : ", activations") +

@@ -60,8 +60,8 @@ double DelayLine::value(int c, double t) const {
     if (n == 0 || c < 0 || c >= channels_) return std::nan("");
     if (!(t > times_.front())) return data_[2 * c];
     if (!(t < times_.back())) return data_[(n - 1) * w + 2 * c];
-    const size_t b = static_cast<size_t>(std::upper_bound(times_.begin(), times_.end(), t) -
-                                         times_.begin());
+    const size_t b =
+        static_cast<size_t>(std::upper_bound(times_.begin(), times_.end(), t) - times_.begin());
     const size_t a = b - 1;
     const double ta = times_[a], h = times_[b] - ta, s = (t - ta) / h;
     const double fa = data_[a * w + 2 * c], ra = data_[a * w + 2 * c + 1];

@@ -107,7 +107,8 @@ void MuscleForces::readSensors(const State& s, std::vector<BodyMotion>& motions,
     now.dofVelocity.resize(dofs_.size());
     for (size_t i = 0; i < dofs_.size(); ++i) {
         const DofSensor& d = dofs_[i];
-        now.dofPosition[i] = d.locked ? d.lockedPosition : matter_.getMobilizedBody(d.mobod).getOneQ(s, 0);
+        now.dofPosition[i] =
+            d.locked ? d.lockedPosition : matter_.getMobilizedBody(d.mobod).getOneQ(s, 0);
         now.dofVelocity[i] = d.locked ? 0.0 : matter_.getMobilizedBody(d.mobod).getOneU(s, 0);
     }
     const size_t nm = muscles_.size();
@@ -171,12 +172,10 @@ std::vector<double> MuscleForces::delayedInputValues(const State& s) const {
     std::vector<double> w(inputs.size());
     const SimTK::Vector& fixed = overrideValues(s);
     for (size_t k = 0; k < inputs.size(); ++k) {
-        if (fixed.size() == static_cast<int>(inputs.size()))
-            w[k] = fixed[static_cast<int>(k)];
+        if (fixed.size() == static_cast<int>(inputs.size())) w[k] = fixed[static_cast<int>(k)];
         else if (past_ && past_->active && !past_->line.empty())
             w[k] = past_->line.value(inputs[k].channel, s.getTime() - inputs[k].delay);
-        else
-            w[k] = network_.signal(inputs[k].source, now, net);
+        else w[k] = network_.signal(inputs[k].source, now, net);
     }
     return w;
 }
@@ -198,19 +197,23 @@ void MuscleForces::recordPast(const State& s) const {
         switch (sig.kind) {
             case model::SignalKind::DofPosition: rates[c] = now.dofVelocity[i]; break;
             case model::SignalKind::DofVelocity:
-                rates[c] = dofs_[i].locked ? 0.0 : matter_.getMobilizedBody(dofs_[i].mobod).getOneUDot(s, 0);
+                rates[c] = dofs_[i].locked
+                               ? 0.0
+                               : matter_.getMobilizedBody(dofs_[i].mobod).getOneUDot(s, 0);
                 break;
             case model::SignalKind::MuscleLength: rates[c] = now.muscleVelocity[i]; break;
             case model::SignalKind::MuscleFiberLength: {
                 const auto& p = muscles_[i].law.parameters();
-                rates[c] = now.muscleVelocity[i] / (std::cos(p.pennationAngle) * p.optimalFiberLength);
+                rates[c] =
+                    now.muscleVelocity[i] / (std::cos(p.pennationAngle) * p.optimalFiberLength);
                 break;
             }
             case model::SignalKind::MuscleActivation: {
                 const int n = network_.neuronOf(sig.index);
                 const int z = n >= 0 ? network_.activationStateOf(n) : -1;
-                rates[c] = n < 0 ? 0.0
-                           : z >= 0 ? (net.output[n] - net.activation[n]) / network_.activationTimeConstant(n)
+                rates[c] = n < 0    ? 0.0
+                           : z >= 0 ? (net.output[n] - net.activation[n]) /
+                                          network_.activationTimeConstant(n)
                                     : unknown;
                 break;
             }
@@ -283,7 +286,8 @@ void MuscleForces::calcForce(const State& s, SimTK::Vector_<SpatialVec>& bodyFor
         SimTK::Vector& zdot = forces_.updZDot(s);
         for (int k = 0; k < nz; ++k) {
             const int n = network_.activationStateNeuron(k);
-            zdot[states_ + k] = (net.output[n] - net.activation[n]) / network_.activationTimeConstant(n);
+            zdot[states_ + k] =
+                (net.output[n] - net.activation[n]) / network_.activationTimeConstant(n);
         }
     }
 }

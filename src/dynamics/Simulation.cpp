@@ -247,10 +247,10 @@ Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
                 throw ModelError(mu.line, "muscle '" + mu.name + "': missing curve");
             return m.splines[i].curve;
         };
-        MuscleModel mm{{},
-                       physiology::ZajacMuscle(mu.params, spline(mu.activeForceLength),
-                                               spline(mu.passiveForceLength),
-                                               spline(mu.forceVelocity))};
+        MuscleModel mm{
+            {},
+            physiology::ZajacMuscle(mu.params, spline(mu.activeForceLength),
+                                    spline(mu.passiveForceLength), spline(mu.forceVelocity))};
         if (mu.path.size() < 2)
             throw ModelError(mu.line, "muscle '" + mu.name + "': a path needs two points");
         for (const auto& p : mu.path)
@@ -294,7 +294,8 @@ Simulation::Setup Simulation::setup() const {
         s.locked.push_back(isLocked(i));
     }
     for (int n = 0; n < impl_->muscles->neuronCount(); ++n) s.synapses.push_back(neuronSynapse(n));
-    for (int k = 0; k < activationStateCount(); ++k) s.activationStates.push_back(activationState(k));
+    for (int k = 0; k < activationStateCount(); ++k)
+        s.activationStates.push_back(activationState(k));
     s.time = time();
     return s;
 }
@@ -561,7 +562,8 @@ Eigen::VectorXd Simulation::neuronOutputs() const {
     physiology::SensorReadings now;
     physiology::NetworkState net;
     impl_->muscles->evaluate(impl_->state, now, net);
-    return Eigen::Map<const Eigen::VectorXd>(net.output.data(), static_cast<Eigen::Index>(net.output.size()));
+    return Eigen::Map<const Eigen::VectorXd>(net.output.data(),
+                                             static_cast<Eigen::Index>(net.output.size()));
 }
 
 double Simulation::neuronOutput(int neuron) const {

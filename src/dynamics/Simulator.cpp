@@ -239,10 +239,9 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
                 if (delays) sim.recordStep(integ->getState());
                 if (status == SimTK::Integrator::EndOfSimulation) break;
                 // Returning after every step (delays), the checks below come every kStepLimit.
-                const bool checkpoint =
-                    status == SimTK::Integrator::ReachedStepLimit ||
-                    (delays && status == SimTK::Integrator::TimeHasAdvanced &&
-                     integ->getNumStepsTaken() % kStepLimit == 0);
+                const bool checkpoint = status == SimTK::Integrator::ReachedStepLimit ||
+                                        (delays && status == SimTK::Integrator::TimeHasAdvanced &&
+                                         integ->getNumStepsTaken() % kStepLimit == 0);
                 if (!checkpoint) continue;
                 // Many internal steps without reaching the output time: a stiff or runaway
                 // motion. Look at where it got to, and honour the stop flag meanwhile.

@@ -594,13 +594,14 @@ private:
                 if (*kind == "treevalue") {
                     const std::string path = io::nameOf(s);
                     if (path.empty()) {
-                        error(s, where(s) + ": a treevalue synapse names what it reads in its "
-                                            "Name attribute, e.g. Name=\"dof:link1rz.position\"");
+                        error(s, where(s) +
+                                     ": a treevalue synapse names what it reads in its "
+                                     "Name attribute, e.g. Name=\"dof:link1rz.position\"");
                         continue;
                     }
-                    pendingFeedback_.push_back({static_cast<int>(model_.neurons.size()), s,
-                                                FeedbackSynapse{path, {}, v[0], v[1],
-                                                                s->GetLineNum()}});
+                    pendingFeedback_.push_back(
+                        {static_cast<int>(model_.neurons.size()), s,
+                         FeedbackSynapse{path, {}, v[0], v[1], s->GetLineNum()}});
                     continue;
                 }
                 if (v.empty()) {

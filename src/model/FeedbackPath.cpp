@@ -39,8 +39,9 @@ Object objectOf(SignalKind k) {
 }
 
 const std::vector<Quantity>& quantitiesOf(Object o) {
-    return o == Object::Dof ? kDofQuantities
-                            : o == Object::Muscle ? kMuscleQuantities : kNeuronQuantities;
+    return o == Object::Dof      ? kDofQuantities
+           : o == Object::Muscle ? kMuscleQuantities
+                                 : kNeuronQuantities;
 }
 
 const char* objectWord(Object o) {
@@ -92,8 +93,9 @@ int findObject(const Model& m, Object o, const std::string& name, std::string* e
 std::optional<SignalKind> shortQuantity(Object o, const std::string& q, std::string* error) {
     for (const auto& x : quantitiesOf(o))
         if (io::equalsIgnoreCase(x.shortName, q)) return x.kind;
-    if (error) *error = std::string("a ") + objectWord(o) + " has no quantity '" + q +
-                        "' (" + quantityList(o) + ")";
+    if (error)
+        *error = std::string("a ") + objectWord(o) + " has no quantity '" + q + "' (" +
+                 quantityList(o) + ")";
     return std::nullopt;
 }
 
@@ -110,8 +112,7 @@ std::optional<Signal> resolveShort(const Model& m, const std::string& path, std:
     }
     const size_t dot = rest.rfind('.');
     if (dot == std::string::npos || dot == 0) {
-        if (error)
-            *error = "expected " + kind + ":NAME.QUANTITY with QUANTITY " + quantityList(o);
+        if (error) *error = "expected " + kind + ":NAME.QUANTITY with QUANTITY " + quantityList(o);
         return std::nullopt;
     }
     const auto q = shortQuantity(o, rest.substr(dot + 1), error);
@@ -166,8 +167,9 @@ bool splitTree(const std::string& path, std::vector<Segment>& out, std::string* 
             const size_t eq = inside.find('=');
             if (eq == std::string::npos) {
                 if (inside.empty() || !std::all_of(inside.begin(), inside.end(), ::isdigit)) {
-                    if (error) *error = "[" + inside + "] after " + s.tag +
-                                        " is neither ['Name=...'] nor an index";
+                    if (error)
+                        *error = "[" + inside + "] after " + s.tag +
+                                 " is neither ['Name=...'] nor an index";
                     return false;
                 }
                 s.index = std::stoi(inside.substr(0, 6));
@@ -233,8 +235,10 @@ std::optional<Signal> resolveTree(const Model& m, const std::string& path, std::
             return fail("the degree of freedom '" + m.dof(ref).name + "' belongs to body '" +
                         m.bodies[ref.body].name + "', not '" + m.bodies[b].name + "'");
         if (!is(4, "State"))
-            return fail("a degree of freedom's tree path ends in State (the position) or "
-                        "State[1] (the velocity), not " + seg[4].tag);
+            return fail(
+                "a degree of freedom's tree path ends in State (the position) or "
+                "State[1] (the velocity), not " +
+                seg[4].tag);
         if (seg[4].index > 1)
             return fail("State[" + std::to_string(seg[4].index) +
                         "]: State holds 2 numbers, [0] the position and [1] the velocity");
@@ -245,8 +249,8 @@ std::optional<Signal> resolveTree(const Model& m, const std::string& path, std::
         const char* element = o == Object::Muscle ? "Muscle" : "Neuron";
         if (!is(1, section)) continue;
         if (!is(2, element) || seg.size() != 4)
-            return fail(std::string("expected ...") + section + "." + element + "['Name=" +
-                        (o == Object::Muscle ? "M'].Length" : "N'].Output"));
+            return fail(std::string("expected ...") + section + "." + element +
+                        "['Name=" + (o == Object::Muscle ? "M'].Length" : "N'].Output"));
         const std::string name = named(2);
         if (name.empty()) return std::nullopt;
         const int i = findObject(m, o, name, error);
@@ -275,8 +279,7 @@ std::optional<Signal> resolveFeedbackPath(const Model& model, const std::string&
     if (p.empty()) why = "the path is empty";
     else if (p.find(':') != std::string::npos && p.find('[') == std::string::npos)
         s = resolveShort(model, p, &why);
-    else
-        s = resolveTree(model, p, &why);
+    else s = resolveTree(model, p, &why);
     if (s) return s;
     if (error) {
         *error = "cannot read the source '" + p + "': " + why;

@@ -27,13 +27,15 @@ NeuronNetwork::NeuronNetwork(const model::Model& m) {
             hasFeedback_ = true;
             Synapse s{fs.source, fs.gain, -1};
             if (fs.delay > 0) {
-                auto it = std::find_if(delayed_.begin(), delayed_.end(), [&](const DelayedInput& d) {
-                    return d.source == fs.source && d.delay == fs.delay;
-                });
+                auto it =
+                    std::find_if(delayed_.begin(), delayed_.end(), [&](const DelayedInput& d) {
+                        return d.source == fs.source && d.delay == fs.delay;
+                    });
                 if (it == delayed_.end()) {
                     auto c = std::find(channels_.begin(), channels_.end(), fs.source);
                     if (c == channels_.end()) c = channels_.insert(channels_.end(), fs.source);
-                    delayed_.push_back({fs.source, fs.delay, static_cast<int>(c - channels_.begin())});
+                    delayed_.push_back(
+                        {fs.source, fs.delay, static_cast<int>(c - channels_.begin())});
                     it = delayed_.end() - 1;
                 }
                 s.delayed = static_cast<int>(it - delayed_.begin());
@@ -105,8 +107,8 @@ void NeuronNetwork::pass(const SensorReadings& now, const double* constants, con
     }
 }
 
-void NeuronNetwork::evaluate(const SensorReadings& now, const double* constants, const double* states,
-                             const double* delayed, NetworkState& out) const {
+void NeuronNetwork::evaluate(const SensorReadings& now, const double* constants,
+                             const double* states, const double* delayed, NetworkState& out) const {
     const auto n = static_cast<size_t>(neuronCount());
     const bool warm = out.output.size() == n && out.activation.size() == n;
     out.input.resize(n);
@@ -128,12 +130,14 @@ void NeuronNetwork::evaluate(const SensorReadings& now, const double* constants,
     present.resize(delayed_.size());
     const int passes = steadyIterates_ ? 200 : 1;
     for (int p = 0; p < passes; ++p) {
-        for (size_t k = 0; k < delayed_.size(); ++k) present[k] = signal(delayed_[k].source, now, out);
+        for (size_t k = 0; k < delayed_.size(); ++k)
+            present[k] = signal(delayed_[k].source, now, out);
         before = out.output;
         pass(now, constants, present.data(), out);
         double change = 0;
         for (size_t k = 0; k < n; ++k)
-            change = std::max(change, std::abs(out.output[k] - before[k]) / (1 + std::abs(before[k])));
+            change =
+                std::max(change, std::abs(out.output[k] - before[k]) / (1 + std::abs(before[k])));
         if (change < 1e-15) break;
     }
 }

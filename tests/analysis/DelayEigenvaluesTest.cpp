@@ -85,8 +85,8 @@ TEST(DelayEigenvalues, ScalarEquationMatchesLambertWBranches) {
         double a, b, tau;
     };
     double worst = 0, worstResidual = 0;
-    for (const Case c : {Case{-1, -2, 1}, Case{0.5, -1, 0.8}, Case{-1, 0.5, 0.1},
-                         Case{0, -3, 0.05}, Case{2, -2.5, 0.3}}) {
+    for (const Case c : {Case{-1, -2, 1}, Case{0.5, -1, 0.8}, Case{-1, 0.5, 0.1}, Case{0, -3, 0.05},
+                         Case{2, -2.5, 0.3}}) {
         const LinearDelaySystem sys = scalar(c.a, c.b, c.tau);
         const DelayEigenResult r = rightmostEigenvalues(sys);
         ASSERT_TRUE(r.converged) << r.method;
@@ -112,9 +112,10 @@ TEST(DelayEigenvalues, ScalarEquationMatchesLambertWBranches) {
             EXPECT_TRUE(contains(r.eigenvalues, exact[i], 1e-10))
                 << "a=" << c.a << " b=" << c.b << " tau=" << c.tau << ": missing " << exact[i];
         EXPECT_LT(r.maxResidual, 1e-12);
-        std::printf("[measured] x' = %g x + %g x(t - %g): %d roots, N = %d, max |error| vs "
-                    "Lambert W so far %.2e (relative)\n",
-                    c.a, c.b, c.tau, static_cast<int>(r.eigenvalues.size()), r.nodes, worst);
+        std::printf(
+            "[measured] x' = %g x + %g x(t - %g): %d roots, N = %d, max |error| vs "
+            "Lambert W so far %.2e (relative)\n",
+            c.a, c.b, c.tau, static_cast<int>(r.eigenvalues.size()), r.nodes, worst);
     }
     std::printf("[measured] scalar DDE: max relative error vs Lambert W %.2e, max residual %.2e\n",
                 worst, worstResidual);
@@ -146,7 +147,7 @@ std::vector<std::pair<double, double>> stableRegion(double I, double mgl, double
     }
     if (poly.size() < 3) return {};
     poly.insert(poly.begin(), {mgl, mgl * tau});  // w -> 0
-    return poly;  // closed by the segment along kp = mgl
+    return poly;                                  // closed by the segment along kp = mgl
 }
 
 bool inside(const std::vector<std::pair<double, double>>& poly, double x, double y) {
@@ -168,7 +169,8 @@ double distanceToBoundary(const std::vector<std::pair<double, double>>& poly, do
         const double px = x / sx, py = y / sy;
         const double dx = bx - ax, dy = by - ay;
         const double len = dx * dx + dy * dy;
-        const double t = len > 0 ? std::clamp(((px - ax) * dx + (py - ay) * dy) / len, 0.0, 1.0) : 0;
+        const double t =
+            len > 0 ? std::clamp(((px - ax) * dx + (py - ay) * dy) / len, 0.0, 1.0) : 0;
         best = std::min(best, std::hypot(px - ax - t * dx, py - ay - t * dy));
     }
     return best;
@@ -194,7 +196,8 @@ TEST(DelayEigenvalues, InvertedPendulumStableRegionMatchesTheBoundaryCurve) {
             const double kp = 0.5 * mgl + i * (1.2 * kpMax - 0.5 * mgl) / 14;
             const double kd = j * 1.2 * kdMax / 14;
             if (distanceToBoundary(poly, kp, kd, kpMax, kdMax) < 0.02) continue;
-            const DelayEigenResult r = rightmostEigenvalues(invertedPendulum(I, mgl, kp, kd, tau), o);
+            const DelayEigenResult r =
+                rightmostEigenvalues(invertedPendulum(I, mgl, kp, kd, tau), o);
             ASSERT_TRUE(r.converged) << r.method;
             double re = -1e300;
             for (Eigen::Index k = 0; k < r.eigenvalues.size(); ++k)
@@ -205,9 +208,10 @@ TEST(DelayEigenvalues, InvertedPendulumStableRegionMatchesTheBoundaryCurve) {
             ++checked;
             stableCount += stable;
         }
-    std::printf("[measured] delayed PD pendulum (tau = %g s): %d grid points, %d stable, every "
-                "verdict as the boundary curve says\n",
-                tau, checked, stableCount);
+    std::printf(
+        "[measured] delayed PD pendulum (tau = %g s): %d grid points, %d stable, every "
+        "verdict as the boundary curve says\n",
+        tau, checked, stableCount);
     EXPECT_GT(stableCount, 5);
 }
 
@@ -240,7 +244,8 @@ TEST(DelayEigenvalues, InvertedPendulumCannotBeStabilisedPastTheCriticalDelay) {
     for (int i = 0; i <= 12; ++i)
         for (int j = 0; j <= 12; ++j) {
             const double kp = mgl * (1 + 0.1 * i), kd = 0.1 * mgl * j;
-            const auto r = rightmostEigenvalues(invertedPendulum(I, mgl, kp, kd, 1.05 * critical), o);
+            const auto r =
+                rightmostEigenvalues(invertedPendulum(I, mgl, kp, kd, 1.05 * critical), o);
             ASSERT_TRUE(r.converged) << r.method;
             double re = -1e300;
             for (Eigen::Index k = 0; k < r.eigenvalues.size(); ++k)
@@ -248,7 +253,8 @@ TEST(DelayEigenvalues, InvertedPendulumCannotBeStabilisedPastTheCriticalDelay) {
             EXPECT_GT(re, 0) << "kp=" << kp << " kd=" << kd;
             leastGrowth = std::min(leastGrowth, re);
         }
-    std::printf("[measured] tau = 1.05 x sqrt(2I/mgl) = %.3f s: no gains stabilise (least "
-                "growth rate on the grid %.3g 1/s)\n",
-                1.05 * critical, leastGrowth);
+    std::printf(
+        "[measured] tau = 1.05 x sqrt(2I/mgl) = %.3f s: no gains stabilise (least "
+        "growth rate on the grid %.3g 1/s)\n",
+        1.05 * critical, leastGrowth);
 }

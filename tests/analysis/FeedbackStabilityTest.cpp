@@ -66,8 +66,9 @@ TEST(FeedbackSequel, F6ClosesTheLoopAtAnEquilibrium) {
         EXPECT_NEAR(r.muscles[i].synapse + r.muscles[i].feedback, r.muscles[i].activation, 1e-14);
     }
     const Eigen::VectorXd a = fb.accelerations();
-    std::printf("[measured] sequel after F6: max |acceleration| %.2e rad/s^2 with the loop closed\n",
-                a.cwiseAbs().maxCoeff());
+    std::printf(
+        "[measured] sequel after F6: max |acceleration| %.2e rad/s^2 with the loop closed\n",
+        a.cwiseAbs().maxCoeff());
     EXPECT_LT(a.cwiseAbs().maxCoeff(), 1e-9);
 }
 
@@ -110,16 +111,18 @@ TEST(FeedbackSequel, StableWithFiftyMillisecondsEveryRootOnTheCharacteristicEqua
     double worst = 0;
     for (const auto& mode : r.modes) {
         const Complex l(mode.re, mode.im), e = std::exp(-l * tau);
-        const Eigen::MatrixXcd P = l * l * M.cast<Complex>() + l * (D.cast<Complex>() + e * Kd.cast<Complex>()) +
+        const Eigen::MatrixXcd P = l * l * M.cast<Complex>() +
+                                   l * (D.cast<Complex>() + e * Kd.cast<Complex>()) +
                                    K.cast<Complex>() + e * Kp.cast<Complex>();
-        const double scale = std::norm(l) * M.norm() + std::abs(l) * (D.norm() + Kd.norm()) +
-                             K.norm() + Kp.norm();
+        const double scale =
+            std::norm(l) * M.norm() + std::abs(l) * (D.norm() + Kd.norm()) + K.norm() + Kp.norm();
         Eigen::JacobiSVD<Eigen::MatrixXcd> svd(P);
         worst = std::max(worst, svd.singularValues().minCoeff() / scale);
     }
-    std::printf("[measured] sequel, tau = 50 ms: %zu roots (N = %d), rightmost Re %.4f 1/s, max "
-                "relative residual of the second-order characteristic equation %.2e\n",
-                r.modes.size(), r.nodes, rightmost(r), worst);
+    std::printf(
+        "[measured] sequel, tau = 50 ms: %zu roots (N = %d), rightmost Re %.4f 1/s, max "
+        "relative residual of the second-order characteristic equation %.2e\n",
+        r.modes.size(), r.nodes, rightmost(r), worst);
     // The delayed terms are finite differences (step 1e-6): 1e-7 relative is their accuracy.
     EXPECT_LT(worst, 1e-7);
 }

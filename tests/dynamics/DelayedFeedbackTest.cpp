@@ -30,13 +30,13 @@ model::Model feedbackPendulum() {
     addStandardCurves(m);
     model::Neuron n = neuron("reflex", kConstant);
     n.activationTimeConstant = kTimeConstant;
-    n.feedback.push_back({"dof:link1rz.position", {model::SignalKind::DofPosition, 0}, kGainQ,
-                          kDelayQ, 0});
-    n.feedback.push_back({"dof:link1rz.velocity", {model::SignalKind::DofVelocity, 0}, kGainU,
-                          kDelayU, 0});
+    n.feedback.push_back(
+        {"dof:link1rz.position", {model::SignalKind::DofPosition, 0}, kGainQ, kDelayQ, 0});
+    n.feedback.push_back(
+        {"dof:link1rz.velocity", {model::SignalKind::DofVelocity, 0}, kGainU, kDelayU, 0});
     m.neurons.push_back(n);
-    model::Muscle mu = zajac("muscle", 0, 20, 0.25,
-                             {{model::kGround, kOrigin, 0}, {0, kInsertion, 0}});
+    model::Muscle mu =
+        zajac("muscle", 0, 20, 0.25, {{model::kGround, kOrigin, 0}, {0, kInsertion, 0}});
     m.muscles.push_back(mu);
     return m;
 }
@@ -63,7 +63,8 @@ public:
         dy_.push_back(rate(0, y));
         for (int i = 0; i < steps; ++i) {
             const double t = i * h;
-            auto add = [](const std::array<double, 3>& a, const std::array<double, 3>& b, double s) {
+            auto add = [](const std::array<double, 3>& a, const std::array<double, 3>& b,
+                          double s) {
                 return std::array<double, 3>{a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]};
             };
             const auto k1 = dy_.back();
@@ -87,7 +88,8 @@ private:
         const double u = s - static_cast<double>(i);
         const double h00 = 2 * u * u * u - 3 * u * u + 1, h10 = u * u * u - 2 * u * u + u;
         const double h01 = -2 * u * u * u + 3 * u * u, h11 = u * u * u - u * u;
-        return h00 * y_[i][c] + h10 * h_ * dy_[i][c] + h01 * y_[i + 1][c] + h11 * h_ * dy_[i + 1][c];
+        return h00 * y_[i][c] + h10 * h_ * dy_[i][c] + h01 * y_[i + 1][c] +
+               h11 * h_ * dy_[i + 1][c];
     }
     double output(double t) const {
         const double in = kConstant + kGainQ * past(0, t - kDelayQ) + kGainU * past(1, t - kDelayU);
@@ -127,9 +129,10 @@ TEST(DelayedFeedback, MatchesTheMethodOfStepsAtTwoSeconds) {
     const auto r = Simulator(set).run(sim);
     ASSERT_EQ(r.status, RunStatus::Completed) << r.message;
     const double theta = r.samples.back().positions[0];
-    std::printf("[measured] delayed-feedback pendulum at 2 s: Sinew %.12f rad, method of steps "
-                "%.12f rad (h = 2.5e-4; h = 1e-3 differs by %.1e), difference %.2e rad, %ld steps\n",
-                theta, fine, std::abs(coarse - fine), std::abs(theta - fine), r.steps);
+    std::printf(
+        "[measured] delayed-feedback pendulum at 2 s: Sinew %.12f rad, method of steps "
+        "%.12f rad (h = 2.5e-4; h = 1e-3 differs by %.1e), difference %.2e rad, %ld steps\n",
+        theta, fine, std::abs(coarse - fine), std::abs(theta - fine), r.steps);
     EXPECT_LT(std::abs(theta - fine), 1e-6);
     // The feedback matters: without its delays the motion differs by far more.
     EXPECT_GT(std::abs(theta - kTheta0), 1e-2);

@@ -85,8 +85,8 @@ TEST(FeedbackPath, ShortFormsNameEveryQuantity) {
                  {"muscle:Flexor.activation", SignalKind::MuscleActivation},
                  {"neuron:neuronb.output", SignalKind::NeuronOutput}};
     for (const auto& c : cases) {
-        const auto r = compileWith(neuronA(synapse(c.path, "-2.5 0.05")) +
-                                   "<Neuron Name=\"NeuronB\"/>");
+        const auto r =
+            compileWith(neuronA(synapse(c.path, "-2.5 0.05")) + "<Neuron Name=\"NeuronB\"/>");
         const FeedbackSynapse& s = onlyFeedback(r);
         EXPECT_EQ(s.source.kind, c.kind) << c.path;
         EXPECT_DOUBLE_EQ(s.gain, -2.5);
@@ -106,13 +106,15 @@ TEST(FeedbackPath, NeuromechanicTreePaths) {
     EXPECT_EQ(onlyFeedback(compileWith(neuronA(synapse(dof + ".State[1]", "1 0")))).source.kind,
               SignalKind::DofVelocity);
     // Without the leading .^^. and in another case, with double quotes.
-    EXPECT_EQ(onlyFeedback(compileWith(neuronA(synapse(
-                  "neuromechanicfile.bodies.rigidbody[&quot;name=LINK1&quot;].degreeoffreedom['Name=link1rz'].state",
-                  "1 0"))))
+    EXPECT_EQ(onlyFeedback(
+                  compileWith(neuronA(synapse("neuromechanicfile.bodies.rigidbody[&quot;name=LINK1&"
+                                              "quot;].degreeoffreedom['Name=link1rz'].state",
+                                              "1 0"))))
                   .source.kind,
               SignalKind::DofPosition);
-    EXPECT_EQ(onlyFeedback(compileWith(neuronA(synapse(
-                  ".^^.NeuromechanicFile.Muscles.Muscle['Name=flexor'].FiberLength", "1 0"))))
+    EXPECT_EQ(onlyFeedback(
+                  compileWith(neuronA(synapse(
+                      ".^^.NeuromechanicFile.Muscles.Muscle['Name=flexor'].FiberLength", "1 0"))))
                   .source.kind,
               SignalKind::MuscleFiberLength);
     const auto r = compileWith(
@@ -131,7 +133,8 @@ TEST(FeedbackPath, MistakesAreDiagnosticsWithTheClosestName) {
     std::string e = errors(neuronA(synapse("dof:link1r.position", "1 0")));
     EXPECT_NE(e.find("fb.nmcb:"), std::string::npos) << e;
     EXPECT_NE(e.find("no degree of freedom named 'link1r'; did you mean 'link1rz'?"),
-              std::string::npos) << e;
+              std::string::npos)
+        << e;
     e = errors(neuronA(synapse("dof:link1rz.pos", "1 0")));
     EXPECT_NE(e.find("has no quantity 'pos' (position or velocity)"), std::string::npos) << e;
     e = errors(neuronA(synapse("dof:link1rz.postion", "1 0")));
@@ -140,33 +143,40 @@ TEST(FeedbackPath, MistakesAreDiagnosticsWithTheClosestName) {
         ".^^.NeuromechanicFile.Bodies.RigidBody['Name=base'].DegreeOfFreedom['Name=link1rz'].State",
         "1 0")));
     EXPECT_NE(e.find("no body named 'base'"), std::string::npos) << e;
-    e = errors(neuronA(synapse(
-        ".^^.NeuromechanicFile.Bodies.RigidBody['Name=link1'].DegreeOfFreedom['Name=link1rz'].State[2]",
-        "1 0")));
+    e =
+        errors(neuronA(synapse(".^^.NeuromechanicFile.Bodies.RigidBody['Name=link1']."
+                               "DegreeOfFreedom['Name=link1rz'].State[2]",
+                               "1 0")));
     EXPECT_NE(e.find("State holds 2 numbers"), std::string::npos) << e;
     e = errors(neuronA(synapse("muscle:flexor.force", "1")));
     EXPECT_NE(e.find("expected 2 numbers, found 1"), std::string::npos) << e;
     e = errors(neuronA(synapse("muscle:flexor.force", "1 20")));
-    EXPECT_NE(e.find("(number 2, the delay) must be >= 0 and <= 10 s, got 20"), std::string::npos) << e;
+    EXPECT_NE(e.find("(number 2, the delay) must be >= 0 and <= 10 s, got 20"), std::string::npos)
+        << e;
     e = errors(neuronA(synapse("muscle:flexor.force", "1 -0.1")));
     EXPECT_NE(e.find("must be >= 0 and <= 10 s, got -0.1"), std::string::npos) << e;
     e = errors(neuronA(synapse("muscle:flexor.force", "1e9 0")));
-    EXPECT_NE(e.find("(number 1, the gain) must be between -1e6 and 1e6, got 1e+09"), std::string::npos) << e;
+    EXPECT_NE(e.find("(number 1, the gain) must be between -1e6 and 1e6, got 1e+09"),
+              std::string::npos)
+        << e;
     e = errors(neuronA("<Synapse Type=\"treevalue\">1 0</Synapse>"));
     EXPECT_NE(e.find("names what it reads in its Name attribute"), std::string::npos) << e;
     e = errors(neuronA("", "<ActivationTimeConstant>0</ActivationTimeConstant>"));
-    EXPECT_NE(e.find("ActivationTimeConstant must be >= 1e-4 and <= 10 s, got 0"), std::string::npos) << e;
+    EXPECT_NE(e.find("ActivationTimeConstant must be >= 1e-4 and <= 10 s, got 0"),
+              std::string::npos)
+        << e;
 }
 
 TEST(FeedbackPath, LoopsWithNoDelayAreRefusedWithADelayAllowed) {
-    const std::string loop =
-        neuronA(synapse("neuron:NeuronB.output", "0.5 0")) +
-        "<Neuron Name=\"NeuronB\">" + synapse("muscle:flexor.activation", "0.5 0") + "</Neuron>";
+    const std::string loop = neuronA(synapse("neuron:NeuronB.output", "0.5 0")) +
+                             "<Neuron Name=\"NeuronB\">" +
+                             synapse("muscle:flexor.activation", "0.5 0") + "</Neuron>";
     auto r = compileWith(loop);
     EXPECT_FALSE(r.ok());
     const std::string e = r.diagnostics.format();
     EXPECT_NE(e.find("the neurons NeuronA -> NeuronB -> NeuronA read each other with no delay"),
-              std::string::npos) << e;
+              std::string::npos)
+        << e;
     // A neuron reading its own output at once is a loop too.
     EXPECT_FALSE(compileWith(neuronA(synapse("neuron:NeuronA.output", "0.5 0"))).ok());
     // A delay breaks the loop; so does activation dynamics for an activation or a force.

@@ -68,8 +68,8 @@ bool hasHeading(const std::vector<Section>& all, std::string_view parent, std::s
 std::string rowOf(const std::string& section, std::string_view tag, std::string_view type = {}) {
     std::istringstream in(section);
     std::string line;
-    const std::string key = "`" + std::string(tag) +
-                            (type.empty() ? "" : " Type=\"" + std::string(type) + "\"");
+    const std::string key =
+        "`" + std::string(tag) + (type.empty() ? "" : " Type=\"" + std::string(type) + "\"");
     while (std::getline(in, line)) {
         if (line.rfind("|", 0) != 0) continue;
         const std::string first = line.substr(0, line.find('|', 1));
@@ -138,8 +138,9 @@ TEST(Vocabulary, EveryElementIsDocumentedWithItsRangeAndChoices) {
                                   << where->title << "')";
         for (const auto& f : s.fields)
             EXPECT_NE(row.find(f.range.describe()), std::string::npos)
-                << "the row of <" << s.tag << "> should state the range of its " << f.name
-                << ", '" << f.range.describe() << "':\n" << row;
+                << "the row of <" << s.tag << "> should state the range of its " << f.name << ", '"
+                << f.range.describe() << "':\n"
+                << row;
         if (s.content == Content::Numbers && (s.range.min > -1e300 || s.range.max < 1e300)) {
             EXPECT_NE(row.find(s.range.describe()), std::string::npos)
                 << "the row of <" << s.tag << "> should state its range '" << s.range.describe()

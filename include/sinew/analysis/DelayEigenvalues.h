@@ -1,8 +1,8 @@
 #pragma once
 // The rightmost characteristic roots of a linear delay differential equation
 //   x'(t) = A0 x(t) + sum_k A_k x(t - tau_k),   tau_k > 0,
-// i.e. the roots of det(Delta(lambda)) = 0, Delta(lambda) = lambda I - A0 - sum A_k e^(-lambda tau_k).
-// Method: the Chebyshev pseudospectral discretisation of the solution operator's
+// i.e. the roots of det(Delta(lambda)) = 0, Delta(lambda) = lambda I - A0 - sum A_k e^(-lambda
+// tau_k). Method: the Chebyshev pseudospectral discretisation of the solution operator's
 // infinitesimal generator on [-tau_max, 0] (Breda, Maset and Vermiglio, SIAM J. Sci.
 // Comput. 27, 2005) with N + 1 nodes, whose eigenvalues converge spectrally to the
 // rightmost roots; each is then refined by Newton's method on Delta(lambda) v = 0 and kept

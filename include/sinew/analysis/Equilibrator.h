@@ -60,7 +60,7 @@ struct MuscleEquilibrium {
     // The constant synapse that gives that output with the feedback evaluated at the
     // equilibrium (= activation without feedback); NaN when unset.
     double synapse = 0;
-    double feedback = 0;     // what the feedback synapses add there (neuron output)
+    double feedback = 0;               // what the feedback synapses add there (neuron output)
     bool outsideOutputBounds = false;  // the neuron saturates: the muscle will not make x
 };
 

@@ -58,13 +58,13 @@ struct StabilityOptions {
 struct StabilityReport {
     std::vector<std::string> dofs;  // the unlocked DOFs, state order (x = [q; u] of these)
     std::vector<std::string> activationStates;  // their neurons (x = [q; u; a])
-    Eigen::MatrixXd A;              // dx/dt = A (x - x_eq) + sum delayed[k].A (x(t - tau_k) - x_eq)
+    Eigen::MatrixXd A;  // dx/dt = A (x - x_eq) + sum delayed[k].A (x(t - tau_k) - x_eq)
     std::vector<DelayTerm> delayed;  // one per distinct delay; empty without delayed feedback
     // How the modes were found; empty for a model without feedback (the seed's log).
     std::string method;
-    int nodes = 0;             // the delay equation's discretisation (0: none)
-    double maxResidual = 0;    // the largest relative residual of a reported root
-    bool converged = true;     // the delay equation's roots passed their convergence check
+    int nodes = 0;                  // the delay equation's discretisation (0: none)
+    double maxResidual = 0;         // the largest relative residual of a reported root
+    bool converged = true;          // the delay equation's roots passed their convergence check
     std::vector<Mode> modes;        // every eigenvalue, the seed's order (see sortModes)
     // Counts as in the log's header: RBM, SNM, UNM per eigenvalue; POM, SOM, UOM per pair.
     std::array<int, kModeTypeCount> counts{};

@@ -62,7 +62,8 @@ public:
                   const double* delayed, NetworkState& out) const;
 
     // Values at the instant `now` and `state` describe.
-    double signal(const model::Signal& s, const SensorReadings& now, const NetworkState& state) const;
+    double signal(const model::Signal& s, const SensorReadings& now,
+                  const NetworkState& state) const;
     double muscleActivation(int muscle, const NetworkState& state) const;
     double muscleForce(int muscle, const SensorReadings& now, const NetworkState& state) const;
     // Whether a signal depends on neuron outputs (force, activation, output) or only on
