@@ -143,6 +143,7 @@ Sample Simulator::sample(const Simulation& sim) {
         s.velocities[i] = sim.velocity(i);
     }
     sim.muscleForces(s.forces, s.activations);
+    s.outputs = sim.neuronOutputs();
     return s;
 }
 
@@ -184,6 +185,7 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
             return "no sample at t = " + timeText(sim.time()) + ": " + oneLine(e.what());
         }
     };
+    sim.beginRun();  // the past delayed feedback reads: the initial state held constant
     try {
         sim.system().realize(sim.state(), SimTK::Stage::Acceleration);
     } catch (const std::exception& e) {
@@ -194,6 +196,9 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         return finish(RunStatus::Failed, "the initial state is unusable: " + bad);
     if (std::string e = record(); !e.empty()) return finish(RunStatus::Failed, e);
 
+    if (const double shortest = sim.network().shortestDelay(); shortest > 0)
+        // See the header: every step recorded for the delays, none longer than a delay.
+        integ->everyStep(shortest, [&sim](const SimTK::State& s) { sim.recordStep(s); });
     const double t0 = sim.time();
     const double tEnd = t0 + set.duration;
     try {

@@ -16,14 +16,22 @@ namespace {
 // One of Simbody's integrators.
 class SimbodyStepper : public Stepper {
 public:
-    explicit SimbodyStepper(std::unique_ptr<SimTK::Integrator> integ) : integ_(std::move(integ)) {}
-    SimTK::Integrator& integrator() { return *integ_; }
+    SimbodyStepper(std::unique_ptr<SimTK::Integrator> integ, int stepLimit)
+        : integ_(std::move(integ)), stepLimit_(stepLimit) {}
     void initialize(const SimTK::State& s) override { integ_->initialize(s); }
+    void everyStep(double maximumStep, std::function<void(const SimTK::State&)> onStep) override {
+        integ_->setReturnEveryInternalStep(true);
+        if (maximumStep > 0) integ_->setMaximumStepSize(maximumStep);
+        onStep_ = std::move(onStep);
+    }
     Status stepTo(double t) override {
+        int taken = 0;  // returning after every step, Simbody's own step limit never fires
         while (integ_->getTime() < t) {
             const auto status = integ_->stepTo(t);
+            if (onStep_) onStep_(integ_->getState());
             if (status == SimTK::Integrator::EndOfSimulation) return Status::End;
             if (status == SimTK::Integrator::ReachedStepLimit) return Status::StepLimit;
+            if (onStep_ && ++taken >= stepLimit_ && integ_->getTime() < t) return Status::StepLimit;
         }
         return Status::Reached;
     }
@@ -36,6 +44,8 @@ public:
 
 private:
     std::unique_ptr<SimTK::Integrator> integ_;
+    int stepLimit_;
+    std::function<void(const SimTK::State&)> onStep_;
 };
 
 // Fehlberg 7(8) with error control (Boost.Odeint) on Simbody's state vector Y = (q, u, z):
@@ -60,6 +70,11 @@ public:
         steps_ = 0;
     }
 
+    void everyStep(double maximumStep, std::function<void(const SimTK::State&)> onStep) override {
+        maximumStep_ = maximumStep;
+        onStep_ = std::move(onStep);
+    }
+
     Status stepTo(double target) override {
         namespace odeint = boost::numeric::odeint;
         auto controlled = odeint::make_controlled(accuracy_, accuracy_, Rk78());
@@ -69,6 +84,7 @@ public:
         int taken = 0;
         while (t_ < target) {
             if (taken >= stepLimit_) return sync(Status::StepLimit);
+            if (maximumStep_ > 0) h_ = std::min(h_, maximumStep_);
             const double wanted = h_;
             const bool last = t_ + h_ >= target;
             double h = last ? target - t_ : h_;
@@ -79,6 +95,10 @@ public:
                 h_ = last ? std::max(h, wanted) : h;  // the clipped step does not shrink it
                 ++steps_;
                 ++taken;
+                if (onStep_) {
+                    sync(Status::Reached);
+                    onStep_(work_);
+                }
             } else {
                 h_ = h;  // the smaller step the controller suggests
                 if (!(h_ >= minimumStep_))
@@ -124,7 +144,8 @@ private:
     double minimumStep_;
     SimTK::State work_;
     std::vector<double> y_;
-    double t_ = 0, h_ = 1e-3, previous_ = 0;
+    double t_ = 0, h_ = 1e-3, previous_ = 0, maximumStep_ = 0;
+    std::function<void(const SimTK::State&)> onStep_;
     long steps_ = 0;
 };
 
@@ -154,7 +175,7 @@ std::unique_ptr<Stepper> makeStepper(const std::string& name, const SimTK::Syste
     // No body model needs steps this small; an integrator that wants them is failing (it
     // then throws, which ends the run as Failed) instead of creeping on for ever.
     integ->setMinimumStepSize(minimumStep);
-    return std::make_unique<SimbodyStepper>(std::move(integ));
+    return std::make_unique<SimbodyStepper>(std::move(integ), internalStepLimit);
 }
 
 }  // namespace sinew::dynamics

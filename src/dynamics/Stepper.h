@@ -5,6 +5,7 @@
 // at tight accuracies: 13 per step, but steps of 8th order).
 #include <Simbody.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -15,6 +16,9 @@ public:
     enum class Status { Reached, StepLimit, End };
     virtual ~Stepper() = default;
     virtual void initialize(const SimTK::State& s) = 0;
+    // From now on onStep sees the state at the end of every accepted step, and no step is
+    // longer than maximumStep (delayed feedback keeps its history from those states).
+    virtual void everyStep(double maximumStep, std::function<void(const SimTK::State&)> onStep) = 0;
     // Advances exactly to t (a step ends there), or stops after the internal step limit.
     virtual Status stepTo(double t) = 0;
     virtual double time() const = 0;
