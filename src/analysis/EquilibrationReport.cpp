@@ -155,9 +155,11 @@ std::string formatEquilibrationLog(const EquilibrationResult& result,
         // What the numbers are (the seed's block does not say): one line after it.
         std::string columns;
         for (const auto& d : result.dofs) columns += (columns.empty() ? "" : " ") + d;
-        out += "Units: C, LB, UB and X are muscle forces (N), f is in N^2; AEQ' is acceleration per "
-               "unit force, BEQ and AEQ*X-BEQ are accelerations (rad/s^2, m/s^2 for a translation), "
-               "one column per unlocked DOF: " + columns + "\n";
+        out +=
+            "Units: C, LB, UB and X are muscle forces (N), f is in N^2; AEQ' is acceleration per "
+            "unit force, BEQ and AEQ*X-BEQ are accelerations (rad/s^2, m/s^2 for a translation), "
+            "one column per unlocked DOF: " +
+            columns + "\n";
     }
     if (!result.solved()) {
         out += result.message + "\n";

@@ -259,13 +259,18 @@ EquilibrationResult solveAndApply(dynamics::Simulation& sim, const Equilibration
             // lack where they lack it, and the accelerations that leaves at every DOF (the
             // AEQ*X-BEQ row, coupled through the mass matrix), each with its unit.
             const std::vector<int> free = sim.unlockedDofs();
-            auto rounded = [](double v) { return std::abs(v) < 5e-6 ? 0.0 : v; };  // as printed: no -0.00000
-            auto rotation = [&](int row) { return row < static_cast<int>(free.size()) && sim.isRotation(free[row]); };
+            auto rounded = [](double v) {
+                return std::abs(v) < 5e-6 ? 0.0 : v;
+            };  // as printed: no -0.00000
+            auto rotation = [&](int row) {
+                return row < static_cast<int>(free.size()) && sim.isRotation(free[row]);
+            };
             std::ostringstream msg;
             msg << std::fixed << std::setprecision(5);
             msg << "Infeasible: the muscles cannot hold this posture within their EqBounds.";
             if (!result.unbalancedDofs.empty()) {
-                msg << (result.unbalancedDofs.size() == 1 ? " This DOF cannot" : " These DOFs cannot")
+                msg << (result.unbalancedDofs.size() == 1 ? " This DOF cannot"
+                                                          : " These DOFs cannot")
                     << " be balanced:";
                 for (size_t k = 0; k < rows.size(); ++k) {
                     const int row = *std::next(rows.begin(), static_cast<long>(k));
@@ -277,7 +282,8 @@ EquilibrationResult solveAndApply(dynamics::Simulation& sim, const Equilibration
                 msg << ".";
             }
             if (result.residual.size() == static_cast<Eigen::Index>(result.dofs.size())) {
-                msg << " At the closest the muscles come, the accelerations left (the log's AEQ*X-BEQ row) are";
+                msg << " At the closest the muscles come, the accelerations left (the log's "
+                       "AEQ*X-BEQ row) are";
                 for (size_t row = 0; row < result.dofs.size(); ++row)
                     msg << (row ? ", " : " ") << result.dofs[row] << " "
                         << rounded(result.residual[static_cast<Eigen::Index>(row)])

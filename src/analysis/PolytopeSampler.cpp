@@ -34,7 +34,8 @@ PolytopeSamples samplePolytope(const Eigen::MatrixXd& A, const Eigen::VectorXd& 
             out.error = "the start is outside the bounds at variable " + std::to_string(i + 1);
             return out;
         }
-    if (A.rows() > 0 && (A * start - b).cwiseAbs().maxCoeff() > tol * (1 + A.cwiseAbs().maxCoeff())) {
+    if (A.rows() > 0 &&
+        (A * start - b).cwiseAbs().maxCoeff() > tol * (1 + A.cwiseAbs().maxCoeff())) {
         out.error = "the start does not satisfy A x = b";
         return out;
     }

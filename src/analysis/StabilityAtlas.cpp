@@ -196,8 +196,7 @@ StabilityAtlas computeStabilityAtlas(const model::Model& model, const std::vecto
         else atlas.points[i].posture = postureOf(axes, i);
     }
     atlas.stopped = atlas.computed < total;
-    atlas.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    atlas.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return atlas;
 }
 

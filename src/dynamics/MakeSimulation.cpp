@@ -67,10 +67,12 @@ bool checkMassMatrix(const Simulation& sim, model::Diagnostics& diagnostics) {
                           (held > 0 ? "almost " : "") +
                           "no inertia: the mass matrix is singular, so its acceleration is "
                           "undefined. ";
-        msg += rotation ? "Body '" + body + "' (with the bodies it carries) has no moment of "
+        msg += rotation ? "Body '" + body +
+                              "' (with the bodies it carries) has no moment of "
                               "inertia about this axis and its centre of mass lies on it: give "
                               "it an <Inertia>, or lock this DOF"
-                        : "Body '" + body + "' (with the bodies it carries) has next to no "
+                        : "Body '" + body +
+                              "' (with the bodies it carries) has next to no "
                               "mass: give it a realistic <Mass>, or lock this DOF";
         diagnostics.error(m.file, info[k].dof->line, msg);
         ok = false;

@@ -36,8 +36,9 @@ SimTK::Inertia inertiaAboutOrigin(const model::RigidBody& b) {
 SimTK::UnitVec3 unitAxis(const model::DegreeOfFreedom& d) {
     const double norm = d.axis.norm();
     if (!(norm > 0) || !std::isfinite(norm))
-        throw ModelError(d.line, "degree of freedom '" + d.name + "': the axis must be a finite, "
-                                 "non-zero direction");
+        throw ModelError(d.line, "degree of freedom '" + d.name +
+                                     "': the axis must be a finite, "
+                                     "non-zero direction");
     return SimTK::UnitVec3(toVec3(d.axis / norm));
 }
 
@@ -169,9 +170,10 @@ Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
             for (int c = 0; c < 3; ++c)
                 if (!std::isfinite(aboutOrigin.toMat33()(r, c)))
                     throw ModelError(body.line,
-                                     "body '" + body.name + "': its inertia about the body "
-                                     "frame's origin overflows (Mass times the square of the "
-                                     "CenterOfMass distance is beyond double precision)");
+                                     "body '" + body.name +
+                                         "': its inertia about the body "
+                                         "frame's origin overflows (Mass times the square of the "
+                                         "CenterOfMass distance is beyond double precision)");
         SimTK::Body::Rigid massive;
         try {
             massive = SimTK::Body::Rigid(

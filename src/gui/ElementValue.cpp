@@ -47,14 +47,16 @@ ElementValue elementValue(const tinyxml2::XMLElement* e, const model::Model* mod
         if (hasChildElements(e) && v.text.isEmpty()) return v;
         const QString lower = v.text.toLower();
         v.kind = lower == QLatin1String("true") || lower == QLatin1String("false")
-                     ? ValueKind::Boolean : ValueKind::Text;
+                     ? ValueKind::Boolean
+                     : ValueKind::Text;
         return v;
     }
     switch (spec->content) {
         case model::Content::Boolean: v.kind = ValueKind::Boolean; return v;
         case model::Content::Choice:
             v.kind = ValueKind::Choice;
-            for (const auto c : spec->choices) v.choices << QString::fromUtf8(c.data(), static_cast<int>(c.size()));
+            for (const auto c : spec->choices)
+                v.choices << QString::fromUtf8(c.data(), static_cast<int>(c.size()));
             return v;
         case model::Content::Reference:
             // The names a reference may take, when the model compiled.
@@ -64,7 +66,8 @@ ElementValue elementValue(const tinyxml2::XMLElement* e, const model::Model* mod
                 for (const auto& n : model->neurons) v.choices << QString::fromStdString(n.name);
             else if (spec->refers == model::Refers::Spline)
                 for (const auto& s : model->splines) v.choices << QString::fromStdString(s.name);
-            else if (spec->refers == model::Refers::Body || spec->refers == model::Refers::BodyOrGround)
+            else if (spec->refers == model::Refers::Body ||
+                     spec->refers == model::Refers::BodyOrGround)
                 for (const auto& b : model->bodies) v.choices << QString::fromStdString(b.name);
             return v;
         case model::Content::Numbers: v.kind = ValueKind::Text; return v;

@@ -101,28 +101,34 @@ void InspectorDock::rebuild() {
     }
     if (muscle_ >= 0) {
         const model::Muscle& mu = m->muscles[muscle_];
-        title_->setText(tr("<b>Muscle %1</b><br>motor neuron %2, MaxForce %3 N")
-                            .arg(QString::fromStdString(mu.name).toHtmlEscaped(),
-                                 mu.neuron >= 0 ? QString::fromStdString(m->neurons[mu.neuron].name).toHtmlEscaped()
-                                                : tr("(none)"),
-                                 number(mu.params.maxForce)));
-        for (const char* q : {QT_TR_NOOP("Force (N)"), QT_TR_NOOP("Activation"), QT_TR_NOOP("Length L_M (m)"),
-                              QT_TR_NOOP("Velocity (m/s)"), QT_TR_NOOP("L_F/L_F0"), QT_TR_NOOP("afl"),
-                              QT_TR_NOOP("pfl"), QT_TR_NOOP("fv")})
+        title_->setText(
+            tr("<b>Muscle %1</b><br>motor neuron %2, MaxForce %3 N")
+                .arg(QString::fromStdString(mu.name).toHtmlEscaped(),
+                     mu.neuron >= 0
+                         ? QString::fromStdString(m->neurons[mu.neuron].name).toHtmlEscaped()
+                         : tr("(none)"),
+                     number(mu.params.maxForce)));
+        for (const char* q :
+             {QT_TR_NOOP("Force (N)"), QT_TR_NOOP("Activation"), QT_TR_NOOP("Length L_M (m)"),
+              QT_TR_NOOP("Velocity (m/s)"), QT_TR_NOOP("L_F/L_F0"), QT_TR_NOOP("afl"),
+              QT_TR_NOOP("pfl"), QT_TR_NOOP("fv")})
             row(tr(q));
         QTreeWidgetItem* arms = row(tr("Moment arms (m)"));
         for (const auto& ref : m->dofOrder())
             if (!m->dof(ref).locked)
                 row(tr("Moment arm about %1").arg(QString::fromStdString(m->dof(ref).name)), arms)
-                    ->setToolTip(0, tr("-dL_M/dq: positive when the muscle's tension turns the DOF positively"));
+                    ->setToolTip(0, tr("-dL_M/dq: positive when the muscle's tension turns the DOF "
+                                       "positively"));
         arms->setExpanded(true);
     } else if (body_ >= 0) {
         const model::RigidBody& b = m->bodies[body_];
-        title_->setText(tr("<b>Body %1</b><br>parent %2, mass %3 kg")
-                            .arg(QString::fromStdString(b.name).toHtmlEscaped(),
-                                 b.parent >= 0 ? QString::fromStdString(m->bodies[b.parent].name).toHtmlEscaped()
-                                               : QStringLiteral("ground"),
-                                 number(b.mass)));
+        title_->setText(
+            tr("<b>Body %1</b><br>parent %2, mass %3 kg")
+                .arg(QString::fromStdString(b.name).toHtmlEscaped(),
+                     b.parent >= 0
+                         ? QString::fromStdString(m->bodies[b.parent].name).toHtmlEscaped()
+                         : QStringLiteral("ground"),
+                     number(b.mass)));
         row(tr("Origin (m, global)"));
         row(tr("Centre of mass (m, global)"));
         QTreeWidgetItem* dofs = row(tr("Degrees of freedom"));
@@ -133,9 +139,10 @@ void InspectorDock::rebuild() {
         }
         dofs->setExpanded(true);
     } else {
-        title_->setText(m ? tr("Select a body or a muscle (in the view or the model tree) to see its "
-                               "live values.")
-                          : tr("No model open."));
+        title_->setText(
+            m ? tr("Select a body or a muscle (in the view or the model tree) to see its "
+                   "live values.")
+              : tr("No model open."));
     }
     refresh();
 }
@@ -183,7 +190,8 @@ void InspectorDock::refresh() {
         set(tr("pfl"), number(ms.pfl));
         set(tr("fv"), number(ms.fv));
         const std::vector<int> free = sim->unlockedDofs();
-        for (std::size_t i = 0; i < free.size() && static_cast<Eigen::Index>(i) < ms.momentArms.size(); ++i)
+        for (std::size_t i = 0;
+             i < free.size() && static_cast<Eigen::Index>(i) < ms.momentArms.size(); ++i)
             set(tr("Moment arm about %1").arg(QString::fromStdString(sim->dofName(free[i]))),
                 number(ms.momentArms[static_cast<Eigen::Index>(i)]));
         return;
@@ -202,11 +210,14 @@ void InspectorDock::refresh() {
         const bool rotation = d.type == model::DofType::Rotation;
         const double scale = rotation ? 1 / kDegree : 1;
         set(tr("%1 position").arg(n),
-            QStringLiteral("%1 %2%3").arg(number(q[i] * scale), rotation ? QStringLiteral("°") : QStringLiteral("m"),
+            QStringLiteral("%1 %2%3").arg(number(q[i] * scale),
+                                          rotation ? QStringLiteral("°") : QStringLiteral("m"),
                                           d.locked ? tr(" (locked)") : QString()));
         if (i < u.size())
             set(tr("%1 velocity").arg(n),
-                QStringLiteral("%1 %2").arg(number(u[i] * scale), rotation ? QStringLiteral("°/s") : QStringLiteral("m/s")));
+                QStringLiteral("%1 %2").arg(number(u[i] * scale), rotation
+                                                                      ? QStringLiteral("°/s")
+                                                                      : QStringLiteral("m/s")));
     }
 }
 

@@ -39,8 +39,8 @@ protected:
     void showEvent(QShowEvent* event) override;
 
 private:
-    void rebuild();   // rows for the object
-    void refresh();   // their values at the state shown
+    void rebuild();  // rows for the object
+    void refresh();  // their values at the state shown
     const dynamics::Simulation* stateSource();
     QTreeWidgetItem* row(const QString& quantity, QTreeWidgetItem* parent = nullptr);
     void set(const QString& quantity, const QString& text);

@@ -122,14 +122,16 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
         progress_->setVisible(controller_->isRunning());
         showSimulationStatus(true);
     });
-    connect(controller_, &SimulationController::runStoppedByEdit, this, [this](double at, int samples) {
-        statusBar()->showMessage(tr("The edit stopped the run at t = %1 s (its %2 samples stay on the "
-                                    "timeline); showing the file's state, t = %3 s")
-                                     .arg(at, 0, 'f', 3)
-                                     .arg(samples)
-                                     .arg(controller_->time(), 0, 'f', 3),
-                                 10000);
-    });
+    connect(controller_, &SimulationController::runStoppedByEdit, this,
+            [this](double at, int samples) {
+                statusBar()->showMessage(
+                    tr("The edit stopped the run at t = %1 s (its %2 samples stay on the "
+                       "timeline); showing the file's state, t = %3 s")
+                        .arg(at, 0, 'f', 3)
+                        .arg(samples)
+                        .arg(controller_->time(), 0, 'f', 3),
+                    10000);
+            });
     connect(controller_, &SimulationController::progress, this,
             [this](double f) { progress_->setValue(static_cast<int>(std::lround(f * 1000))); });
     connect(tree_, &ModelTreeDock::objectSelected, viewport_, &ViewportWidget::setHighlight);
@@ -211,8 +213,8 @@ void MainWindow::resetLayout() {
         removeDockWidget(d);
     }
     const std::pair<QDockWidget*, Qt::DockWidgetArea> areas[] = {
-        {tree_, Qt::LeftDockWidgetArea},          {inspector_, Qt::LeftDockWidgetArea},
-        {history_, Qt::LeftDockWidgetArea},       {joints_, Qt::RightDockWidgetArea},
+        {tree_, Qt::LeftDockWidgetArea},           {inspector_, Qt::LeftDockWidgetArea},
+        {history_, Qt::LeftDockWidgetArea},        {joints_, Qt::RightDockWidgetArea},
         {equilibration_, Qt::RightDockWidgetArea}, {log_, Qt::BottomDockWidgetArea},
         {plots_, Qt::BottomDockWidgetArea}};
     for (const auto& [dock, area] : areas) addDockWidget(area, dock);
@@ -271,12 +273,14 @@ void MainWindow::applyLayoutPolicy() {
     if (!across.isEmpty()) resizeDocks(across, widths, Qt::Horizontal);
     if (bottom) {
         const int room = centralWidget()->height() + bottom->height();
-        resizeDocks({bottom}, {static_cast<int>(std::min<double>(preferred_.bottom, 0.55 * room))}, Qt::Vertical);
+        resizeDocks({bottom}, {static_cast<int>(std::min<double>(preferred_.bottom, 0.55 * room))},
+                    Qt::Vertical);
     }
     applying_ = false;
     QTimer::singleShot(0, this, [this] { applied_ = currentDockSizes(); });  // once laid out
     // Narrow windows: icons only, so the toolbar fits.
-    simulationBar_->setToolButtonStyle(width() < 1180 ? Qt::ToolButtonIconOnly : Qt::ToolButtonTextBesideIcon);
+    simulationBar_->setToolButtonStyle(width() < 1180 ? Qt::ToolButtonIconOnly
+                                                      : Qt::ToolButtonTextBesideIcon);
 }
 
 MainWindow::DockSizes MainWindow::currentDockSizes() const {
@@ -300,7 +304,8 @@ bool MainWindow::event(QEvent* event) {
     // made is what they prefer.
     if (event->type() == QEvent::MouseButtonRelease && !applying_) {
         const DockSizes now = currentDockSizes();
-        if (now.left != applied_.left || now.right != applied_.right || now.bottom != applied_.bottom) {
+        if (now.left != applied_.left || now.right != applied_.right ||
+            now.bottom != applied_.bottom) {
             preferred_ = now;
             applied_ = now;
         }
@@ -358,7 +363,8 @@ void MainWindow::createMenus() {
         joints_->raise();
         joints_->focusFirstDof();
     });
-    QAction* eq = addAction(edit, QStringLiteral("EquilibrationEditor"), tr("&Equilibration Editor"));
+    QAction* eq =
+        addAction(edit, QStringLiteral("EquilibrationEditor"), tr("&Equilibration Editor"));
     connect(eq, &QAction::triggered, this, [this] {
         equilibration_->show();
         equilibration_->raise();
@@ -366,7 +372,8 @@ void MainWindow::createMenus() {
     });
     edit->addAction(builder_->deleteAction());
     edit->addSeparator();
-    QAction* find = addAction(edit, QStringLiteral("FindInTree"), tr("&Find in Model Tree"), QKeySequence::Find);
+    QAction* find = addAction(edit, QStringLiteral("FindInTree"), tr("&Find in Model Tree"),
+                              QKeySequence::Find);
     connect(find, &QAction::triggered, this, [this] {
         tree_->show();
         tree_->raise();
@@ -392,14 +399,15 @@ void MainWindow::createMenus() {
     QAction* frame = addAction(view, QStringLiteral("FrameAll"), tr("Frame &All"),
                                QKeySequence(Qt::CTRL | Qt::Key_0));
     frame->setIcon(style()->standardIcon(QStyle::SP_TitleBarMaxButton));
-    frame->setToolTip(tr("Frame the whole model from the current direction (Ctrl+0, or F in the view)"));
+    frame->setToolTip(
+        tr("Frame the whole model from the current direction (Ctrl+0, or F in the view)"));
     connect(frame, &QAction::triggered, viewport_, &ViewportWidget::frameAll);
     modelActions_ << frame;
     view->addSeparator();
     for (QDockWidget* d : docks()) view->addAction(d->toggleViewAction());
     view->addSeparator();
-    connect(addAction(view, QStringLiteral("ResetLayout"), tr("&Reset Layout")), &QAction::triggered, this,
-            &MainWindow::resetLayout);
+    connect(addAction(view, QStringLiteral("ResetLayout"), tr("&Reset Layout")),
+            &QAction::triggered, this, &MainWindow::resetLayout);
 
     QMenu* sim = menuBar()->addMenu(tr("&Simulation"));
     QAction* run = addAction(sim, QStringLiteral("Run"), tr("&Run"), QKeySequence(Qt::Key_F5));
@@ -544,13 +552,16 @@ void MainWindow::updateTime() {
 void MainWindow::showSimulationStatus(bool stateChanged) {
     // The simulation's message names the time the toolbar shows and follows it; a message
     // shown since (another action's) is left alone.
-    const bool ours = !simulationStatus_.isEmpty() && statusBar()->currentMessage() == simulationStatus_;
+    const bool ours =
+        !simulationStatus_.isEmpty() && statusBar()->currentMessage() == simulationStatus_;
     if (!stateChanged && !ours) return;
     const QString t = QString::number(controller_->time(), 'f', 3);
     QString text;
     switch (controller_->state()) {
         case SimulationController::State::Running: text = tr("Simulating…"); break;
-        case SimulationController::State::Paused: text = tr("Simulation paused; showing t = %1 s").arg(t); break;
+        case SimulationController::State::Paused:
+            text = tr("Simulation paused; showing t = %1 s").arg(t);
+            break;
         case SimulationController::State::Finished:
             text = controller_->lastStatus() == dynamics::RunStatus::Failed
                        ? tr("Simulation failed (see the log); showing t = %1 s").arg(t)
@@ -907,13 +918,14 @@ bool MainWindow::equilibrate() {
     if (!session_->hasModel()) return false;
     if (controller_->isRunning()) {  // which posture: ask
         using Choice = UserPrompts::RunningEquilibrateChoice;
-        const Choice choice =
-            prompts_->askEquilibrateDuringRun(this, controller_->runStartTime(), controller_->time());
+        const Choice choice = prompts_->askEquilibrateDuringRun(this, controller_->runStartTime(),
+                                                                controller_->time());
         if (choice == Choice::Cancel) return false;
         controller_->stop();
         if (choice == Choice::StartPosture && !controller_->showRunStart()) {
-            log_->append(tr("error: the posture the run started from is not among its samples; nothing "
-                            "was equilibrated"));
+            log_->append(
+                tr("error: the posture the run started from is not among its samples; nothing "
+                   "was equilibrated"));
             return false;
         }
     }
@@ -942,8 +954,10 @@ bool MainWindow::equilibrate() {
         statusBar()->showMessage(tr("Not equilibrated. %1").arg(message.section('.', 0, 0)), 10000);
         log_->show();
         log_->raise();
-        prompts_->showError(this, tr("Equilibrate"),
-                            tr("%1\n\nThe log shows the quadratic program, with the units of its rows.").arg(message));
+        prompts_->showError(
+            this, tr("Equilibrate"),
+            tr("%1\n\nThe log shows the quadratic program, with the units of its rows.")
+                .arg(message));
         return false;
     }
     // The positions the equilibrium holds go into the Document too when a run moved them.

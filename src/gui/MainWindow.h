@@ -158,8 +158,8 @@ private:
     QString simulationStatus_;      // the status bar's simulation message, while shown
     QToolBar* simulationBar_ = nullptr;
     QToolBar* timelineBar_ = nullptr;
-    DockSizes preferred_;            // the user's (or the default) dock sizes
-    DockSizes applied_;              // what the layout policy last left
+    DockSizes preferred_;  // the user's (or the default) dock sizes
+    DockSizes applied_;    // what the layout policy last left
     bool applying_ = false, layoutPending_ = false;
 };
 

@@ -42,10 +42,12 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Kelly's colours of maximum contrast (white and black left out): sixteen curves that can
 // all be told apart.
 const QColor kPalette[PlotDock::kMaxCurves] = {
-    QColor(0x00, 0x67, 0xA5), QColor(0xBE, 0x00, 0x32), QColor(0x00, 0x88, 0x56), QColor(0xF3, 0x84, 0x00),
-    QColor(0x87, 0x56, 0x92), QColor(0xF3, 0xC3, 0x00), QColor(0xA1, 0xCA, 0xF1), QColor(0x88, 0x2D, 0x17),
-    QColor(0x8D, 0xB6, 0x00), QColor(0xE6, 0x8F, 0xAC), QColor(0x84, 0x84, 0x82), QColor(0x60, 0x4E, 0x97),
-    QColor(0xF9, 0x93, 0x79), QColor(0x2B, 0x3D, 0x26), QColor(0xC2, 0xB2, 0x80), QColor(0xDC, 0xD3, 0x00)};
+    QColor(0x00, 0x67, 0xA5), QColor(0xBE, 0x00, 0x32), QColor(0x00, 0x88, 0x56),
+    QColor(0xF3, 0x84, 0x00), QColor(0x87, 0x56, 0x92), QColor(0xF3, 0xC3, 0x00),
+    QColor(0xA1, 0xCA, 0xF1), QColor(0x88, 0x2D, 0x17), QColor(0x8D, 0xB6, 0x00),
+    QColor(0xE6, 0x8F, 0xAC), QColor(0x84, 0x84, 0x82), QColor(0x60, 0x4E, 0x97),
+    QColor(0xF9, 0x93, 0x79), QColor(0x2B, 0x3D, 0x26), QColor(0xC2, 0xB2, 0x80),
+    QColor(0xDC, 0xD3, 0x00)};
 
 // The entry of a sample a curve plots (NaN when the sample has none).
 double valueOf(const dynamics::Sample& s, PlotDock::Quantity q, int index, double scale) {
@@ -64,7 +66,8 @@ public:
 
 protected:
     void mousePressEvent(QMouseEvent* e) override {
-        if (e->button() == Qt::LeftButton && chart()->plotArea().contains(e->position())) onClick_(e->position());
+        if (e->button() == Qt::LeftButton && chart()->plotArea().contains(e->position()))
+            onClick_(e->position());
         QChartView::mousePressEvent(e);
     }
 
@@ -138,8 +141,9 @@ PlotDock::PlotDock(ModelSession* session, SimulationController* controller, QWid
     overlayBox_ = new QCheckBox(tr("Previous runs"), box);
     overlayBox_->setObjectName(QStringLiteral("PlotOverlay"));
     overlayBox_->setChecked(true);
-    overlayBox_->setToolTip(tr("Also draw the last %1 runs before the last resets, dashed, for comparison")
-                                .arg(SimulationController::kPastRuns));
+    overlayBox_->setToolTip(
+        tr("Also draw the last %1 runs before the last resets, dashed, for comparison")
+            .arg(SimulationController::kPastRuns));
     top->addWidget(overlayBox_);
     auto* save = new QPushButton(tr("Save Image…"), box);
     save->setObjectName(QStringLiteral("SavePlot"));
@@ -168,11 +172,15 @@ PlotDock::PlotDock(ModelSession* session, SimulationController* controller, QWid
     auto* row = new QHBoxLayout(picture_);
     row->setContentsMargins(0, 0, 0, 0);
     row->setSpacing(2);
-    view_ = new ClickableChartView(chart_, [this](const QPointF& at) {
-        if (quantity_ == Quantity::Eigenvalues) return;
-        const int i = abscissa_.isEmpty() ? sampleNearest(chart_->mapToValue(at).x()) : sampleNearestPoint(at);
-        if (i >= 0) controller_->showSample(i);
-    }, picture_);
+    view_ = new ClickableChartView(
+        chart_,
+        [this](const QPointF& at) {
+            if (quantity_ == Quantity::Eigenvalues) return;
+            const int i = abscissa_.isEmpty() ? sampleNearest(chart_->mapToValue(at).x())
+                                              : sampleNearestPoint(at);
+            if (i >= 0) controller_->showSample(i);
+        },
+        picture_);
     view_->setObjectName(QStringLiteral("PlotView"));
     view_->setRenderHint(QPainter::Antialiasing);
     view_->setMinimumSize(120, 80);  // small windows stay possible (docks share the height)
@@ -180,7 +188,8 @@ PlotDock::PlotDock(ModelSession* session, SimulationController* controller, QWid
     legend_ = new QListWidget(picture_);
     legend_->setObjectName(QStringLiteral("PlotLegend"));
     legend_->setToolTip(tr("Tick a curve to show it, untick to hide it"));
-    legend_->setFixedWidth(legend_->fontMetrics().horizontalAdvance(QStringLiteral("MuscleLink12B_mm")) + 40);
+    legend_->setFixedWidth(
+        legend_->fontMetrics().horizontalAdvance(QStringLiteral("MuscleLink12B_mm")) + 40);
     legend_->setUniformItemSizes(true);
     row->addWidget(legend_);
     layout->addWidget(picture_, 1);
@@ -191,9 +200,8 @@ PlotDock::PlotDock(ModelSession* session, SimulationController* controller, QWid
     });
     connect(quantityBox_, &QComboBox::currentIndexChanged, this,
             [this](int i) { setQuantity(static_cast<Quantity>(i)); });
-    connect(abscissaBox_, &QComboBox::activated, this, [this](int i) {
-        setAbscissa(i <= 0 ? QString() : abscissaBox_->itemText(i));
-    });
+    connect(abscissaBox_, &QComboBox::activated, this,
+            [this](int i) { setAbscissa(i <= 0 ? QString() : abscissaBox_->itemText(i)); });
     connect(overlayBox_, &QCheckBox::toggled, this, &PlotDock::rebuild);
     connect(controller_, &SimulationController::samplesChanged, this, &PlotDock::update);
     connect(controller_, &SimulationController::sampleShown, this, &PlotDock::moveCursor);
@@ -237,7 +245,8 @@ void PlotDock::rebuildAbscissaChoices() {
     abscissaBox_->addItem(tr("time"));
     if (const model::Model* m = session_->model())
         for (const auto& ref : m->dofOrder())
-            if (!m->dof(ref).locked) abscissaBox_->addItem(QString::fromStdString(m->dof(ref).name));
+            if (!m->dof(ref).locked)
+                abscissaBox_->addItem(QString::fromStdString(m->dof(ref).name));
     const int i = abscissa_.isEmpty() ? 0 : abscissaBox_->findText(abscissa_, Qt::MatchFixedString);
     if (i <= 0) abscissa_.clear();
     abscissaBox_->setCurrentIndex(std::max(i, 0));
@@ -270,7 +279,8 @@ PlotDock::Abscissa PlotDock::abscissaSource() const {
     for (int i = 0; i < static_cast<int>(order.size()); ++i)
         if (io::equalsIgnoreCase(m->dof(order[i]).name, abscissa_.toStdString())) {
             a.index = i;
-            a.scale = m->dof(order[i]).type == model::DofType::Rotation ? 180 / std::numbers::pi : 1.0;
+            a.scale =
+                m->dof(order[i]).type == model::DofType::Rotation ? 180 / std::numbers::pi : 1.0;
         }
     return a;
 }
@@ -280,7 +290,9 @@ QString PlotDock::valueTitle() const {
     for (const Curve& c : sources_) (c.scale != 1.0 ? rotations : translations) = true;
     switch (quantity_) {
         case Quantity::Positions:
-            return rotations && translations ? tr("position (°, m)") : translations ? tr("position (m)") : tr("angle (°)");
+            return rotations && translations ? tr("position (°, m)")
+                   : translations            ? tr("position (m)")
+                                             : tr("angle (°)");
         case Quantity::Velocities:
             return rotations && translations ? tr("velocity (°/s, m/s)")
                    : translations            ? tr("velocity (m/s)")
@@ -346,8 +358,9 @@ void PlotDock::rebuild() {
     note_->setText(total > kMaxCurves ? tr("the first %1 of %2").arg(kMaxCurves).arg(total) : QString());
     yAxis_->setTitleText(valueTitle());
     const Abscissa a = abscissaSource();
-    xAxis_->setTitleText(a.index < 0 ? tr("time (s)")
-                                     : QStringLiteral("%1 (%2)").arg(abscissa_, a.scale != 1.0 ? tr("°") : tr("m")));
+    xAxis_->setTitleText(
+        a.index < 0 ? tr("time (s)")
+                    : QStringLiteral("%1 (%2)").arg(abscissa_, a.scale != 1.0 ? tr("°") : tr("m")));
     rebuildOverlays();  // first: behind the current curves
     for (int i = 0; i < static_cast<int>(sources_.size()); ++i) {
         auto* s = new QLineSeries;
@@ -414,7 +427,8 @@ void PlotDock::rebuildOverlays() {
             points.reserve(static_cast<int>(run.samples.size()));
             for (const dynamics::Sample& sample : run.samples) {
                 const double y = valueOf(sample, quantity_, index, sources_[i].scale);
-                const double px = x < 0 ? sample.time : valueOf(sample, Quantity::Positions, x, a.scale);
+                const double px =
+                    x < 0 ? sample.time : valueOf(sample, Quantity::Positions, x, a.scale);
                 if (!std::isfinite(y) || !std::isfinite(px)) continue;
                 points << QPointF(px, y);
                 e.add(px, y);
@@ -485,7 +499,8 @@ void PlotDock::update() {
             for (int i = plotted_; i < n; ++i) {
                 const dynamics::Sample& s = samples[i];
                 const double y = valueOf(s, quantity_, c.index, c.scale);
-                const double x = a.index < 0 ? s.time : valueOf(s, Quantity::Positions, a.index, a.scale);
+                const double x =
+                    a.index < 0 ? s.time : valueOf(s, Quantity::Positions, a.index, a.scale);
                 if (!std::isfinite(y) || !std::isfinite(x)) continue;
                 curveExtents_[k].add(x, y);
                 points << QPointF(x, y);
@@ -535,7 +550,8 @@ void PlotDock::moveCursor() {
     }
     cursorTime_ = samples[i].time;
     const Abscissa a = abscissaSource();
-    const double x = a.index < 0 ? cursorTime_ : valueOf(samples[i], Quantity::Positions, a.index, a.scale);
+    const double x =
+        a.index < 0 ? cursorTime_ : valueOf(samples[i], Quantity::Positions, a.index, a.scale);
     cursor_->replace(QList<QPointF>{{x, yAxis_->min()}, {x, yAxis_->max()}});
 }
 

@@ -116,9 +116,10 @@ void SimulationController::onSimulationRebuilt() {
             emit pastRunsChanged();
         }
     } else if (!samples_.empty() && !samplesFit()) {
-        emit logMessage(tr("the %1 samples on the timeline do not fit the edited model (its degrees "
-                           "of freedom or muscles changed); they are dropped")
-                            .arg(samples_.size()));
+        emit logMessage(
+            tr("the %1 samples on the timeline do not fit the edited model (its degrees "
+               "of freedom or muscles changed); they are dropped")
+                .arg(samples_.size()));
         clearSamples();
     }
     shown_ = -1;  // the Document's state is none of them
@@ -130,12 +131,13 @@ void SimulationController::onSimulationRebuilt() {
     emit progress(0);
     if (interruptedAt_ >= 0 && sameFile && session_->hasModel()) {
         const int n = static_cast<int>(samples_.size());
-        emit logMessage(tr("the edit stopped the run at t = %1 s; its %2 samples stay on the timeline "
-                           "until the next run (Reset clears them); the model is at the file's state, "
-                           "t = %3 s")
-                            .arg(interruptedAt_)
-                            .arg(n)
-                            .arg(time()));
+        emit logMessage(
+            tr("the edit stopped the run at t = %1 s; its %2 samples stay on the timeline "
+               "until the next run (Reset clears them); the model is at the file's state, "
+               "t = %3 s")
+                .arg(interruptedAt_)
+                .arg(n)
+                .arg(time()));
         emit runStoppedByEdit(interruptedAt_, n);
     }
     interruptedAt_ = -1;
@@ -354,7 +356,8 @@ void SimulationController::deliver() {
     for (const Pending& p : batch) addSample(p.sample);
     showLatestSample();
     const Pending& last = batch.back();
-    session_->showLiveState(last.snapshot, toVector(last.sample.positions), toVector(last.sample.velocities));
+    session_->showLiveState(last.snapshot, toVector(last.sample.positions),
+                            toVector(last.sample.velocities));
     emit timeChanged(last.sample.time);
     const double span = runEnd_ - runStart_;
     emit progress(span > 0 ? std::clamp((last.sample.time - runStart_) / span, 0.0, 1.0) : 1.0);

@@ -139,9 +139,9 @@ private:
     int shown_ = -1;
     std::vector<std::string> recordDofs_, recordMuscles_;  // samples_' columns
     std::deque<PastRun> pastRuns_;
-    bool fromDocument_ = false;  // samples_ are the Document's <Dynamic> ones, unextended
-    quint64 generation_ = 0;       // ModelSession::modelGeneration() the samples belong to
-    double interruptedAt_ = -1;    // >= 0: a change of the model stopped the run there
+    bool fromDocument_ = false;     // samples_ are the Document's <Dynamic> ones, unextended
+    quint64 generation_ = 0;        // ModelSession::modelGeneration() the samples belong to
+    double interruptedAt_ = -1;     // >= 0: a change of the model stopped the run there
     bool runFromDocument_ = false;  // the last run started at the Document's state
     double runOrigin_ = 0;          // and at this simulated time
 

@@ -28,16 +28,20 @@ void MessageBoxPrompts::showError(QWidget* parent, const QString& title, const Q
 }
 
 UserPrompts::RunningEquilibrateChoice MessageBoxPrompts::askEquilibrateDuringRun(QWidget* parent,
-                                                                               double startTime,
-                                                                               double now) {
+                                                                                 double startTime,
+                                                                                 double now) {
     auto tr = [](const char* text) { return QCoreApplication::translate("UserPrompts", text); };
     QMessageBox box(QMessageBox::Question, tr("Equilibrate"),
-                    tr("A simulation is running (t = %1 s).").arg(now, 0, 'f', 3), QMessageBox::Cancel, parent);
-    box.setInformativeText(tr("Stop it and equilibrate the posture it started from (t = %1 s), or the "
-                              "posture it has reached now?")
-                               .arg(startTime, 0, 'f', 3));
-    QPushButton* start = box.addButton(tr("Equilibrate the &Start Posture"), QMessageBox::AcceptRole);
-    QPushButton* current = box.addButton(tr("Equilibrate the &Current Posture"), QMessageBox::AcceptRole);
+                    tr("A simulation is running (t = %1 s).").arg(now, 0, 'f', 3),
+                    QMessageBox::Cancel, parent);
+    box.setInformativeText(
+        tr("Stop it and equilibrate the posture it started from (t = %1 s), or the "
+           "posture it has reached now?")
+            .arg(startTime, 0, 'f', 3));
+    QPushButton* start =
+        box.addButton(tr("Equilibrate the &Start Posture"), QMessageBox::AcceptRole);
+    QPushButton* current =
+        box.addButton(tr("Equilibrate the &Current Posture"), QMessageBox::AcceptRole);
     box.setDefaultButton(start);
     box.exec();
     if (box.clickedButton() == start) return RunningEquilibrateChoice::StartPosture;

@@ -49,11 +49,14 @@ bool WindowShortcuts::fieldNeedsKey(const QWidget* focus, const QKeyEvent* key) 
     const auto* spin = qobject_cast<const QAbstractSpinBox*>(focus);
     const auto* line = qobject_cast<const QLineEdit*>(focus);
     if (!line && spin) line = spin->findChild<QLineEdit*>();
-    if (const auto* combo = qobject_cast<const QComboBox*>(focus); !line && combo) line = combo->lineEdit();
+    if (const auto* combo = qobject_cast<const QComboBox*>(focus); !line && combo)
+        line = combo->lineEdit();
     const auto* text = qobject_cast<const QTextEdit*>(focus);
     const auto* plain = qobject_cast<const QPlainTextEdit*>(focus);
     if (!line && !text && !plain) return false;  // not a text field
-    const bool readOnly = line ? line->isReadOnly() : text ? text->isReadOnly() : plain->isReadOnly();
+    const bool readOnly = line   ? line->isReadOnly()
+                          : text ? text->isReadOnly()
+                                 : plain->isReadOnly();
 
     const Qt::KeyboardModifiers mods = key->modifiers() & ~(Qt::ShiftModifier | Qt::KeypadModifier);
     if (mods == Qt::NoModifier && !key->text().isEmpty() && key->text().front().isPrint())
@@ -67,10 +70,10 @@ bool WindowShortcuts::fieldNeedsKey(const QWidget* focus, const QKeyEvent* key) 
         return undo ? doc->isUndoAvailable() : doc->isRedoAvailable();
     }
     if (key->matches(QKeySequence::Copy)) return true;
-    for (const auto k : {QKeySequence::Cut, QKeySequence::Paste, QKeySequence::SelectAll,
-                         QKeySequence::Delete, QKeySequence::Backspace, QKeySequence::DeleteStartOfWord,
-                         QKeySequence::DeleteEndOfWord, QKeySequence::DeleteEndOfLine,
-                         QKeySequence::DeleteCompleteLine})
+    for (const auto k :
+         {QKeySequence::Cut, QKeySequence::Paste, QKeySequence::SelectAll, QKeySequence::Delete,
+          QKeySequence::Backspace, QKeySequence::DeleteStartOfWord, QKeySequence::DeleteEndOfWord,
+          QKeySequence::DeleteEndOfLine, QKeySequence::DeleteCompleteLine})
         if (key->matches(k)) return !readOnly || k == QKeySequence::SelectAll;
     return false;  // navigation bindings such as Ctrl+E (end of line) give way
 }
@@ -80,11 +83,13 @@ bool WindowShortcuts::eventFilter(QObject* watched, QEvent* event) {
     const auto* focus = qobject_cast<QWidget*>(watched);
     if (!focus || !within(focus, window_)) return false;
     const auto* key = static_cast<QKeyEvent*>(event);
-    const QKeySequence pressed(QKeyCombination(key->modifiers() & ~Qt::KeypadModifier, Qt::Key(key->key())));
+    const QKeySequence pressed(
+        QKeyCombination(key->modifiers() & ~Qt::KeypadModifier, Qt::Key(key->key())));
     bool windowAction = false;
     for (const QAction* a : window_->findChildren<QAction*>())
         if (a->isEnabled() && a->shortcutContext() != Qt::WidgetShortcut &&
-            a->shortcutContext() != Qt::WidgetWithChildrenShortcut && a->shortcuts().contains(pressed)) {
+            a->shortcutContext() != Qt::WidgetWithChildrenShortcut &&
+            a->shortcuts().contains(pressed)) {
             windowAction = true;
             break;
         }

@@ -30,7 +30,8 @@ std::string parseErrorText(const tinyxml2::XMLDocument& xml, tinyxml2::XMLError 
     using namespace tinyxml2;
     switch (rc) {
         case XML_ERROR_MISMATCHED_ELEMENT:
-            return "an end tag does not match the open element" + of + " (each <Name> needs its "
+            return "an end tag does not match the open element" + of +
+                   " (each <Name> needs its "
                    "own </Name>, spelt the same, case included)";
         case XML_ERROR_PARSING_ELEMENT:
             return "a tag is malformed or not closed with '>' (a '<' inside text must be written "

@@ -92,8 +92,7 @@ bool findTextProblem(std::string_view text, TextProblem& problem) {
         if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') {
             locate(text, i, problem);
             problem.message = "the control character " + hexByte(c) + " at column " +
-                              std::to_string(problem.column) +
-                              " is not allowed in XML; remove it";
+                              std::to_string(problem.column) + " is not allowed in XML; remove it";
             return true;
         }
         const std::size_t n = sequenceLength(text, i);

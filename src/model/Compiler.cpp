@@ -128,7 +128,8 @@ private:
         std::vector<int> seen(specs.size(), 0);
         for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
             size_t k = 0;
-            while (k < specs.size() && !equalsIgnoreCase(std::string(specs[k]->tag), c->Name())) ++k;
+            while (k < specs.size() && !equalsIgnoreCase(std::string(specs[k]->tag), c->Name()))
+                ++k;
             if (k == specs.size()) {
                 warning(c, std::string("unknown element <") + c->Name() + "> in " + where(e) +
                                "; kept in the file, ignored by Sinew");
@@ -248,7 +249,8 @@ private:
         const AttributeSpec* spec = specOf(e).attribute("Type");
         const char* type = io::attribute(e, "Type");
         if (!type) {
-            error(e, where(e) + ": missing Type attribute (expected " + listChoices(spec->choices) + ")");
+            error(e, where(e) + ": missing Type attribute (expected " + listChoices(spec->choices) +
+                         ")");
             return std::nullopt;
         }
         if (auto c = matchChoice(*spec, type)) return c;
@@ -409,7 +411,8 @@ private:
             error(e ? e : section,
                   where(e ? e : section) + ": SimulationDuration / OutputInterval asks for " +
                       formatValue(std::round(samples)) + " samples, more than the " +
-                      std::to_string(static_cast<long long>(kMaxSamples)) + " a run may record; lengthen OutputInterval "
+                      std::to_string(static_cast<long long>(kMaxSamples)) +
+                      " a run may record; lengthen OutputInterval "
                       "or shorten SimulationDuration");
         }
     }
@@ -555,9 +558,9 @@ private:
         if (shown < cycle.size())
             path += "... (" + std::to_string(cycle.size() - shown) + " more) -> ";
         path += model_.bodies[cycle.front()].name;
-        error(parents_[cycle.front()].second,
-              "the body tree has a cycle (" + path + "); every chain of Parent "
-              "bodies must end at ground");
+        error(parents_[cycle.front()].second, "the body tree has a cycle (" + path +
+                                                  "); every chain of Parent "
+                                                  "bodies must end at ground");
         for (int k : cycle) model_.bodies[k].parent = kGround;
     }
 
@@ -607,7 +610,8 @@ private:
                 if (v.empty()) {
                     error(s, where(s) + ": a constant synapse needs a value");
                 } else if (n.hasConstantSynapse) {
-                    warning(s, where(s) + ": more than one constant synapse; their values are added");
+                    warning(s,
+                            where(s) + ": more than one constant synapse; their values are added");
                     n.synapse += v[0];
                 } else {
                     n.synapse = v[0];
@@ -649,10 +653,12 @@ private:
                 } else {
                     m.neuron = neuronIndex_.find(name);
                     if (m.neuron < 0) {
-                        error(mn, referenceMessage(mn, "MotorNeuron", name, namesOf(model_.neurons)));
+                        error(mn,
+                              referenceMessage(mn, "MotorNeuron", name, namesOf(model_.neurons)));
                     } else if (!muscleOfNeuron[m.neuron].empty()) {
                         error(mn, where(mn) + ": neuron '" + name + "' already drives muscle '" +
-                                      muscleOfNeuron[m.neuron] + "'; each muscle needs its own motor neuron");
+                                      muscleOfNeuron[m.neuron] +
+                                      "'; each muscle needs its own motor neuron");
                     } else {
                         muscleOfNeuron[m.neuron] = m.name;
                     }

@@ -22,7 +22,8 @@ constexpr double kMax = std::numeric_limits<double>::max();
 // m d^2 (the inertia shifted to a joint) and F L (work) many orders of magnitude below
 // overflow, and cover any body from an insect's leg to a crane.
 constexpr Range kLength{-1e4, 1e4};
-constexpr Range kPositiveLength{1e-6, 1e4};  // a fibre of a micrometre at least: L/L_F0 stays finite
+constexpr Range kPositiveLength{1e-6,
+                                1e4};  // a fibre of a micrometre at least: L/L_F0 stays finite
 constexpr Range kNonNegativeLength{0, 1e4};
 constexpr Range kMass{0, 1e9, true, false};
 constexpr Range kInertia{-1e9, 1e9};
@@ -47,25 +48,39 @@ constexpr Range kGain{-1e6, 1e6};
 constexpr Range kDelay{0, 10};
 constexpr Range kActivationTime{1e-4, 10};
 
-const AttributeSpec kName{.name = "Name", .content = Content::Reference, .required = true,
+const AttributeSpec kName{.name = "Name",
+                          .content = Content::Reference,
+                          .required = true,
                           .meaning = "the object's name, unique within its kind (any case)"};
 
 AttributeSpec parentBody(std::string_view meaning, bool required) {
-    return {.name = "Parent", .content = Content::Reference, .refers = Refers::BodyOrGround,
-            .required = required, .meaning = meaning};
+    return {.name = "Parent",
+            .content = Content::Reference,
+            .refers = Refers::BodyOrGround,
+            .required = required,
+            .meaning = meaning};
 }
 
 ElementSpec section(std::string_view tag, std::string_view meaning,
                     Content content = Content::Elements) {
-    return {.parent = "NeuromechanicFile", .tag = tag, .content = content, .occurs = Occurs::Optional,
+    return {.parent = "NeuromechanicFile",
+            .tag = tag,
+            .content = content,
+            .occurs = Occurs::Optional,
             .meaning = meaning};
 }
 
 ElementSpec numbers(std::string_view parent, std::string_view tag, int count, Range range,
                     std::string_view unit, Occurs occurs, std::string_view defaultValue,
                     std::string_view meaning) {
-    return {.parent = parent, .tag = tag, .content = Content::Numbers, .count = count,
-            .range = range, .unit = unit, .occurs = occurs, .defaultValue = defaultValue,
+    return {.parent = parent,
+            .tag = tag,
+            .content = Content::Numbers,
+            .count = count,
+            .range = range,
+            .unit = unit,
+            .occurs = occurs,
+            .defaultValue = defaultValue,
             .meaning = meaning};
 }
 
@@ -75,7 +90,9 @@ std::vector<ElementSpec> build() {
     auto add = [&](ElementSpec s) { v.push_back(std::move(s)); };
 
     // ---- top level ------------------------------------------------------------------------
-    add({.parent = "", .tag = "NeuromechanicFile", .occurs = O::Required,
+    add({.parent = "",
+         .tag = "NeuromechanicFile",
+         .occurs = O::Required,
          .meaning = "the root element of a body file"});
     add(section("Functions", "splines (Spline)"));
     add(section("Parameters", "equilibration and simulation settings"));
@@ -90,22 +107,36 @@ std::vector<ElementSpec> build() {
     add(section("Dynamic", "recorded samples of an .nmco output file", Content::Reserved));
 
     // ---- Functions ------------------------------------------------------------------------
-    add({.parent = "Functions", .tag = "Spline", .occurs = O::Repeated,
-         .attributes = {kName, {.name = "Type", .choices = {"NaturalCubic"}, .required = true,
-                                .meaning = "the kind of curve"}},
-         .named = true, .meaning = "an interpolating cubic spline through the control points"});
+    add({.parent = "Functions",
+         .tag = "Spline",
+         .occurs = O::Repeated,
+         .attributes = {kName,
+                        {.name = "Type",
+                         .choices = {"NaturalCubic"},
+                         .required = true,
+                         .meaning = "the kind of curve"}},
+         .named = true,
+         .meaning = "an interpolating cubic spline through the control points"});
     add(numbers("Spline", "ConstraintA", 1, kCurvature, "", O::Optional, "0",
                 "second derivative at the first knot (0: natural)"));
     add(numbers("Spline", "ConstraintB", 1, kCurvature, "", O::Optional, "0",
                 "second derivative at the last knot (0: natural)"));
-    add({.parent = "Spline", .tag = "ControlPoints", .content = Content::Numbers, .count = 0,
-         .columns = 2, .range = kCurve, .occurs = O::Required,
+    add({.parent = "Spline",
+         .tag = "ControlPoints",
+         .content = Content::Numbers,
+         .count = 0,
+         .columns = 2,
+         .range = kCurve,
+         .occurs = O::Required,
          .meaning = "x y pairs, at least 2, x strictly increasing"});
 
     // ---- Parameters -----------------------------------------------------------------------
-    add({.parent = "Parameters", .tag = "EquilibrationType", .content = Content::Choice,
+    add({.parent = "Parameters",
+         .tag = "EquilibrationType",
+         .content = Content::Choice,
          .choices = {"MinimumActivation", "MinimumForce", "UserDefined"},
-         .defaultValue = "MinimumActivation", .meaning = "the cost the equilibration minimises"});
+         .defaultValue = "MinimumActivation",
+         .meaning = "the cost the equilibration minimises"});
     add(numbers("Parameters", "MuscleSpecificTension", 1, kSpecificTension, "N/m^2", O::Optional,
                 "225000", "drawing: a muscle's maximum cross-section is MaxForce / this"));
     add(numbers("Parameters", "SimulationDuration", 1, kDuration, "s", O::Optional, "1",
@@ -126,16 +157,29 @@ std::vector<ElementSpec> build() {
     // ---- Environment ----------------------------------------------------------------------
     add(numbers("Environment", "Gravity", 3, kAcceleration, "m/s^2", O::Optional, "0 -9.80665 0",
                 "gravity in the global frame (default ours)"));
-    add({.parent = "Environment", .tag = "Contacts", .content = Content::Unsupported,
+    add({.parent = "Environment",
+         .tag = "Contacts",
+         .content = Content::Unsupported,
          .meaning = "the original's contacts: kept, not simulated yet"});
-    add({.parent = "Environment", .tag = "Perturbations", .content = Content::Unsupported,
+    add({.parent = "Environment",
+         .tag = "Perturbations",
+         .content = Content::Unsupported,
          .meaning = "the original's perturbations: kept, not simulated yet"});
 
     // ---- Bodies ---------------------------------------------------------------------------
-    add({.parent = "Bodies", .tag = "RigidBody", .occurs = O::Repeated, .attributes = {kName},
-         .named = true, .meaning = "a rigid body"});
-    add({.parent = "RigidBody", .tag = "FrameLocation", .content = Content::Numbers, .count = 3,
-         .range = kLength, .unit = "m", .defaultValue = "0 0 0 on ground",
+    add({.parent = "Bodies",
+         .tag = "RigidBody",
+         .occurs = O::Repeated,
+         .attributes = {kName},
+         .named = true,
+         .meaning = "a rigid body"});
+    add({.parent = "RigidBody",
+         .tag = "FrameLocation",
+         .content = Content::Numbers,
+         .count = 3,
+         .range = kLength,
+         .unit = "m",
+         .defaultValue = "0 0 0 on ground",
          .attributes = {parentBody("the parent body, or ground", false)},
          .meaning = "the body frame's origin in the parent's frame"});
     add(numbers("RigidBody", "Mass", 1, kMass, "kg", O::Required, "", "the body's mass"));
@@ -143,30 +187,56 @@ std::vector<ElementSpec> build() {
                 "the centre of mass in the body frame"));
     add(numbers("RigidBody", "Inertia", 6, kInertia, "kg m^2", O::Optional, "0 0 0 0 0 0",
                 "Ixx Iyy Izz Ixy Iyz Ixz about the centre of mass, body axes"));
-    add({.parent = "RigidBody", .tag = "DegreeOfFreedom", .occurs = O::Repeated,
-         .attributes = {kName, {.name = "Type", .choices = {"Translation", "Rotation"},
-                                .required = true, .meaning = "along or about the axis"}},
-         .named = true, .meaning = "0 to 6 per body, applied in the order listed"});
+    add({.parent = "RigidBody",
+         .tag = "DegreeOfFreedom",
+         .occurs = O::Repeated,
+         .attributes = {kName,
+                        {.name = "Type",
+                         .choices = {"Translation", "Rotation"},
+                         .required = true,
+                         .meaning = "along or about the axis"}},
+         .named = true,
+         .meaning = "0 to 6 per body, applied in the order listed"});
     add(numbers("DegreeOfFreedom", "Axis", 3, kAxis, "", O::Required, "",
                 "the axis, not zero; normalised"));
     add(numbers("DegreeOfFreedom", "State", 2, kState, "rad, rad/s or m, m/s", O::Optional, "0 0",
                 "position velocity"));
-    add({.parent = "DegreeOfFreedom", .tag = "Locked", .content = Content::Boolean,
-         .defaultValue = "false", .meaning = "held at its State position"});
-    add({.parent = "DegreeOfFreedom", .tag = "Posture", .content = Content::Numbers, .count = 2,
-         .range = kState, .unit = "rad, rad/s or m, m/s", .occurs = O::Repeated,
-         .attributes = {kName}, .named = true,
+    add({.parent = "DegreeOfFreedom",
+         .tag = "Locked",
+         .content = Content::Boolean,
+         .defaultValue = "false",
+         .meaning = "held at its State position"});
+    add({.parent = "DegreeOfFreedom",
+         .tag = "Posture",
+         .content = Content::Numbers,
+         .count = 2,
+         .range = kState,
+         .unit = "rad, rad/s or m, m/s",
+         .occurs = O::Repeated,
+         .attributes = {kName},
+         .named = true,
          .meaning = "a named posture (position velocity) to store and recall"});
 
     // ---- Muscles --------------------------------------------------------------------------
-    add({.parent = "Muscles", .tag = "Muscle", .occurs = O::Repeated, .attributes = {kName},
-         .named = true, .meaning = "a muscle"});
-    add({.parent = "Muscle", .tag = "MotorNeuron", .content = Content::Reference,
-         .refers = Refers::Neuron, .occurs = O::Required,
+    add({.parent = "Muscles",
+         .tag = "Muscle",
+         .occurs = O::Repeated,
+         .attributes = {kName},
+         .named = true,
+         .meaning = "a muscle"});
+    add({.parent = "Muscle",
+         .tag = "MotorNeuron",
+         .content = Content::Reference,
+         .refers = Refers::Neuron,
+         .occurs = O::Required,
          .meaning = "the name of its Neuron (text, or a Name attribute)"});
     add(numbers("Muscle", "MaxForce", 1, kForce, "N", O::Required, "", "F_max"));
-    add({.parent = "Muscle", .tag = "Model", .occurs = O::Required,
-         .attributes = {{.name = "Type", .choices = {"Zajac"}, .required = true,
+    add({.parent = "Muscle",
+         .tag = "Model",
+         .occurs = O::Required,
+         .attributes = {{.name = "Type",
+                         .choices = {"Zajac"},
+                         .required = true,
                          .meaning = "the muscle model"}},
          .meaning = "the muscle model's parameters"});
     add(numbers("Model", "TendonSlackLength", 1, kNonNegativeLength, "m", O::Required, "", "L_TS"));
@@ -175,21 +245,38 @@ std::vector<ElementSpec> build() {
     add(numbers("Model", "PassiveDamping", 1, kDamping, "", O::Optional, "0", "eta"));
     add(numbers("Model", "Timescale", 1, kTimescale, "s", O::Required, "",
                 "tau_max: V_max = L_F0 / tau_max"));
-    add({.parent = "Model", .tag = "FunctionReferences", .occurs = O::Required,
+    add({.parent = "Model",
+         .tag = "FunctionReferences",
+         .occurs = O::Required,
          .meaning = "the three force curves"});
     for (const char* curve : {"ActiveForceLength", "PassiveForceLength", "ActiveForceVelocity"})
-        add({.parent = "FunctionReferences", .tag = curve, .content = Content::Reference,
-             .refers = Refers::Spline, .occurs = O::Required, .meaning = "a spline's name"});
-    add({.parent = "Model", .tag = "MusclePath", .occurs = O::Required,
+        add({.parent = "FunctionReferences",
+             .tag = curve,
+             .content = Content::Reference,
+             .refers = Refers::Spline,
+             .occurs = O::Required,
+             .meaning = "a spline's name"});
+    add({.parent = "Model",
+         .tag = "MusclePath",
+         .occurs = O::Required,
          .meaning = "at least 2 points, in path order"});
-    add({.parent = "MusclePath", .tag = "Point", .content = Content::Numbers, .count = 3,
-         .range = kLength, .unit = "m", .occurs = O::Repeated,
+    add({.parent = "MusclePath",
+         .tag = "Point",
+         .content = Content::Numbers,
+         .count = 3,
+         .range = kLength,
+         .unit = "m",
+         .occurs = O::Repeated,
          .attributes = {parentBody("the body the point is fixed in, or ground", true)},
          .meaning = "a path point in its Parent body's frame"});
 
     // ---- Neurons --------------------------------------------------------------------------
-    add({.parent = "Neurons", .tag = "Neuron", .occurs = O::Repeated, .attributes = {kName},
-         .named = true, .meaning = "a neuron; its output is its muscle's activation"});
+    add({.parent = "Neurons",
+         .tag = "Neuron",
+         .occurs = O::Repeated,
+         .attributes = {kName},
+         .named = true,
+         .meaning = "a neuron; its output is its muscle's activation"});
     add(numbers("Neuron", "EqCCost", 1, kNeuronValue, "neuron output", O::Optional, "0",
                 "linear equilibration cost"));
     add(numbers("Neuron", "EqQCost", 1, kQuadraticCost, "", O::Optional, "",
@@ -240,7 +327,8 @@ std::string formatBound(double v) {
     // 1e4 rather than 10000, 1e-6 rather than 1e-06.
     const double e = std::log10(std::abs(v));
     if (v != 0 && std::abs(e - std::round(e)) < 1e-12 && std::abs(e) >= 4) {
-        return std::string(v < 0 ? "-" : "") + "1e" + std::to_string(static_cast<int>(std::round(e)));
+        return std::string(v < 0 ? "-" : "") + "1e" +
+               std::to_string(static_cast<int>(std::round(e)));
     }
     char buf[32];
     auto r = std::to_chars(buf, buf + sizeof buf, v);
@@ -250,7 +338,8 @@ std::string formatBound(double v) {
 bool sameIgnoringCase(std::string_view a, std::string_view b) {
     if (a.size() != b.size()) return false;
     for (size_t i = 0; i < a.size(); ++i)
-        if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i])))
+        if (std::tolower(static_cast<unsigned char>(a[i])) !=
+            std::tolower(static_cast<unsigned char>(b[i])))
             return false;
     return true;
 }
@@ -326,7 +415,8 @@ std::optional<std::string_view> matchChoice(const AttributeSpec& spec, std::stri
 std::string listChoices(const std::vector<std::string_view>& choices) {
     std::string s;
     for (size_t i = 0; i < choices.size(); ++i)
-        s += std::string(i ? (i + 1 == choices.size() ? " or " : ", ") : "") + std::string(choices[i]);
+        s += std::string(i ? (i + 1 == choices.size() ? " or " : ", ") : "") +
+             std::string(choices[i]);
     return s;
 }
 

@@ -89,7 +89,8 @@ Image drawHeatMap(const HeatMap& map, int width, int height) {
     double x0, x1, y0, y1;
     extent(map.x, x0, x1);
     extent(map.y, y0, y1);
-    const std::vector<double> xt = ticks(x0, x1), yt = oneRow ? std::vector<double>{} : ticks(y0, y1);
+    const std::vector<double> xt = ticks(x0, x1),
+                              yt = oneRow ? std::vector<double>{} : ticks(y0, y1);
     int yTickUnits = 0;
     for (double v : yt) yTickUnits = std::max(yTickUnits, textWidthUnits(number(v)));
 
@@ -98,8 +99,9 @@ Image drawHeatMap(const HeatMap& map, int width, int height) {
     int barUnits = 0;
     for (double v : barTicks) barUnits = std::max(barUnits, textWidthUnits(number(v)));
     const double barW = 5 * u, tick = 2 * u;
-    const double barLabelW = std::max(barW + tick + 2 * u + barUnits * u,
-                                      static_cast<double>(textWidthUnits("infeasible")) * u + 8 * u);
+    const double barLabelW =
+        std::max(barW + tick + 2 * u + barUnits * u,
+                 static_cast<double>(textWidthUnits("infeasible")) * u + 8 * u);
     const double right = width - pad - barLabelW - 4 * u;  // plot area's right edge
     const double left = pad + yTickUnits * u + tick + 2 * u;
     const double top = pad + 2 * line + 2 * u;
@@ -118,23 +120,25 @@ Image drawHeatMap(const HeatMap& map, int width, int height) {
             const double cx0 = left + i * cw, cy1 = bottom - j * ch;
             const double cx1 = cx0 + cw, cy0 = cy1 - ch;
             switch (map.cells[k]) {
-            case HeatCell::Value:
-                fillRect(image, cx0, cy0, cx1, cy1, divergingColor(map.values[k], limit));
-                break;
-            case HeatCell::Infeasible: {
-                fillRect(image, cx0, cy0, cx1, cy1, infeasible);
-                // A cross from corner to corner, so the mark does not depend on colour.
-                const int steps = static_cast<int>(std::max(cw, ch));
-                const double w = std::max(1.0, 0.6 * u);
-                for (int s = 0; s <= steps; ++s) {
-                    const double f = static_cast<double>(s) / std::max(steps, 1);
-                    const double xx = cx0 + f * cw;
-                    fillRect(image, xx - w / 2, cy0 + f * ch - w / 2, xx + w / 2, cy0 + f * ch + w / 2, cross);
-                    fillRect(image, xx - w / 2, cy1 - f * ch - w / 2, xx + w / 2, cy1 - f * ch + w / 2, cross);
+                case HeatCell::Value:
+                    fillRect(image, cx0, cy0, cx1, cy1, divergingColor(map.values[k], limit));
+                    break;
+                case HeatCell::Infeasible: {
+                    fillRect(image, cx0, cy0, cx1, cy1, infeasible);
+                    // A cross from corner to corner, so the mark does not depend on colour.
+                    const int steps = static_cast<int>(std::max(cw, ch));
+                    const double w = std::max(1.0, 0.6 * u);
+                    for (int s = 0; s <= steps; ++s) {
+                        const double f = static_cast<double>(s) / std::max(steps, 1);
+                        const double xx = cx0 + f * cw;
+                        fillRect(image, xx - w / 2, cy0 + f * ch - w / 2, xx + w / 2,
+                                 cy0 + f * ch + w / 2, cross);
+                        fillRect(image, xx - w / 2, cy1 - f * ch - w / 2, xx + w / 2,
+                                 cy1 - f * ch + w / 2, cross);
+                    }
+                    break;
                 }
-                break;
-            }
-            case HeatCell::Missing: break;
+                case HeatCell::Missing: break;
             }
         }
     // The frame and the ticks.

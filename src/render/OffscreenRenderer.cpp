@@ -121,7 +121,8 @@ struct Surface {
         const std::size_t need = static_cast<std::size_t>(bw) * bh * 4;
         if (buffer.size() < need) buffer.resize(need);
         if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, bw, bh)) {
-            error = "OSMesaMakeCurrent failed for a " + std::to_string(bw) + "x" + std::to_string(bh) + " buffer";
+            error = "OSMesaMakeCurrent failed for a " + std::to_string(bw) + "x" +
+                    std::to_string(bh) + " buffer";
             return false;
         }
         bufferWidth = bw, bufferHeight = bh;

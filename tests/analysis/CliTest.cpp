@@ -139,7 +139,8 @@ TEST_F(Cli, AtlasWritesTheTableThePictureAndStopsOnCtrlC) {
     const std::string csv = (dir_ / "atlas.csv").string(), png = (dir_ / "atlas.png").string();
     const CliResult r = runSinew("atlas " + shippedMuscleModel() +
                                      " --sweep link1rz=0deg:20deg:2 --sweep link2rz=-60deg:20deg:3"
-                                     " --set link3rz=20deg --threads 2 -o " + csv + " --png " + png,
+                                     " --set link3rz=20deg --threads 2 -o " +
+                                     csv + " --png " + png,
                                  Stderr::Discard);
     ASSERT_EQ(r.exitCode, 0) << r.out;
     EXPECT_NE(r.out.find("6 of 6 postures"), std::string::npos) << r.out;

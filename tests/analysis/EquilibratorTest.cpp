@@ -331,7 +331,8 @@ TEST(Equilibrator, NoMusclesIsAClearMessage) {
 }
 
 TEST(Equilibrator, ParsesTypesCaseInsensitively) {
-    EXPECT_EQ(model::parseEquilibrationType("minimumforce"), model::EquilibrationType::MinimumForce);
+    EXPECT_EQ(model::parseEquilibrationType("minimumforce"),
+              model::EquilibrationType::MinimumForce);
     EXPECT_EQ(model::parseEquilibrationType("MINIMUMACTIVATION"),
               model::EquilibrationType::MinimumActivation);
     EXPECT_EQ(model::parseEquilibrationType("UserDefined"), model::EquilibrationType::UserDefined);

@@ -29,8 +29,10 @@ struct Random {
     int below(int n) { return static_cast<int>(engine() % static_cast<std::uint32_t>(n)); }
 };
 
-void expectCleanInfeasible(const QuadraticProgram& qp, const QpSolution& s, const std::string& what) {
-    ASSERT_EQ(s.status, QpStatus::Infeasible) << what << ": " << s.message << " (" << s.ipoptStatus << ")";
+void expectCleanInfeasible(const QuadraticProgram& qp, const QpSolution& s,
+                           const std::string& what) {
+    ASSERT_EQ(s.status, QpStatus::Infeasible)
+        << what << ": " << s.message << " (" << s.ipoptStatus << ")";
     ASSERT_EQ(s.x.size(), qp.variables()) << what;
     for (int i = 0; i < qp.variables(); ++i) {
         EXPECT_GE(s.x[i], qp.lb[i] - 1e-9 * (1 + std::abs(qp.lb[i]))) << what;
@@ -108,8 +110,10 @@ QuadraticProgram equilibrationShaped(model::EquilibrationType type, Random& r) {
     qp.Aeq = Eigen::MatrixXd::Zero(nd, nm);
     for (int k = 0; k < nd; ++k)
         for (int i = 0; i < nm; ++i)
-            if (r.below(3) != 0) qp.Aeq(k, i) = r.uniform(-0.05, 0.05) * std::pow(10.0, r.uniform(-3, 0));
-    if (nd > 1 && r.below(4) == 0) qp.Aeq.row(nd - 1) = qp.Aeq.row(0) * r.uniform(-2, 2);  // dependent
+            if (r.below(3) != 0)
+                qp.Aeq(k, i) = r.uniform(-0.05, 0.05) * std::pow(10.0, r.uniform(-3, 0));
+    if (nd > 1 && r.below(4) == 0)
+        qp.Aeq.row(nd - 1) = qp.Aeq.row(0) * r.uniform(-2, 2);  // dependent
     makeInfeasible(qp, r);
     return qp;
 }
@@ -125,11 +129,51 @@ struct Recorded {
     std::vector<double> q, c, aeq, beq, lb, ub;  // q: Q's diagonal; aeq row by row
 };
 const std::vector<Recorded> kCrashed = {
-    {3, {0, 0}, {-1.0971646702870808, 7.3638435363387345}, {-6.578359777395379, 0, -1.1757174677413873, 0, 3.7493913160301426, 0.0034411955314909378}, {-234.74369667626874, -41.95457134662081, 133.92818825337042}, {20.890047077215932, 13.101377652753376}, {43.056654389487846, 28.436622068346516}},
-    {2, {0.95091755659874266, 0.66724283905045056, 0.37130176407344639, 0.10272175529363659, 0.84657864978048902}, {0, 0, 8.3722430360509943, -6.0456544909950685, 0}, {-0.47504828085511019, 0, 0, 0.001714557965632346, 151.99495463009498, -6.96671207255529, 0, 0, 0, 0.11634268738520351}, {8022.8631610736738, -258.71218912245729}, {38.018937483669966, 0.49164874612728227, 39.626255714081751, 24.598812119682954, 34.721140465064494}, {38.018937483669966, 7.8698261642449143, 46.965432411765931, 63.549246962745272, 55.072444867251768}},
-    {4, {0, 0.71401596854427085, 0}, {0, -5.5520331890298591, 0}, {-0.00019015807087471157, 0.48202174142892484, 0, -13.807253996555168, 0, -0.0046345626866945181, 0, 11.295385845080393, 0, 0, 0, 0}, {9.0357530545482376, -266.17972204182053, 211.82379749070478, 0}, {18.866638292576209, 4.1185003317433857, 37.874324846670824}, {20.689484047903427, 20.293031560903891, 59.973619612896542}},
-    {2, {0.2023514987611239, 0.23850449041957567, 0, 0, 0, 0, 0}, {-1.8305353666995527, 0, 0, -1.0640544934340712, -8.5967538664452245, 2.599439020337837, 0}, {49.141864796188422, 0, -2.363476194399567, 0, -285.08348442148315, 0, 7.4172090343318722, 0, -0.095734518965553156, 0.00047717081983573555, -845.689800813891, -0.80193684885851002, 0, 0.17074631398432891}, {-11697.554083344152, -23422.09394648132}, {36.114661990471575, 19.804909108489127, 14.165979298714005, 27.652445985712827, 39.252464283668417, 38.988069549863155, 26.972578936137847}, {36.114661990471575, 19.804909108489127, 19.537028321269332, 27.652445985712827, 51.258712576224937, 56.996941377427831, 26.972578936137847}},
-    {3, {0.75395685917968303, 0, 0}, {0, 8.6267839286977441, -7.4262625820974613}, {0, 49.607090525732609, 0.022832320116601579, 0, 2.8128789775587864, -0.013517995841393489, 0, -95.173263093580942, 0}, {2061.8139304310298, 116.69630365639723, -3955.0396279397801}, {7.6436826132214861, 39.454918299537908, 22.808107888082489}, {46.40802760382055, 56.579012376683387, 52.941235849668814}},
+    {3,
+     {0, 0},
+     {-1.0971646702870808, 7.3638435363387345},
+     {-6.578359777395379, 0, -1.1757174677413873, 0, 3.7493913160301426, 0.0034411955314909378},
+     {-234.74369667626874, -41.95457134662081, 133.92818825337042},
+     {20.890047077215932, 13.101377652753376},
+     {43.056654389487846, 28.436622068346516}},
+    {2,
+     {0.95091755659874266, 0.66724283905045056, 0.37130176407344639, 0.10272175529363659,
+      0.84657864978048902},
+     {0, 0, 8.3722430360509943, -6.0456544909950685, 0},
+     {-0.47504828085511019, 0, 0, 0.001714557965632346, 151.99495463009498, -6.96671207255529, 0, 0,
+      0, 0.11634268738520351},
+     {8022.8631610736738, -258.71218912245729},
+     {38.018937483669966, 0.49164874612728227, 39.626255714081751, 24.598812119682954,
+      34.721140465064494},
+     {38.018937483669966, 7.8698261642449143, 46.965432411765931, 63.549246962745272,
+      55.072444867251768}},
+    {4,
+     {0, 0.71401596854427085, 0},
+     {0, -5.5520331890298591, 0},
+     {-0.00019015807087471157, 0.48202174142892484, 0, -13.807253996555168, 0,
+      -0.0046345626866945181, 0, 11.295385845080393, 0, 0, 0, 0},
+     {9.0357530545482376, -266.17972204182053, 211.82379749070478, 0},
+     {18.866638292576209, 4.1185003317433857, 37.874324846670824},
+     {20.689484047903427, 20.293031560903891, 59.973619612896542}},
+    {2,
+     {0.2023514987611239, 0.23850449041957567, 0, 0, 0, 0, 0},
+     {-1.8305353666995527, 0, 0, -1.0640544934340712, -8.5967538664452245, 2.599439020337837, 0},
+     {49.141864796188422, 0, -2.363476194399567, 0, -285.08348442148315, 0, 7.4172090343318722, 0,
+      -0.095734518965553156, 0.00047717081983573555, -845.689800813891, -0.80193684885851002, 0,
+      0.17074631398432891},
+     {-11697.554083344152, -23422.09394648132},
+     {36.114661990471575, 19.804909108489127, 14.165979298714005, 27.652445985712827,
+      39.252464283668417, 38.988069549863155, 26.972578936137847},
+     {36.114661990471575, 19.804909108489127, 19.537028321269332, 27.652445985712827,
+      51.258712576224937, 56.996941377427831, 26.972578936137847}},
+    {3,
+     {0.75395685917968303, 0, 0},
+     {0, 8.6267839286977441, -7.4262625820974613},
+     {0, 49.607090525732609, 0.022832320116601579, 0, 2.8128789775587864, -0.013517995841393489, 0,
+      -95.173263093580942, 0},
+     {2061.8139304310298, 116.69630365639723, -3955.0396279397801},
+     {7.6436826132214861, 39.454918299537908, 22.808107888082489},
+     {46.40802760382055, 56.579012376683387, 52.941235849668814}},
 };
 
 QuadraticProgram fromRecord(const Recorded& r) {
@@ -137,8 +181,9 @@ QuadraticProgram fromRecord(const Recorded& r) {
     QuadraticProgram qp;
     qp.Q = Eigen::VectorXd::Map(r.q.data(), n).asDiagonal();
     qp.c = Eigen::VectorXd::Map(r.c.data(), n);
-    qp.Aeq = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-        r.aeq.data(), r.rows, n);
+    qp.Aeq =
+        Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+            r.aeq.data(), r.rows, n);
     qp.beq = Eigen::VectorXd::Map(r.beq.data(), r.rows);
     qp.lb = Eigen::VectorXd::Map(r.lb.data(), n);
     qp.ub = Eigen::VectorXd::Map(r.ub.data(), n);
@@ -181,7 +226,9 @@ TEST(InfeasibleQp, RandomProblemsLikeThoseThatCrashedEndCleanly) {
         qp.Q = Eigen::MatrixXd::Zero(n, n);
         const int kind = r.below(3);
         for (int i = 0; i < n; ++i)
-            qp.Q(i, i) = kind == 0 ? 1.0 : kind == 1 ? r.uniform(0, 1e-3) : (r.below(2) ? 0 : r.uniform());
+            qp.Q(i, i) = kind == 0   ? 1.0
+                         : kind == 1 ? r.uniform(0, 1e-3)
+                                     : (r.below(2) ? 0 : r.uniform());
         qp.c = Eigen::VectorXd::Zero(n);
         for (int i = 0; i < n; ++i)
             if (r.below(2)) qp.c[i] = r.uniform(-10, 10);
@@ -196,7 +243,8 @@ TEST(InfeasibleQp, RandomProblemsLikeThoseThatCrashedEndCleanly) {
             qp.lb[i] = r.uniform(0, 50);
             qp.ub[i] = qp.lb[i] + (r.below(4) == 0 ? 0 : r.uniform(0, 50));
             point[i] = qp.lb[i] + r.uniform() * (qp.ub[i] - qp.lb[i]);
-            if (r.below(3) == 0) point[i] = r.below(2) ? qp.lb[i] - r.uniform(0, 20) : qp.ub[i] + r.uniform(0, 20);
+            if (r.below(3) == 0)
+                point[i] = r.below(2) ? qp.lb[i] - r.uniform(0, 20) : qp.ub[i] + r.uniform(0, 20);
         }
         qp.beq = qp.Aeq * point;
         const QpSolution s = solveQuadraticProgram(qp);
@@ -208,14 +256,15 @@ TEST(InfeasibleQp, RandomProblemsLikeThoseThatCrashedEndCleanly) {
 
 TEST(InfeasibleQp, RandomInfeasibleProblemsOfEveryEquilibrationTypeAreInfeasible) {
     int ipoptRuns = 0, total = 0;
-    for (auto type : {model::EquilibrationType::MinimumActivation,
-                      model::EquilibrationType::MinimumForce,
-                      model::EquilibrationType::UserDefined}) {
+    for (auto type :
+         {model::EquilibrationType::MinimumActivation, model::EquilibrationType::MinimumForce,
+          model::EquilibrationType::UserDefined}) {
         Random r(1000 + static_cast<std::uint32_t>(type));
         for (int trial = 0; trial < 150; ++trial) {
             const QuadraticProgram qp = equilibrationShaped(type, r);
             const QpSolution s = solveQuadraticProgram(qp);
-            expectCleanInfeasible(qp, s, std::string(toString(type)) + " trial " + std::to_string(trial));
+            expectCleanInfeasible(qp, s,
+                                  std::string(toString(type)) + " trial " + std::to_string(trial));
             ipoptRuns += s.ipoptStatus != "not run";
             ++total;
         }
@@ -240,21 +289,25 @@ TEST(InfeasibleQp, RandomThreeLinkModelsWithoutInertiaEquilibrateCleanly) {
             if (b != keep) m.bodies[b].inertia.setZero();
         for (auto& n : m.neurons) {
             n.eqLower = r.below(2) == 0 ? 0.01 : r.uniform() * r.uniform();
-            n.eqUpper = r.below(2) == 0 ? 0.95 : n.eqLower + (r.below(6) == 0 ? 0 : r.uniform(0, 1 - n.eqLower));
+            n.eqUpper = r.below(2) == 0
+                            ? 0.95
+                            : n.eqLower + (r.below(6) == 0 ? 0 : r.uniform(0, 1 - n.eqLower));
             n.eqCCost = r.below(2) == 0 ? 0 : r.uniform();
             n.eqQCost = 0.0;
         }
         for (int b = 1; b <= 3; ++b) m.bodies[b].dofs[0].position = r.uniform(-1, 1);
-        for (auto type : {model::EquilibrationType::MinimumActivation,
-                          model::EquilibrationType::MinimumForce,
-                          model::EquilibrationType::UserDefined}) {
+        for (auto type :
+             {model::EquilibrationType::MinimumActivation, model::EquilibrationType::MinimumForce,
+              model::EquilibrationType::UserDefined}) {
             dynamics::Simulation sim(m);
             std::vector<double> before;
-            for (int n = 0; n < static_cast<int>(m.neurons.size()); ++n) before.push_back(sim.neuronSynapse(n));
+            for (int n = 0; n < static_cast<int>(m.neurons.size()); ++n)
+                before.push_back(sim.neuronSynapse(n));
             EquilibrationOptions o;
             o.type = type;
             const EquilibrationResult res = equilibrate(sim, o);
-            const std::string what = std::string(toString(type)) + " trial " + std::to_string(trial);
+            const std::string what =
+                std::string(toString(type)) + " trial " + std::to_string(trial);
             ASSERT_TRUE(res.status == EquilibrationStatus::Solved ||
                         res.status == EquilibrationStatus::Infeasible)
                 << what << ": " << res.message;

@@ -30,9 +30,9 @@ TEST(AtlasAxis, ParsesRadiansDegreesAndRefusesNonsense) {
     EXPECT_NEAR(a.value(12), 30 * kDeg, 1e-15);
     ASSERT_TRUE(parseAtlasAxis("x=0.5:-0.5:1", a, error)) << error;
     EXPECT_EQ(a.value(0), 0.5);  // one posture: the first bound
-    for (const char* bad : {"link1rz", "=1:2:3", "link1rz=1:2", "link1rz=1:2:3:4", "link1rz=a:2:3",
-                            "link1rz=1:2:0", "link1rz=1:2:10001", "link1rz=1:2:2.5",
-                            "link1rz=nan:2:3", "link1rz=1:1e400:3"}) {
+    for (const char* bad :
+         {"link1rz", "=1:2:3", "link1rz=1:2", "link1rz=1:2:3:4", "link1rz=a:2:3", "link1rz=1:2:0",
+          "link1rz=1:2:10001", "link1rz=1:2:2.5", "link1rz=nan:2:3", "link1rz=1:1e400:3"}) {
         error.clear();
         EXPECT_FALSE(parseAtlasAxis(bad, a, error)) << bad;
         EXPECT_FALSE(error.empty()) << bad;

@@ -67,8 +67,10 @@ TEST(CheckCommand, ErrorsGiveFileLineAndExitOne) {
     }
     auto r = runSinew("check " + bad.string());
     EXPECT_EQ(r.exitCode, 1);
-    EXPECT_NE(r.out.find(bad.string() + ":4: error: NeuromechanicFile/Bodies/RigidBody[a]/Mass: Mass must be > 0 and <= 1e9 kg, got -2"),
-              std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(bad.string() + ":4: error: NeuromechanicFile/Bodies/RigidBody[a]/Mass: "
+                                        "Mass must be > 0 and <= 1e9 kg, got -2"),
+              std::string::npos)
+        << r.out;
     r = runSinew("check --json " + bad.string(), Stderr::Discard);
     EXPECT_EQ(r.exitCode, 1);
     const auto j = nlohmann::json::parse(r.out);

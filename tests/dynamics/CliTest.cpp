@@ -180,7 +180,8 @@ TEST(SimulateCli, AbsurdForceIsRefusedBeforeTheRun) {
     EXPECT_FALSE(std::filesystem::exists(out));
     const CliResult c = sinewCli("check " + data("runaway_pendulum.nmcb"));
     EXPECT_EQ(c.exitCode, 1);
-    EXPECT_NE((c.out + c.err).find("MaxForce must be >= 0 and <= 1e8 N"), std::string::npos) << c.out << c.err;
+    EXPECT_NE((c.out + c.err).find("MaxForce must be >= 0 and <= 1e8 N"), std::string::npos)
+        << c.out << c.err;
 }
 
 TEST(SimulateCli, UsageAndFileErrors) {

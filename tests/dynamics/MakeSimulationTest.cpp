@@ -27,8 +27,8 @@ std::string errorsOf(const model::Model& m, bool* built = nullptr) {
 }  // namespace
 
 TEST(MakeSimulation, ShippedAndTestModelsBuild) {
-    for (const char* name : {"pendulum.nmcb", "three_link_pendulum.nmcb",
-                             "three_link_pendulum_muscles.nmcb"}) {
+    for (const char* name :
+         {"pendulum.nmcb", "three_link_pendulum.nmcb", "three_link_pendulum_muscles.nmcb"}) {
         const auto loaded = model::loadModel(std::string(SINEW_MODELS) + "/" + name);
         ASSERT_TRUE(loaded.compiled.ok()) << name;
         bool built = false;
@@ -144,8 +144,9 @@ TEST(MakeSimulation, MassPropertiesThatOverflowAreRefused) {
     m.bodies[0].centerOfMass = {0, 1e200, 0};
     m.bodies[0].line = 7;
     const std::string e = errorsOf(m);
-    EXPECT_NE(e.find(":7: error: body 'link1': its inertia about the body frame's origin overflows"),
-              std::string::npos)
+    EXPECT_NE(
+        e.find(":7: error: body 'link1': its inertia about the body frame's origin overflows"),
+        std::string::npos)
         << e;
     // Each body alone is finite, but the first DOF carries all three links and Simbody's
     // articulated inertias overflow: an error for the file, not an exception. The compiler's
@@ -165,7 +166,8 @@ TEST(MakeSimulation, ADegenerateAxisIsAnErrorNotAnException) {
     model::Model m = pendulum(0.2);
     m.bodies[0].dofs[0].axis = {0, 0, 0};
     m.bodies[0].dofs[0].line = 5;
-    EXPECT_NE(errorsOf(m).find(":5: error: degree of freedom 'link1rz': the axis"), std::string::npos);
+    EXPECT_NE(errorsOf(m).find(":5: error: degree of freedom 'link1rz': the axis"),
+              std::string::npos);
     m.bodies[0].dofs[0].axis = {0, std::nan(""), 1};
     EXPECT_NE(errorsOf(m).find("the axis"), std::string::npos);
 }

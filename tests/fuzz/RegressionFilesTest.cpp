@@ -35,13 +35,15 @@ std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 void expectCleanExit(const std::string& args, const std::string& what) {
     const CliResult r = runSinew(args);
     EXPECT_FALSE(r.signaled) << what << ": killed by a signal\n" << r.out;
-    EXPECT_TRUE(r.exitCode == 0 || r.exitCode == 1) << what << ": exit " << r.exitCode << "\n" << r.out;
+    EXPECT_TRUE(r.exitCode == 0 || r.exitCode == 1) << what << ": exit " << r.exitCode << "\n"
+                                                    << r.out;
     if (r.exitCode == 1) {
         const std::string text = lower(r.out);
         EXPECT_TRUE(text.find("error") != std::string::npos ||
                     text.find("infeasible") != std::string::npos ||
                     text.find("failed") != std::string::npos)
-            << what << ": exit 1 without a message\n" << r.out;
+            << what << ": exit 1 without a message\n"
+            << r.out;
     }
     EXPECT_EQ(r.out.find("internal error"), std::string::npos) << what << "\n" << r.out;
 }
@@ -52,7 +54,8 @@ void expectJsonOrNothing(const std::string& args, const std::string& what) {
     EXPECT_FALSE(r.signaled) << what;
     EXPECT_TRUE(r.exitCode == 0 || r.exitCode == 1) << what << ": exit " << r.exitCode;
     if (r.out.empty()) return;  // refused before any output: the error went to stderr
-    EXPECT_FALSE(nlohmann::json::parse(r.out, nullptr, false).is_discarded()) << what << "\n" << r.out;
+    EXPECT_FALSE(nlohmann::json::parse(r.out, nullptr, false).is_discarded()) << what << "\n"
+                                                                              << r.out;
 }
 
 }  // namespace
@@ -98,7 +101,8 @@ TEST(RegressionFiles, TheCrashesOfIssue12GiveTheirErrors) {
     for (const Expect& e : expected) {
         const CliResult r = runSinew(std::string(e.command) + " " + quoted(dir / e.file));
         EXPECT_EQ(r.exitCode, e.exitCode) << e.file << " " << e.command << "\n" << r.out;
-        EXPECT_NE(r.out.find(e.words), std::string::npos) << e.file << " " << e.command << "\n" << r.out;
+        EXPECT_NE(r.out.find(e.words), std::string::npos) << e.file << " " << e.command << "\n"
+                                                          << r.out;
     }
 }
 
@@ -123,15 +127,18 @@ TEST(RegressionFiles, ADeviceOrADirectoryIsRefusedAtOnce) {
 }
 
 TEST(RegressionFiles, AFileNameThatIsNotUtf8GivesValidJson) {
-    const fs::path dir = fs::temp_directory_path() / ("sinew-regression-" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("sinew-regression-" + std::to_string(::getpid()));
     fs::create_directories(dir);
     const fs::path file = dir / "caf\xE9.nmcb";  // a Latin-1 file name
-    fs::copy_file(std::string(SINEW_MODELS) + "/pendulum.nmcb", file, fs::copy_options::overwrite_existing);
-    for (const char* command : {"check --json", "simulate --duration 0.05 --json", "equilibrate --json",
-                                "stability --json"}) {
+    fs::copy_file(std::string(SINEW_MODELS) + "/pendulum.nmcb", file,
+                  fs::copy_options::overwrite_existing);
+    for (const char* command : {"check --json", "simulate --duration 0.05 --json",
+                                "equilibrate --json", "stability --json"}) {
         const CliResult r = runSinew(std::string(command) + " " + quoted(file), Stderr::Discard);
         EXPECT_FALSE(r.signaled) << command;
-        EXPECT_FALSE(nlohmann::json::parse(r.out, nullptr, false).is_discarded()) << command << "\n" << r.out;
+        EXPECT_FALSE(nlohmann::json::parse(r.out, nullptr, false).is_discarded()) << command << "\n"
+                                                                                  << r.out;
     }
     fs::remove_all(dir);
 }

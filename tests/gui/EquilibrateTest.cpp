@@ -155,7 +155,8 @@ private slots:
 
     void infeasibleSaysWhyInTheTablesUnits() {
         TestWindow w = openWindow();
-        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"}) QVERIFY(w->applyDofSetting(s));
+        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"})
+            QVERIFY(w->applyDofSetting(s));
         // Muscles far too weak to hold the posture.
         QVERIFY(w->session()->applyEdit(QStringLiteral("Weaken"), [](sinew::io::Document& doc) {
             for (auto* muscles : sinew::io::children(doc.root(), "Muscles"))
@@ -172,7 +173,8 @@ private slots:
         QVERIFY2(shown.contains(QStringLiteral("cannot be balanced")), qPrintable(shown));
         QVERIFY(shown.contains(QStringLiteral(" N m of torque")));
         QVERIFY(log.contains(QStringLiteral("Units: C, LB, UB and X are muscle forces (N)")));
-        QVERIFY(log.contains(QStringLiteral("one column per unlocked DOF: link1rz link2rz link3rz")));
+        QVERIFY(
+            log.contains(QStringLiteral("one column per unlocked DOF: link1rz link2rz link3rz")));
         // The accelerations the message names are the printed AEQ*X-BEQ row, digit for digit.
         const QStringList lines = log.split('\n');
         const int at = lines.indexOf(QStringLiteral("------------ AEQ*X-BEQ ------------"));
@@ -185,7 +187,9 @@ private slots:
         QCOMPARE(said, table);
         // The status bar says it once.
         const QString status = w->statusBar()->currentMessage();
-        QVERIFY2(status.startsWith(QStringLiteral("Not equilibrated. Infeasible: the muscles cannot hold")), qPrintable(status));
+        QVERIFY2(status.startsWith(
+                     QStringLiteral("Not equilibrated. Infeasible: the muscles cannot hold")),
+                 qPrintable(status));
         QVERIFY(!status.contains(QStringLiteral("nfeasible: Infeasible")));
     }
 

@@ -46,16 +46,20 @@ private slots:
     void smallWindowsGiveTheViewPriority() {
         TestWindow w = openWindow();
         QTest::qWait(50);
-        const int tree = w->modelTree()->width(), joints = w->jointEditor()->width(), log = w->log()->height();
+        const int tree = w->modelTree()->width(), joints = w->jointEditor()->width(),
+                  log = w->log()->height();
         QVERIFY(tree >= 300 && joints >= 400 && log >= 200);
         for (const QSize size : {QSize(1024, 640), QSize(800, 600)}) {
             w->resize(size);
             QTRY_VERIFY(w->width() == size.width());
             ViewportWidget* v = w->viewport();
-            QTRY_VERIFY2(v->width() >= 0.39 * w->width(),
-                         qPrintable(QStringLiteral("view %1 px of %2").arg(v->width()).arg(w->width())));
-            QVERIFY2(v->height() >= 0.35 * w->height(),
-                     qPrintable(QStringLiteral("view %1 px high of %2").arg(v->height()).arg(w->height())));
+            QTRY_VERIFY2(
+                v->width() >= 0.39 * w->width(),
+                qPrintable(QStringLiteral("view %1 px of %2").arg(v->width()).arg(w->width())));
+            QVERIFY2(
+                v->height() >= 0.35 * w->height(),
+                qPrintable(
+                    QStringLiteral("view %1 px high of %2").arg(v->height()).arg(w->height())));
             QVERIFY(inSight(w->timeline(), w.window.get()));
             QVERIFY(inSight(w->timeLabel(), w.window.get()));
             auto* bar = w->findChild<QToolBar*>(QStringLiteral("SimulationToolBar"));
@@ -65,7 +69,7 @@ private slots:
         // Enlarged again: the docks get their sizes back.
         w->resize(1400, 900);
         QTRY_VERIFY2(std::abs(w->modelTree()->width() - tree) <= 4,
-                 qPrintable(QStringLiteral("%1 vs %2").arg(w->modelTree()->width()).arg(tree)));
+                     qPrintable(QStringLiteral("%1 vs %2").arg(w->modelTree()->width()).arg(tree)));
         QVERIFY(std::abs(w->jointEditor()->width() - joints) <= 4);
         QVERIFY(std::abs(w->log()->height() - log) <= 4);
     }
@@ -92,7 +96,8 @@ private slots:
         QVERIFY(!w->plots()->isFloating());
         QVERIFY(w->log()->isVisible());
         QVERIFY(w->tabifiedDockWidgets(w->log()).contains(w->plots()));
-        QVERIFY(w->inspector()->isVisible() && w->jointEditor()->isVisible() && w->equilibrationEditor()->isVisible());
+        QVERIFY(w->inspector()->isVisible() && w->jointEditor()->isVisible() &&
+                w->equilibrationEditor()->isVisible());
         QVERIFY(std::abs(w->modelTree()->width() - tree) <= 4);
         // The inspector below the tree, the equilibration editor below the joints.
         QVERIFY(w->inspector()->y() > w->modelTree()->y());

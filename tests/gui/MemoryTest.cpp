@@ -39,7 +39,8 @@ private slots:
 
     void twentyRunsHoldTheMemoryOfTwo() {
         TestWindow w = openWindow();
-        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"}) QVERIFY(w->applyDofSetting(s));
+        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"})
+            QVERIFY(w->applyDofSetting(s));
         SimulationController* c = w->simulation();
         w->action("RealTime")->setChecked(false);
         QCOMPARE(c->duration(), 1.0);
@@ -58,10 +59,13 @@ private slots:
         QVERIFY(rss2 > 0);
         for (int i = 2; i < 20; ++i) cycle();
         const long rss20 = residentKb(), heap20 = heapKb();
-        qInfo("after 2 runs: %ld kB resident, %ld kB heap; after 20: %ld kB, %ld kB", rss2, heap2, rss20, heap20);
+        qInfo("after 2 runs: %ld kB resident, %ld kB heap; after 20: %ld kB, %ld kB", rss2, heap2,
+              rss20, heap20);
         // A leak of even 1 MB a run would show as 18 MB.
-        QVERIFY2(heap20 - heap2 < 8 * 1024, qPrintable(QStringLiteral("heap grew by %1 kB").arg(heap20 - heap2)));
-        QVERIFY2(rss20 - rss2 < 16 * 1024, qPrintable(QStringLiteral("resident memory grew by %1 kB").arg(rss20 - rss2)));
+        QVERIFY2(heap20 - heap2 < 8 * 1024,
+                 qPrintable(QStringLiteral("heap grew by %1 kB").arg(heap20 - heap2)));
+        QVERIFY2(rss20 - rss2 < 16 * 1024,
+                 qPrintable(QStringLiteral("resident memory grew by %1 kB").arg(rss20 - rss2)));
     }
 };
 

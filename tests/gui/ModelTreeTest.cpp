@@ -334,17 +334,20 @@ private slots:
     void namesAreReadableAndTheInspectorIsLive() {
         TestWindow w = openWindow();
         QTreeView* view = w->modelTree()->view();
-        QCOMPARE(view->header()->sectionResizeMode(ModelTreeModel::ElementColumn), QHeaderView::Interactive);
+        QCOMPARE(view->header()->sectionResizeMode(ModelTreeModel::ElementColumn),
+                 QHeaderView::Interactive);
         // Picking a muscle in the view (as the view does) selects and reveals its row, whose
         // label fits its column.
         w->modelTree()->selectObject(QStringLiteral("MuscleLink12B"));
         const QAbstractItemView* items = view;
-        QTRY_VERIFY(items->sizeHintForColumn(ModelTreeModel::ElementColumn) <= view->columnWidth(ModelTreeModel::ElementColumn));
+        QTRY_VERIFY(items->sizeHintForColumn(ModelTreeModel::ElementColumn) <=
+                    view->columnWidth(ModelTreeModel::ElementColumn));
         const QModelIndex row = view->currentIndex();
         QCOMPARE(row.data().toString(), QStringLiteral("Muscle [MuscleLink12B]"));
         QFont bold = view->font();
         bold.setBold(true);
-        const int needed = view->visualRect(row).left() + QFontMetrics(bold).horizontalAdvance(row.data().toString());
+        const int needed = view->visualRect(row).left() +
+                           QFontMetrics(bold).horizontalAdvance(row.data().toString());
         QVERIFY2(needed <= view->columnWidth(ModelTreeModel::ElementColumn),
                  qPrintable(QStringLiteral("%1 > %2").arg(needed).arg(view->columnWidth(0))));
 
@@ -356,30 +359,39 @@ private slots:
         QVERIFY(inspector->title()->text().contains(QStringLiteral("NeuronLink12B")));
         const int m = w->session()->model()->findMuscle("MuscleLink12B");
         auto state = [&] { return w->session()->simulation()->muscleState(m); };
-        QCOMPARE(inspector->value(QStringLiteral("Force (N)")), QString::number(state().force, 'g', 4));
-        QCOMPARE(inspector->value(QStringLiteral("L_F/L_F0")), QString::number(state().normalizedFiberLength, 'g', 4));
-        QCOMPARE(inspector->value(QStringLiteral("Moment arm about link2rz")), QString::number(state().momentArms[1], 'g', 4));
-        QCOMPARE(inspector->value(QStringLiteral("Moment arm about link3rz")), QString::number(0.0, 'g', 4));
+        QCOMPARE(inspector->value(QStringLiteral("Force (N)")),
+                 QString::number(state().force, 'g', 4));
+        QCOMPARE(inspector->value(QStringLiteral("L_F/L_F0")),
+                 QString::number(state().normalizedFiberLength, 'g', 4));
+        QCOMPARE(inspector->value(QStringLiteral("Moment arm about link2rz")),
+                 QString::number(state().momentArms[1], 'g', 4));
+        QCOMPARE(inspector->value(QStringLiteral("Moment arm about link3rz")),
+                 QString::number(0.0, 'g', 4));
         // Live during a run: the values follow the state shown.
-        for (const char* set : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"}) QVERIFY(w->applyDofSetting(set));
+        for (const char* set : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"})
+            QVERIFY(w->applyDofSetting(set));
         const QString still = inspector->value(QStringLiteral("Length L_M (m)"));
         QCOMPARE(still, QString::number(state().length, 'g', 5));
         QStringList seen;
         connect(w->session(), &ModelSession::stateChanged, this, [&] {
-            if (w->simulation()->isRunning()) seen << inspector->value(QStringLiteral("Length L_M (m)"));
+            if (w->simulation()->isRunning())
+                seen << inspector->value(QStringLiteral("Length L_M (m)"));
         });
         w->action("Run")->trigger();
         QTRY_VERIFY_WITH_TIMEOUT(seen.size() >= 3 && seen.last() != still, 20000);
         w->action("Pause")->trigger();
-        QCOMPARE(inspector->value(QStringLiteral("Length L_M (m)")), QString::number(state().length, 'g', 5));
-        QCOMPARE(inspector->value(QStringLiteral("Force (N)")), QString::number(state().force, 'g', 4));
+        QCOMPARE(inspector->value(QStringLiteral("Length L_M (m)")),
+                 QString::number(state().length, 'g', 5));
+        QCOMPARE(inspector->value(QStringLiteral("Force (N)")),
+                 QString::number(state().force, 'g', 4));
 
         // A body: its DOFs in degrees.
         w->modelTree()->selectObject(QStringLiteral("link2"));
         QCOMPARE(inspector->object(), QStringLiteral("link2"));
         const int dof = w->session()->simulation()->findDof("link2rz");
         QCOMPARE(inspector->value(QStringLiteral("link2rz position")),
-                 QStringLiteral("%1 °").arg(QString::number(w->session()->positions()[dof] * 180 / M_PI, 'g', 4)));
+                 QStringLiteral("%1 °").arg(
+                     QString::number(w->session()->positions()[dof] * 180 / M_PI, 'g', 4)));
         w->modelTree()->selectObject({});
         QCOMPARE(inspector->object(), QString());
     }

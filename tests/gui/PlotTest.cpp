@@ -134,7 +134,8 @@ private slots:
 
     void coloursLegendTicksAndLabels() {
         TestWindow w = openWindow();
-        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"}) QVERIFY(w->applyDofSetting(s));
+        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"})
+            QVERIFY(w->applyDofSetting(s));
         PlotDock* plots = w->plots();
         plots->show();
         plots->raise();
@@ -153,8 +154,10 @@ private slots:
             QCOMPARE(plots->curves()[i]->pen().color(), PlotDock::curveColor(i));
             for (int j = 0; j < i; ++j) {
                 const QColor a = PlotDock::curveColor(i), b = PlotDock::curveColor(j);
-                const int d = std::abs(a.red() - b.red()) + std::abs(a.green() - b.green()) + std::abs(a.blue() - b.blue());
-                QVERIFY2(d > 60, qPrintable(QStringLiteral("colours %1 and %2 are alike").arg(i).arg(j)));
+                const int d = std::abs(a.red() - b.red()) + std::abs(a.green() - b.green()) +
+                              std::abs(a.blue() - b.blue());
+                QVERIFY2(d > 60,
+                         qPrintable(QStringLiteral("colours %1 and %2 are alike").arg(i).arg(j)));
             }
         }
         for (int i = 10; i < PlotDock::kMaxCurves; ++i)
@@ -163,7 +166,8 @@ private slots:
         auto nice = [](double step) {
             const double m = std::pow(10.0, std::floor(std::log10(step)));
             const double f = step / m;
-            return std::abs(f - 1) < 1e-9 || std::abs(f - 2) < 1e-9 || std::abs(f - 5) < 1e-9 || std::abs(f - 10) < 1e-9;
+            return std::abs(f - 1) < 1e-9 || std::abs(f - 2) < 1e-9 || std::abs(f - 5) < 1e-9 ||
+                   std::abs(f - 10) < 1e-9;
         };
         QValueAxis* y = plots->verticalAxis();
         QCOMPARE(y->tickType(), QValueAxis::TicksDynamic);
@@ -171,7 +175,8 @@ private slots:
         QVERIFY(y->min() >= 0);
         const double ticks = (y->max() - y->min()) / y->tickInterval();
         QVERIFY(std::abs(ticks - std::round(ticks)) < 1e-6);
-        QVERIFY(std::abs(y->min() / y->tickInterval() - std::round(y->min() / y->tickInterval())) < 1e-6);
+        QVERIFY(std::abs(y->min() / y->tickInterval() - std::round(y->min() / y->tickInterval())) <
+                1e-6);
         QVERIFY(nice(plots->horizontalAxis()->tickInterval()));
         double highest = 0;
         int top = 0;
@@ -192,8 +197,8 @@ private slots:
         plots->legend()->item(top)->setCheckState(Qt::Checked);
         QVERIFY(plots->curves()[top]->isVisible());
         // Axis titles fit beside and below the plot.
-        for (auto q : {PlotDock::Quantity::Positions, PlotDock::Quantity::Velocities, PlotDock::Quantity::Forces,
-                       PlotDock::Quantity::Activations}) {
+        for (auto q : {PlotDock::Quantity::Positions, PlotDock::Quantity::Velocities,
+                       PlotDock::Quantity::Forces, PlotDock::Quantity::Activations}) {
             plots->setQuantity(q);
             QApplication::processEvents();
             const QFontMetrics fy(y->titleFont());
@@ -210,7 +215,8 @@ private slots:
 
     void againstAJointAngle() {
         TestWindow w = openWindow();
-        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"}) QVERIFY(w->applyDofSetting(s));
+        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"})
+            QVERIFY(w->applyDofSetting(s));
         PlotDock* plots = w->plots();
         plots->show();
         plots->raise();

@@ -163,10 +163,13 @@ private slots:
         auto framed = [&] {
             const auto& s = v->scene();
             for (int c = 0; c < 8; ++c) {
-                const Eigen::Vector3d p(c & 1 ? s.modelMax.x() : s.modelMin.x(), c & 2 ? s.modelMax.y() : s.modelMin.y(),
+                const Eigen::Vector3d p(c & 1 ? s.modelMax.x() : s.modelMin.x(),
+                                        c & 2 ? s.modelMax.y() : s.modelMin.y(),
                                         c & 4 ? s.modelMax.z() : s.modelMin.z());
                 const Eigen::Vector3d q = v->camera().project(p, size.width(), size.height());
-                if (q.z() <= 0 || q.x() < 0 || q.y() < 0 || q.x() > size.width() || q.y() > size.height()) return false;
+                if (q.z() <= 0 || q.x() < 0 || q.y() < 0 || q.x() > size.width() ||
+                    q.y() > size.height())
+                    return false;
             }
             return true;
         };
@@ -174,8 +177,9 @@ private slots:
         const QPoint centre = v->rect().center();
         auto wheel = [&](int clicks) {
             for (int i = 0; i < std::abs(clicks); ++i) {
-                QWheelEvent e(QPointF(centre), v->mapToGlobal(QPointF(centre)), QPoint(), QPoint(0, clicks > 0 ? 120 : -120),
-                              Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+                QWheelEvent e(QPointF(centre), v->mapToGlobal(QPointF(centre)), QPoint(),
+                              QPoint(0, clicks > 0 ? 120 : -120), Qt::NoButton, Qt::NoModifier,
+                              Qt::NoScrollPhase, false);
                 QApplication::sendEvent(v, &e);
             }
         };
@@ -203,10 +207,12 @@ private slots:
         QVERIFY(framed());
         QCOMPARE(v->camera().azimuthDegrees, azimuth);
         // Reset frames the model too, after a fall.
-        for (const char* set : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"}) QVERIFY(w->applyDofSetting(set));
+        for (const char* set : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"})
+            QVERIFY(w->applyDofSetting(set));
         w->action("RealTime")->setChecked(false);
         w->action("Run")->trigger();
-        QTRY_COMPARE_WITH_TIMEOUT(w->simulation()->state(), SimulationController::State::Finished, 60000);
+        QTRY_COMPARE_WITH_TIMEOUT(w->simulation()->state(), SimulationController::State::Finished,
+                                  60000);
         wheel(40);
         QVERIFY(!framed());
         w->action("Reset")->trigger();

@@ -121,7 +121,8 @@ private slots:
         QVERIFY(w->log()->text().contains(QStringLiteral("Minimize:")));
         w->action("RealTime")->setChecked(false);
         QTest::keyClick(search, Qt::Key_F5);
-        QTRY_COMPARE_WITH_TIMEOUT(w->simulation()->state(), SimulationController::State::Finished, 60000);
+        QTRY_COMPARE_WITH_TIMEOUT(w->simulation()->state(), SimulationController::State::Finished,
+                                  60000);
         QTest::keyClick(search, Qt::Key_R, Qt::ControlModifier);
         QCOMPARE(w->simulation()->state(), SimulationController::State::Idle);
     }

@@ -148,10 +148,12 @@ private slots:
         QCOMPARE(c->shownSample(), -1);
         QVERIFY(w->timeline()->isEnabled());
         QVERIFY(w->action("Replay")->isEnabled());
-        QVERIFY(w->log()->text().contains(QStringLiteral("its %1 samples stay on the timeline").arg(kept)));
+        QVERIFY(w->log()->text().contains(
+            QStringLiteral("its %1 samples stay on the timeline").arg(kept)));
         // The status bar and the toolbar tell the same time.
         QCOMPARE(w->timeLabel()->text().trimmed(), QStringLiteral("t = 0.000 s"));
-        QVERIFY2(w->statusBar()->currentMessage().contains(QStringLiteral("showing the file's state, t = 0.000 s")),
+        QVERIFY2(w->statusBar()->currentMessage().contains(
+                     QStringLiteral("showing the file's state, t = 0.000 s")),
                  qPrintable(w->statusBar()->currentMessage()));
         // An undo keeps them too; the timeline still shows any of them.
         w->action("Undo")->trigger();
@@ -159,7 +161,8 @@ private slots:
         w->timeline()->setValue(3);
         QCOMPARE(c->shownSample(), 3);
         QCOMPARE(c->time(), c->samples()[3].time);
-        QVERIFY(w->statusBar()->currentMessage().contains(QStringLiteral("t = %1 s").arg(c->time(), 0, 'f', 3)));
+        QVERIFY(w->statusBar()->currentMessage().contains(
+            QStringLiteral("t = %1 s").arg(c->time(), 0, 'f', 3)));
         w->action("Redo")->trigger();
         QCOMPARE(c->samples().size(), kept);
         // A run from the Document's state starts a new record.
@@ -182,7 +185,8 @@ private slots:
     void equilibrateDuringARunAsksWhichPosture() {
         TestWindow w = openWindow();
         SimulationController* c = w->simulation();
-        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"}) QVERIFY(w->applyDofSetting(s));
+        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"})
+            QVERIFY(w->applyDofSetting(s));
         const auto* m0 = w->session()->model();
         const double before = m0->neurons[0].synapse;
         w->durationBox()->setValue(3.0);
@@ -200,13 +204,16 @@ private slots:
         w->action("Equilibrate")->trigger();
         QCOMPARE(w.prompts->equilibrateQuestions, 2);
         QVERIFY(!c->isRunning());
-        QVERIFY(w->log()->text().contains(QStringLiteral("Attempting to set muscles and neurons to equilibrium")));
+        QVERIFY(w->log()->text().contains(
+            QStringLiteral("Attempting to set muscles and neurons to equilibrium")));
         const auto* m = w->session()->model();
         for (const char* dof : {"link1rz", "link2rz", "link3rz"})
             QCOMPARE(m->dof(*m->findDof(dof)).position, 20 * kDegree);
-        QVERIFY(std::abs(m->neurons[0].synapse - before) > 1e-6 || std::abs(m->neurons[2].synapse - 0.11) > 1e-6);
+        QVERIFY(std::abs(m->neurons[0].synapse - before) > 1e-6 ||
+                std::abs(m->neurons[2].synapse - 0.11) > 1e-6);
         QVERIFY(c->samples().size() >= 5);
-        QCOMPARE(QString(w->action("Undo")->text()).remove('&'), QStringLiteral("Undo Equilibrate"));
+        QCOMPARE(QString(w->action("Undo")->text()).remove('&'),
+                 QStringLiteral("Undo Equilibrate"));
 
         // The current posture: where the run is when asked.
         w->action("Undo")->trigger();

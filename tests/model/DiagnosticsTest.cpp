@@ -189,8 +189,10 @@ TEST(Diagnostics, NonNumericAndNonFiniteNumbers) {
 }
 
 TEST(Diagnostics, MassMustBePositive) {
-    expectError(replaced(kBase, "<Mass>2</Mass>", "<Mass>0</Mass>"), "Mass must be > 0 and <= 1e9 kg, got 0");
-    expectError(replaced(kBase, "<Mass>2</Mass>", "<Mass>-1</Mass>"), "Mass must be > 0 and <= 1e9 kg, got -1");
+    expectError(replaced(kBase, "<Mass>2</Mass>", "<Mass>0</Mass>"),
+                "Mass must be > 0 and <= 1e9 kg, got 0");
+    expectError(replaced(kBase, "<Mass>2</Mass>", "<Mass>-1</Mass>"),
+                "Mass must be > 0 and <= 1e9 kg, got -1");
 }
 
 TEST(Diagnostics, SplineKnotsMustIncrease) {

@@ -44,7 +44,8 @@ LoadError loadError(const std::string& text) {
 TEST(TextInput, ValidUtf8IsAccepted) {
     sinew::io::TextProblem p;
     EXPECT_FALSE(sinew::io::findTextProblem("plain ascii\n\ttab\r\n", p));
-    EXPECT_FALSE(sinew::io::findTextProblem("caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x92\xAA", p));  // é € 💪
+    EXPECT_FALSE(
+        sinew::io::findTextProblem("caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x92\xAA", p));  // é € 💪
     EXPECT_FALSE(sinew::io::findTextProblem("\xEF\xBB\xBF<a/>", p));  // UTF-8 byte-order mark
 }
 
@@ -64,8 +65,10 @@ TEST(TextInput, NulControlCharactersAndUtf16AreRefused) {
     EXPECT_NE(problemOf(std::string("<a>\0</a>", 8)).message.find("NUL"), std::string::npos);
     const auto ctrl = problemOf("<a>\x01</a>");
     EXPECT_NE(ctrl.message.find("control character 0x01"), std::string::npos) << ctrl.message;
-    EXPECT_NE(problemOf(std::string("\xFF\xFE<\0a\0", 6)).message.find("UTF-16"), std::string::npos);
-    EXPECT_NE(problemOf(std::string("\xFE\xFF\0<\0a", 6)).message.find("UTF-16"), std::string::npos);
+    EXPECT_NE(problemOf(std::string("\xFF\xFE<\0a\0", 6)).message.find("UTF-16"),
+              std::string::npos);
+    EXPECT_NE(problemOf(std::string("\xFE\xFF\0<\0a", 6)).message.find("UTF-16"),
+              std::string::npos);
 }
 
 TEST(TextInput, DevZeroIsRefusedAtOnce) {
@@ -143,22 +146,26 @@ TEST(TextInput, DirectoriesAndMissingFilesAreRefused) {
 }
 
 TEST(DocumentLoad, TextThatIsNotUtf8IsRefusedWithItsLine) {
-    const LoadError e = loadError("<NeuromechanicFile>\n<Bodies>\n<RigidBody Name=\"caf\xE9\"/>\n"
-                                  "</Bodies>\n</NeuromechanicFile>");
+    const LoadError e = loadError(
+        "<NeuromechanicFile>\n<Bodies>\n<RigidBody Name=\"caf\xE9\"/>\n"
+        "</Bodies>\n</NeuromechanicFile>");
     EXPECT_EQ(e.line, 3);
     EXPECT_NE(e.message.find("not valid UTF-8"), std::string::npos) << e.message;
     // The declaration explains where the bytes came from.
-    const LoadError declared = loadError("<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n"
-                                         "<NeuromechanicFile Name=\"\xE9\"/>");
+    const LoadError declared = loadError(
+        "<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n"
+        "<NeuromechanicFile Name=\"\xE9\"/>");
     EXPECT_NE(declared.message.find("declares encoding=\"ISO-8859-1\""), std::string::npos)
         << declared.message;
 }
 
 TEST(DocumentLoad, CharacterReferencesToNonCharactersAreRefused) {
     // tinyxml2 decodes &#xD800; to bytes that are not UTF-8, &#0; to the end of the string.
-    for (const char* ref : {"&#xD800;", "&#1;", "&#0;", "&#xFFFE;", "&#x110000;", "&#99999999999;"}) {
-        const LoadError e = loadError(std::string("<NeuromechanicFile>\n<Bodies>\n<RigidBody Name=\"a") +
-                                      ref + "\"/>\n</Bodies>\n</NeuromechanicFile>");
+    for (const char* ref :
+         {"&#xD800;", "&#1;", "&#0;", "&#xFFFE;", "&#x110000;", "&#99999999999;"}) {
+        const LoadError e =
+            loadError(std::string("<NeuromechanicFile>\n<Bodies>\n<RigidBody Name=\"a") + ref +
+                      "\"/>\n</Bodies>\n</NeuromechanicFile>");
         // Columns count from 1, as editors do: the '&' is the 19th character of line 3.
         EXPECT_EQ(e.line, 3) << ref;
         EXPECT_NE(e.message.find(std::string("the character reference ") + ref + " at column 19"),
@@ -168,9 +175,10 @@ TEST(DocumentLoad, CharacterReferencesToNonCharactersAreRefused) {
     // Ordinary references are fine, and comments and CDATA hold no references.
     Document d;
     LoadError e;
-    EXPECT_TRUE(d.loadString("<NeuromechanicFile Name=\"&#xE9;&#233;&amp;&lt;\">"
-                             "<!-- &#0; --><![CDATA[&#1;]]></NeuromechanicFile>",
-                             "t", &e))
+    EXPECT_TRUE(
+        d.loadString("<NeuromechanicFile Name=\"&#xE9;&#233;&amp;&lt;\">"
+                     "<!-- &#0; --><![CDATA[&#1;]]></NeuromechanicFile>",
+                     "t", &e))
         << e.message;
     // Nor do declarations, DOCTYPEs, comments and attribute values hold tags to count.
     EXPECT_TRUE(

@@ -50,7 +50,9 @@ const Section* sectionOf(const std::vector<Section>& all, std::string_view paren
     for (const auto& s : all)
         for (const char* lead : {"`", "/"})
             for (const char* tail : {"`", " "})
-                if (s.title.find(std::string(lead) + std::string(parent) + tail) != std::string::npos) return &s;
+                if (s.title.find(std::string(lead) + std::string(parent) + tail) !=
+                    std::string::npos)
+                    return &s;
     return nullptr;
 }
 
@@ -144,7 +146,8 @@ TEST(Vocabulary, EveryElementIsDocumentedWithItsRangeAndChoices) {
         if (s.content == Content::Numbers && (s.range.min > -1e300 || s.range.max < 1e300)) {
             EXPECT_NE(row.find(s.range.describe()), std::string::npos)
                 << "the row of <" << s.tag << "> should state its range '" << s.range.describe()
-                << "':\n" << row;
+                << "':\n"
+                << row;
         }
         for (const auto c : s.choices)
             EXPECT_NE(row.find(std::string(c)), std::string::npos)
@@ -188,25 +191,25 @@ TEST(Vocabulary, NamesOfEnumerationsComeFromTheTable) {
 // are refused by the compiler itself, with the range and the unit.
 TEST(Vocabulary, TheCompilerEnforcesTheRanges) {
     EXPECT_EQ(compileErrors(body()), "");
-    EXPECT_NE(compileErrors(body("1", "0 1e200 0")).find(
-                  "CenterOfMass (number 2) must be between -1e4 and 1e4 m, got 1e+200"),
+    EXPECT_NE(compileErrors(body("1", "0 1e200 0"))
+                  .find("CenterOfMass (number 2) must be between -1e4 and 1e4 m, got 1e+200"),
               std::string::npos);
-    EXPECT_NE(compileErrors(body("1", "0 0.1 0", "0 0 1e200")).find(
-                  "Axis (number 3) must be between -1e6 and 1e6, got 1e+200"),
+    EXPECT_NE(compileErrors(body("1", "0 0.1 0", "0 0 1e200"))
+                  .find("Axis (number 3) must be between -1e6 and 1e6, got 1e+200"),
               std::string::npos);
     EXPECT_NE(compileErrors(body("1e12")).find("Mass must be > 0 and <= 1e9 kg, got 1e+12"),
               std::string::npos);
-    EXPECT_NE(compileErrors(body("1", "0 0.1 0", "0 0 1",
-                                 "<SimulationDuration>1e300</SimulationDuration>"))
+    EXPECT_NE(compileErrors(
+                  body("1", "0 0.1 0", "0 0 1", "<SimulationDuration>1e300</SimulationDuration>"))
                   .find("SimulationDuration must be > 0 and <= 1e6 s, got 1e+300"),
               std::string::npos);
     EXPECT_NE(compileErrors(body("1", "0 0.1 0", "0 0 1", "<OutputInterval>1e-9</OutputInterval>"))
                   .find("OutputInterval must be >= 1e-6 and <= 1000 s, got 1e-09"),
               std::string::npos);
     // Each value within its range, but together too many samples.
-    const std::string many = compileErrors(body(
-        "1", "0 0.1 0", "0 0 1",
-        "<SimulationDuration>1e6</SimulationDuration><OutputInterval>1e-3</OutputInterval>"));
+    const std::string many = compileErrors(
+        body("1", "0 0.1 0", "0 0 1",
+             "<SimulationDuration>1e6</SimulationDuration><OutputInterval>1e-3</OutputInterval>"));
     EXPECT_NE(many.find("asks for 1000000001 samples, more than the 10000000 a run may record"),
               std::string::npos)
         << many;

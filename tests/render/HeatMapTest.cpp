@@ -24,7 +24,7 @@ HeatMap sample() {
     m.x = {-10, 0, 10};
     m.y = {0, 5};
     m.values = {-4, 0, 4, 0, 0, 0};
-    m.cells = {HeatCell::Value, HeatCell::Value, HeatCell::Value,
+    m.cells = {HeatCell::Value,      HeatCell::Value,   HeatCell::Value,
                HeatCell::Infeasible, HeatCell::Missing, HeatCell::Value};
     return m;
 }

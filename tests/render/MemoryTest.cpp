@@ -25,9 +25,12 @@ TEST(RendererMemory, AlternatingSizesDoNotGrowTheHeap) {
     full.supersampling = 3;
     auto frames = [&](int pairs) {
         for (int i = 0; i < pairs; ++i) {
-            ASSERT_FALSE(renderer.render(scene, camera, 640, 480, fast).empty()) << renderer.error();
-            ASSERT_FALSE(renderer.render(scene, camera, 640, 480, full).empty()) << renderer.error();
-            ASSERT_FALSE(renderer.render(scene, camera, 320, 200, full).empty()) << renderer.error();
+            ASSERT_FALSE(renderer.render(scene, camera, 640, 480, fast).empty())
+                << renderer.error();
+            ASSERT_FALSE(renderer.render(scene, camera, 640, 480, full).empty())
+                << renderer.error();
+            ASSERT_FALSE(renderer.render(scene, camera, 320, 200, full).empty())
+                << renderer.error();
         }
     };
     frames(2);
@@ -35,7 +38,8 @@ TEST(RendererMemory, AlternatingSizesDoNotGrowTheHeap) {
     frames(20);
     const std::size_t after = heapInUse();
     // Each leaked framebuffer of a 1920 x 1440 picture would be 20 MB; allow 2 MB of noise.
-    EXPECT_LT(after, before + (2u << 20)) << "heap grew from " << before << " to " << after << " bytes";
+    EXPECT_LT(after, before + (2u << 20))
+        << "heap grew from " << before << " to " << after << " bytes";
 }
 
 }  // namespace

@@ -71,13 +71,15 @@ std::string joined(const std::vector<std::string>& names) {
 
 std::string toCsv(const analysis::StabilityAtlas& a, const std::vector<AxisUnit>& units) {
     std::ostringstream out;
-    for (std::size_t i = 0; i < a.axes.size(); ++i) out << a.axes[i].dof << "_" << units[i].name << ",";
+    for (std::size_t i = 0; i < a.axes.size(); ++i)
+        out << a.axes[i].dof << "_" << units[i].name << ",";
     out << "status,f,max_real_part,unstable_modes,max_residual,unbalanced_dofs,message";
     for (const auto& m : a.muscles) out << "," << m << "_activation";
     out << "\n";
     for (const auto& p : a.points) {
         if (!p.computed) continue;  // stopped early: the table holds what was finished
-        for (std::size_t i = 0; i < p.posture.size(); ++i) out << number(p.posture[i] * units[i].scale) << ",";
+        for (std::size_t i = 0; i < p.posture.size(); ++i)
+            out << number(p.posture[i] * units[i].scale) << ",";
         out << analysis::toString(p.status) << "," << (p.solved() ? number(p.f) : "") << ","
             << number(p.maxRealPart) << "," << (p.solved() ? std::to_string(p.unstableModes) : "")
             << "," << (p.solved() ? number(p.maxResidual) : "") << ","
@@ -97,8 +99,10 @@ nlohmann::json toJson(const analysis::StabilityAtlas& a, const std::vector<AxisU
     std::size_t total = 1;
     for (std::size_t i = 0; i < a.axes.size(); ++i) {
         const auto& ax = a.axes[i];
-        j["axes"].push_back({{"dof", ax.dof}, {"from", ax.from * units[i].scale},
-                             {"to", ax.to * units[i].scale}, {"count", ax.count},
+        j["axes"].push_back({{"dof", ax.dof},
+                             {"from", ax.from * units[i].scale},
+                             {"to", ax.to * units[i].scale},
+                             {"count", ax.count},
                              {"unit", units[i].name}});
         total *= ax.count;
     }
@@ -140,7 +144,8 @@ render::HeatMap heatMapOf(const analysis::StabilityAtlas& a, const std::vector<A
     for (int k = 0; k < ax.count; ++k) map.x.push_back(ax.value(k) * units[xi].scale);
     map.xLabel = ax.dof + " (" + units[xi].name + ")";
     if (a.axes.size() == 2) {
-        for (int k = 0; k < a.axes[0].count; ++k) map.y.push_back(a.axes[0].value(k) * units[0].scale);
+        for (int k = 0; k < a.axes[0].count; ++k)
+            map.y.push_back(a.axes[0].value(k) * units[0].scale);
         map.yLabel = a.axes[0].dof + " (" + units[0].name + ")";
     } else {
         map.y = {0};
@@ -194,11 +199,13 @@ std::string summary(const analysis::StabilityAtlas& a, const std::vector<AxisUni
     std::ostringstream s;
     s << "Stability atlas: " << a.computed << " of " << a.points.size() << " postures in "
       << number(a.seconds) << " s on " << a.threads << " threads";
-    if (a.seconds > 0) s << " (" << static_cast<long long>(a.computed / a.seconds) << " per second)";
+    if (a.seconds > 0)
+        s << " (" << static_cast<long long>(a.computed / a.seconds) << " per second)";
     s << "\n  equilibrated: " << solved << ", infeasible or failed: " << a.computed - solved
       << "\n  stable (no UNM or UOM): " << stable << "\n";
     if (best) {
-        s << "  max Re(lambda) from " << number(lo) << " to " << number(hi) << " 1/s; most stable at";
+        s << "  max Re(lambda) from " << number(lo) << " to " << number(hi)
+          << " 1/s; most stable at";
         for (std::size_t i = 0; i < a.axes.size(); ++i)
             s << " " << a.axes[i].dof << " = " << number(best->posture[i] * units[i].scale) << " "
               << units[i].name;
@@ -271,7 +278,8 @@ int run(const AtlasCommandOptions& o) {
     for (const auto& a : atlas.axes) units.push_back(unitOf(model, a.dof));
     std::string error;
     if (!o.out.empty()) {
-        const std::string bytes = csvOut ? toCsv(atlas, units) : jsonText(toJson(atlas, units, o.file)) + "\n";
+        const std::string bytes =
+            csvOut ? toCsv(atlas, units) : jsonText(toJson(atlas, units, o.file)) + "\n";
         if (!io::writeFileAtomically(o.out, bytes, &error)) {
             std::cerr << "error: " << error << "\n";
             return 1;
@@ -284,10 +292,8 @@ int run(const AtlasCommandOptions& o) {
             return 1;
         }
     }
-    if (o.json)
-        std::cout << jsonText(toJson(atlas, units, o.file)) << "\n";
-    else
-        std::cout << summary(atlas, units);
+    if (o.json) std::cout << jsonText(toJson(atlas, units, o.file)) << "\n";
+    else std::cout << summary(atlas, units);
     if (atlas.stopped) return 130;  // as a shell reports a program ended by Ctrl+C
     return 0;
 }
@@ -306,7 +312,8 @@ std::function<int()> setup(CLI::App& app) {
         ->required();
     cmd->add_option("--set", o->sets,
                     "DOF=VALUE: set a DOF that is not swept first (radians, or 20deg); repeatable");
-    cmd->add_option("--type", o->type, "equilibration type (" + model::equilibrationTypeList() + ")");
+    cmd->add_option("--type", o->type,
+                    "equilibration type (" + model::equilibrationTypeList() + ")");
     cmd->add_option("--threads", o->threads, "worker threads (default: one per core)")
         ->check(CLI::Range(1, 256));
     cmd->add_option("-o,--output", o->out, "write the table of every posture (.csv or .json)");

@@ -60,8 +60,8 @@ int run(const EquilibrateOptions& o) {
     if (!o.type.empty()) {
         type = model::parseEquilibrationType(o.type);
         if (!type) {
-            std::cerr << "error: --type " << o.type
-                      << ": expected " << model::equilibrationTypeList() << "\n";
+            std::cerr << "error: --type " << o.type << ": expected "
+                      << model::equilibrationTypeList() << "\n";
             return 2;
         }
     }

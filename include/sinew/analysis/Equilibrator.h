@@ -37,7 +37,6 @@ enum class EquilibrationStatus {
 };
 const char* toString(EquilibrationStatus s);  // "solved", "infeasible", ...
 
-
 // One row of the log's states table: velocities (index 1..N) then accelerations
 // (N+1..2N) of every DOF in state order.
 struct StateRow {

@@ -30,16 +30,16 @@ struct AtlasAxis {
 bool parseAtlasAxis(const std::string& text, AtlasAxis& out, std::string& error);
 
 struct AtlasPoint {
-    bool computed = false;  // false: not reached before the atlas was stopped
+    bool computed = false;        // false: not reached before the atlas was stopped
     std::vector<double> posture;  // the swept DOFs' values, in the axes' order
     EquilibrationStatus status = EquilibrationStatus::Failed;
-    std::string message;                       // F6's sentence when not solved
-    std::vector<std::string> unbalancedDofs;   // on Infeasible (as F6 says)
-    double f = 0;                              // the cost, when solved
-    double maxResidual = 0;                    // max |Aeq x - beq|, when solved
-    double maxRealPart = 0;                    // the rightmost eigenvalue's real part
-    int unstableModes = 0;                     // eigenvalues (UNM) plus pairs (UOM)
-    std::vector<double> activations;           // per muscle, Model order, when solved
+    std::string message;                      // F6's sentence when not solved
+    std::vector<std::string> unbalancedDofs;  // on Infeasible (as F6 says)
+    double f = 0;                             // the cost, when solved
+    double maxResidual = 0;                   // max |Aeq x - beq|, when solved
+    double maxRealPart = 0;                   // the rightmost eigenvalue's real part
+    int unstableModes = 0;                    // eigenvalues (UNM) plus pairs (UOM)
+    std::vector<double> activations;          // per muscle, Model order, when solved
     bool solved() const { return computed && status == EquilibrationStatus::Solved; }
 };
 
@@ -60,7 +60,7 @@ struct StabilityAtlas {
     std::vector<AtlasPoint> points;
     std::size_t computed = 0;
     bool stopped = false;
-    int threads = 1;   // the worker threads used
+    int threads = 1;  // the worker threads used
     double seconds = 0;
     std::string error;  // non-empty: nothing was computed (an unknown DOF, a model that
                         // cannot be simulated)

@@ -14,14 +14,14 @@ namespace sinew::model {
 
 // What an element's text holds.
 enum class Content {
-    Elements,   // only child elements: a section or an object
-    Numbers,    // whitespace-separated numbers (ElementSpec::count, columns, range)
-    Boolean,    // true/false or 1/0, any case
-    Choice,     // one of ElementSpec::choices, any case
-    Reference,  // the name of another object (ElementSpec::refers)
+    Elements,     // only child elements: a section or an object
+    Numbers,      // whitespace-separated numbers (ElementSpec::count, columns, range)
+    Boolean,      // true/false or 1/0, any case
+    Choice,       // one of ElementSpec::choices, any case
+    Reference,    // the name of another object (ElementSpec::refers)
     Kept,         // known to the format, not used by Sinew: kept in the file, not read
     Unsupported,  // like Kept, with one warning: the model will not behave as the original
-    Reserved,   // engine-filled (Internal, Dynamic): skipped on input
+    Reserved,     // engine-filled (Internal, Dynamic): skipped on input
 };
 
 // What a Reference (or a Parent attribute) names.
@@ -70,7 +70,7 @@ struct ElementSpec {
     int columns = 1;  // Numbers: numbers per row (control points: 2)
     Range range;      // every number, unless fields are given
     std::vector<NumberField> fields;  // Numbers: number i is fields[i] (count == fields.size())
-    std::string_view unit;  // "kg", "m", "rad or m", "" (unitless)
+    std::string_view unit;            // "kg", "m", "rad or m", "" (unitless)
     std::vector<std::string_view> choices;  // Choice, in the order of the matching enum
     Refers refers = Refers::Nothing;
     Occurs occurs = Occurs::Optional;

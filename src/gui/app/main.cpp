@@ -35,10 +35,11 @@ private:
     static void report(const QString& what) {
         std::fprintf(stderr, "sinew-gui: internal error: %s\n", qPrintable(what));
         QTimer::singleShot(0, [what] {
-            QMessageBox::critical(nullptr, QStringLiteral("Sinew"),
-                                  QStringLiteral("Internal error: %1\n\nThis is a bug in Sinew; please "
-                                                 "report it. Save your work under a new name.")
-                                      .arg(what));
+            QMessageBox::critical(
+                nullptr, QStringLiteral("Sinew"),
+                QStringLiteral("Internal error: %1\n\nThis is a bug in Sinew; please "
+                               "report it. Save your work under a new name.")
+                    .arg(what));
         });
     }
 };
@@ -116,7 +117,8 @@ int main(int argc, char** argv) {
     sinew::gui::MainWindowOptions options;
     options.preferencesPath = parser.value(preferences);
     options.restoreWindowState = !parser.isSet(screenshot);
-    if (parser.isSet(screenshot)) options.prompts = std::make_shared<sinew::gui::ConsolePrompts>();  // no one to ask
+    if (parser.isSet(screenshot))
+        options.prompts = std::make_shared<sinew::gui::ConsolePrompts>();  // no one to ask
     sinew::gui::MainWindow window(options);
     if (parser.isSet(size)) {
         const QStringList wh = parser.value(size).split('x');

@@ -32,7 +32,8 @@ struct Gui {
 Gui* gui = nullptr;
 
 // Every index of the tree, depth first.
-void collect(const QAbstractItemModel* m, const QModelIndex& parent, std::vector<QModelIndex>& out) {
+void collect(const QAbstractItemModel* m, const QModelIndex& parent,
+             std::vector<QModelIndex>& out) {
     for (int r = 0; r < m->rowCount(parent); ++r) {
         const QModelIndex i = m->index(r, 0, parent);
         out.push_back(i);
@@ -66,7 +67,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         std::vector<QModelIndex> all;
         collect(m, QModelIndex(), all);
         if (!all.empty()) {
-            const QModelIndex element = all[static_cast<unsigned char>(input[nul + 1]) % all.size()];
+            const QModelIndex element =
+                all[static_cast<unsigned char>(input[nul + 1]) % all.size()];
             const QModelIndex value = element.sibling(element.row(), ModelTreeModel::ValueColumn);
             m->setData(value, QString::fromUtf8(input.substr(nul + 2)), Qt::EditRole);
         }
