@@ -67,21 +67,31 @@ Image drawHeatMap(const HeatMap& map, int width, int height) {
     const Color infeasible{0.45, 0.45, 0.47}, cross{0.25, 0.25, 0.27};
     fillRect(image, 0, 0, width, height, paper);
 
-    double limit = map.limit;
-    if (!(limit > 0)) {
-        limit = 0;
-        for (std::size_t i = 0; i < map.values.size(); ++i)
-            if (map.cells[i] == HeatCell::Value && std::isfinite(map.values[i]))
-                limit = std::max(limit, std::abs(map.values[i]));
-        if (!(limit > 0)) limit = 1;
-        // Up to a round number (1, 2, 2.5 or 5 times a power of ten), so the bar's ticks are.
-        const double p = std::pow(10.0, std::floor(std::log10(limit)));
+    // Two slopes meeting at 0 (white): the negative side spans to the most negative value,
+    // the positive side to the largest, each up to a round number, so that a stable region
+    // of small negative values still shows blue beside fast unstable ones.
+    auto roundUp = [](double v) {
+        if (!(v > 0)) return 1.0;
+        const double p = std::pow(10.0, std::floor(std::log10(v)));
         for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
-            if (m * p >= limit * (1 - 1e-12)) {
-                limit = m * p;
-                break;
+            if (m * p >= v * (1 - 1e-12)) return m * p;
+        return 10 * p;
+    };
+    double low = 0, high = 0;
+    if (map.limit > 0) {
+        low = high = map.limit;
+    } else {
+        for (std::size_t i = 0; i < map.values.size(); ++i)
+            if (map.cells[i] == HeatCell::Value && std::isfinite(map.values[i])) {
+                low = std::max(low, -map.values[i]);
+                high = std::max(high, map.values[i]);
             }
+        if (!(low > 0)) low = high;  // one-sided data: a symmetric scale
+        if (!(high > 0)) high = low;
+        low = roundUp(low);
+        high = roundUp(high);
     }
+    auto colorOf = [&](double v) { return divergingColor(v, v < 0 ? low : high); };
 
     const double u = std::max(1.5, height / 300.0);  // pixels per font unit
     const double line = kFontLineUnits * u, ascent = kFontAscentUnits * u, pad = 6 * u;
@@ -94,8 +104,8 @@ Image drawHeatMap(const HeatMap& map, int width, int height) {
     int yTickUnits = 0;
     for (double v : yt) yTickUnits = std::max(yTickUnits, textWidthUnits(number(v)));
 
-    // Colour bar on the right: its ticks at -limit, -limit/2, 0, limit/2, limit.
-    const double barTicks[5] = {-limit, -limit / 2, 0, limit / 2, limit};
+    // Colour bar on the right: +high at the top, 0 in the middle, -low at the bottom.
+    const double barTicks[5] = {-low, -low / 2, 0, high / 2, high};
     int barUnits = 0;
     for (double v : barTicks) barUnits = std::max(barUnits, textWidthUnits(number(v)));
     const double barW = 5 * u, tick = 2 * u;
@@ -121,7 +131,7 @@ Image drawHeatMap(const HeatMap& map, int width, int height) {
             const double cx1 = cx0 + cw, cy0 = cy1 - ch;
             switch (map.cells[k]) {
                 case HeatCell::Value:
-                    fillRect(image, cx0, cy0, cx1, cy1, divergingColor(map.values[k], limit));
+                    fillRect(image, cx0, cy0, cx1, cy1, colorOf(map.values[k]));
                     break;
                 case HeatCell::Infeasible: {
                     fillRect(image, cx0, cy0, cx1, cy1, infeasible);
@@ -161,18 +171,19 @@ Image drawHeatMap(const HeatMap& map, int width, int height) {
     drawText(image, 0.5 * (left + right) - 0.5 * textWidthUnits(map.xLabel) * u,
              bottom + tick + u + line, map.xLabel, u, ink);
 
-    // The colour bar: the scale's exact colours row by row, the top at +limit.
+    // The colour bar: the scale's exact colours row by row.
     const double bx = right + 4 * u + 2 * u;
     drawText(image, std::max(pad, width - pad - textWidthUnits(map.valueLabel) * u), pad + line,
              map.valueLabel, u, ink);
     const double by0 = top, by1 = bottom - 3 * line;
     if (by1 - by0 > 10) {
         for (int y = static_cast<int>(by0); y < static_cast<int>(by1); ++y) {
-            const double v = limit * (1 - 2 * (y - by0) / (by1 - by0));
-            fillRect(image, bx, y, bx + barW, y + 1, divergingColor(v, limit));
+            const double f = 1 - 2 * (y - by0) / (by1 - by0);  // 1 at the top, -1 at the bottom
+            fillRect(image, bx, y, bx + barW, y + 1, colorOf(f > 0 ? f * high : f * low));
         }
         for (double v : barTicks) {
-            const double y = by0 + (limit - v) / (2 * limit) * (by1 - by0);
+            const double f = v > 0 ? v / high : v / low;
+            const double y = by0 + (1 - f) / 2 * (by1 - by0);
             fillRect(image, bx + barW, y - 0.5, bx + barW + tick, y + 0.5, ink);
             drawText(image, bx + barW + tick + 2 * u, y - 0.5 * ascent, number(v), u, ink);
         }

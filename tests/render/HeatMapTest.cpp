@@ -94,3 +94,25 @@ TEST(HeatMap, SizesThatDoNotAgreeGiveNoPicture) {
     EXPECT_EQ(small.width, 200);
     EXPECT_EQ(small.height, 150);
 }
+
+TEST(HeatMap, TwoSlopesShowSmallNegativeValuesBesideLargePositiveOnes) {
+    // -1 and +10: the negative side spans to -1, so that cell is the scale's full blue.
+    HeatMap m = sample();
+    m.x = {0, 1};
+    m.y = {0};
+    m.values = {-1, 10};
+    m.cells = {HeatCell::Value, HeatCell::Value};
+    const Image im = drawHeatMap(m, 600, 400);
+    const Color blue = divergingColor(-1, 1), red = divergingColor(1, 1);
+    auto count = [&](const Color& c) {
+        int n = 0;
+        for (int y = 0; y < im.height; ++y)
+            for (int x = 0; x < im.width; ++x) {
+                const std::uint8_t* p = im.at(x, y);
+                n += p[0] == toByte(c.r) && p[1] == toByte(c.g) && p[2] == toByte(c.b);
+            }
+        return n;
+    };
+    EXPECT_GT(count(blue), 10000);  // the -1 cell (and the bar's end)
+    EXPECT_GT(count(red), 10000);   // the +10 cell
+}

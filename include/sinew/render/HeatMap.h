@@ -22,7 +22,9 @@ struct HeatMap {
     std::vector<double> values;
     std::vector<HeatCell> cells;  // same size as values; Value cells must be finite
     std::string valueLabel;       // the colour bar's title, e.g. "max Re(lambda) (1/s)"
-    double limit = 0;             // the scale runs from -limit to +limit; 0: max |value|
+    // The scale runs from -limit to +limit; 0: from the most negative value to the largest,
+    // two slopes meeting at 0 (each end rounded up to 1, 2, 2.5 or 5 times a power of ten).
+    double limit = 0;
 };
 
 // The picture, width x height pixels (each at least 200 x 150). An empty image when the
