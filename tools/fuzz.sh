@@ -11,7 +11,7 @@
 # Inputs grow in build-sanitize/fuzz/corpus-TARGET (kept between runs), seeded with
 # tests/fuzz/corpus, the shipped models and every regression file; the dictionary is
 # tests/fuzz/nmcb.dict. A crash, sanitizer report, uncaught exception, an input that takes
-# over 30 s, or more than 4 GB, ends the run with exit 1 and leaves the input in
+# over 120 s, or more than 4 GB, ends the run with exit 1 and leaves the input in
 # build-sanitize/fuzz/artifacts/: add it to tests/fuzz/regressions/ with the fix.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,7 +30,10 @@ artifacts="$BUILD_DIR/fuzz/artifacts/"
 mkdir -p "$work" "$artifacts"
 log="$BUILD_DIR/fuzz/$TARGET.log"
 set +e
-"$BUILD_DIR/fuzz/$TARGET" -max_total_time="$SECONDS_TO_RUN" -timeout=30 -rss_limit_mb=4096 \
+# The hang limit: the shipped feedback models take about 20 s an input under the sanitizers
+# (the delay equation's dense eigenvalue problems; 0.5 s in a normal build), so 30 s was too
+# close to call a hang.
+"$BUILD_DIR/fuzz/$TARGET" -max_total_time="$SECONDS_TO_RUN" -timeout=120 -rss_limit_mb=4096 \
   -max_len=65536 -dict=tests/fuzz/nmcb.dict -print_final_stats=1 \
   -artifact_prefix="$artifacts" "$work" tests/fuzz/corpus models tests/fuzz/regressions \
   >"$log" 2>&1
