@@ -93,7 +93,6 @@ AtlasPoint computePoint(dynamics::Simulation& sim, const std::vector<int>& dofs,
     }
     p.f = r.f;
     p.maxResidual = r.maxResidual;
-    p.activations.reserve(r.muscles.size());
     Eigen::VectorXd forces, activations;
     sim.muscleForces(forces, activations);
     p.activations.assign(activations.data(), activations.data() + activations.size());

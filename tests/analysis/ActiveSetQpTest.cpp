@@ -3,6 +3,8 @@
 // feasible and infeasible, and every certified answer must pass the KKT check.
 #include <gtest/gtest.h>
 
+#include "PortableRandom.h"
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdint>
@@ -21,15 +23,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Portable uniform numbers (std::uniform_real_distribution differs between libraries).
-struct Random {
-    std::mt19937 engine;
-    explicit Random(std::uint32_t seed) : engine(seed) {}
-    double uniform(double lo = 0, double hi = 1) {
-        return lo + (hi - lo) * (static_cast<double>(engine()) / 4294967296.0);
-    }
-    int below(int n) { return static_cast<int>(engine() % static_cast<std::uint32_t>(n)); }
-};
+using sinew::testing::Random;
 
 // A random convex QP shaped like an equilibration: n forces in boxes (some fixed, some
 // one-sided), m dense rows, Q positive definite, diagonal or semi-definite. feasible:

@@ -3,6 +3,8 @@
 // pointer when an infeasible problem sent it into its restoration phase (issue 12).
 #include <gtest/gtest.h>
 
+#include "PortableRandom.h"
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdint>
@@ -19,15 +21,7 @@ using namespace sinew::analysis;
 
 namespace {
 
-// Portable uniform numbers (std::uniform_real_distribution differs between libraries).
-struct Random {
-    std::mt19937 engine;
-    explicit Random(std::uint32_t seed) : engine(seed) {}
-    double uniform(double lo = 0, double hi = 1) {
-        return lo + (hi - lo) * (static_cast<double>(engine()) / 4294967296.0);
-    }
-    int below(int n) { return static_cast<int>(engine() % static_cast<std::uint32_t>(n)); }
-};
+using sinew::testing::Random;
 
 void expectCleanInfeasible(const QuadraticProgram& qp, const QpSolution& s,
                            const std::string& what) {

@@ -139,8 +139,8 @@ render::HeatMap heatMapOf(const analysis::StabilityAtlas& a, const std::vector<A
     render::HeatMap map;
     map.title = "Stability atlas: the rightmost eigenvalue at each equilibrated posture";
     map.valueLabel = "max Re(lambda) (1/s)";
-    const auto& ax = a.axes[a.axes.size() == 2 ? 1 : 0];  // x: the last (fastest) axis
-    const int xi = a.axes.size() == 2 ? 1 : 0;
+    const int xi = a.axes.size() == 2 ? 1 : 0;  // x: the last (fastest) axis
+    const auto& ax = a.axes[xi];
     for (int k = 0; k < ax.count; ++k) map.x.push_back(ax.value(k) * units[xi].scale);
     map.xLabel = ax.dof + " (" + units[xi].name + ")";
     if (a.axes.size() == 2) {
