@@ -1,6 +1,7 @@
 #include "sinew/analysis/Stability.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -19,6 +20,48 @@ Eigen::VectorXd unlockedAccelerations(const dynamics::Simulation& sim, const std
     Eigen::VectorXd out(static_cast<Eigen::Index>(dofs.size()));
     for (size_t k = 0; k < dofs.size(); ++k) out[k] = a[dofs[k]];
     return out;
+}
+
+// Scales v so that its largest position component (the first n) is 1, or its largest
+// component when no position moves.
+Eigen::VectorXcd normalizedShape(Eigen::VectorXcd v, Eigen::Index n) {
+    Eigen::Index at = 0;
+    const Eigen::Index range = v.head(n).cwiseAbs().maxCoeff() > 0 ? n : v.size();
+    v.head(range).cwiseAbs().maxCoeff(&at);
+    if (std::abs(v[at]) > 0) v /= v[at];
+    return v;
+}
+
+// Each mode's shape. Without delays: A's eigenvectors, each mode taking that of the nearest
+// eigenvalue not yet taken (the report's eigenvalues are classified, tiny parts set to
+// zero, and sorted). With delays: the right singular vector of Delta(lambda)'s smallest
+// singular value (a repeated root's copies share it).
+void findShapes(StabilityReport& r, const LinearDelaySystem& sys, Eigen::Index n) {
+    const Eigen::Index dim = sys.A0.rows();
+    if (dim == 0 || r.modes.empty()) return;
+    if (sys.delayed.empty()) {
+        Eigen::EigenSolver<Eigen::MatrixXd> es(sys.A0, true);
+        if (es.info() != Eigen::Success) return;
+        const Eigen::VectorXcd values = es.eigenvalues();
+        std::vector<bool> taken(static_cast<size_t>(dim), false);
+        for (Mode& m : r.modes) {
+            const std::complex<double> want(m.re, m.im);
+            Eigen::Index best = -1;
+            for (Eigen::Index i = 0; i < dim; ++i)
+                if (!taken[i] &&
+                    (best < 0 || std::abs(values[i] - want) < std::abs(values[best] - want)))
+                    best = i;
+            if (best < 0) break;
+            taken[best] = true;
+            m.shape = normalizedShape(es.eigenvectors().col(best), n);
+        }
+        return;
+    }
+    for (Mode& m : r.modes) {
+        const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(
+            characteristicMatrix(sys, {m.re, m.im}), Eigen::ComputeFullV);
+        m.shape = normalizedShape(svd.matrixV().col(dim - 1), n);
+    }
 }
 
 }  // namespace
@@ -195,6 +238,7 @@ StabilityReport linearizeAndClassify(dynamics::Simulation& sim, const StabilityO
         if (es.info() == Eigen::Success) lambda = es.eigenvalues();
     }
     StabilityReport r = classifyEigenvalues(lambda, options);
+    if (options.modeShapes) findShapes(r, sys, static_cast<Eigen::Index>(dofs.size()));
     r.A = A;
     r.delayed = sys.delayed;
     for (int d : dofs) r.dofs.push_back(sim.dofName(d));

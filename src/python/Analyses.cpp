@@ -367,33 +367,18 @@ py::dict equilibrate(ModelObject& m, const std::optional<std::string>& type,
 py::dict stability(ModelObject& m) {
     ModelObject::Use use(m);
     analysis::StabilityReport r;
-    Eigen::MatrixXcd vectors;
     {
         py::gil_scoped_release release;
-        r = analysis::analyzeStability(m.sim());
-        // The report lists eigenvalues as classified (tiny parts set to zero) and sorted;
-        // each one's eigenvector is that of the nearest eigenvalue of A not yet taken.
-        // A solver that fails (an A with NaN in it) leaves no modes and no eigenvectors.
-        const Eigen::Index size = r.A.rows();
-        const auto modes = static_cast<Eigen::Index>(r.modes.size());
-        vectors.resize(size, std::min(size, modes));
-        Eigen::EigenSolver<Eigen::MatrixXd> solver;
-        if (size > 0 && modes > 0) solver.compute(r.A, true);
-        if (size > 0 && modes > 0 && solver.info() == Eigen::Success) {
-            const Eigen::VectorXcd values = solver.eigenvalues();
-            const Eigen::MatrixXcd all = solver.eigenvectors();
-            std::vector<bool> taken(static_cast<size_t>(size), false);
-            for (Eigen::Index k = 0; k < vectors.cols(); ++k) {
-                const std::complex<double> want(r.modes[k].re, r.modes[k].im);
-                Eigen::Index best = -1;
-                for (Eigen::Index i = 0; i < size; ++i)
-                    if (!taken[i] &&
-                        (best < 0 || std::abs(values[i] - want) < std::abs(values[best] - want)))
-                        best = i;
-                taken[best] = true;
-                vectors.col(k) = all.col(best);
-            }
-        }
+        analysis::StabilityOptions options;
+        options.modeShapes = true;
+        r = analysis::analyzeStability(m.sim(), options);
+    }
+    // Column k is mode k's shape; a solver that fails (an A with NaN in it) leaves none.
+    Eigen::MatrixXcd vectors(r.A.rows(), 0);
+    if (!r.modes.empty() && r.modes.front().shape.size() == r.A.rows()) {
+        vectors.resize(r.A.rows(), static_cast<Eigen::Index>(r.modes.size()));
+        for (size_t k = 0; k < r.modes.size(); ++k)
+            vectors.col(static_cast<Eigen::Index>(k)) = r.modes[k].shape;
     }
     const size_t n = r.modes.size();
     py::dict d;
@@ -401,6 +386,7 @@ py::dict stability(ModelObject& m) {
     py::list states;
     for (const auto& dof : r.dofs) states.append(dof);
     for (const auto& dof : r.dofs) states.append(dof + "_velocity");
+    for (const auto& neuron : r.activationStates) states.append(neuron + "_activation");
     d["states"] = states;
     d["A"] = array(r.A);
     d["eigenvalues"] = column<std::complex<double>>(

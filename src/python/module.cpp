@@ -481,7 +481,9 @@ Returns a dict:
   dofs, states              the unlocked DOFs; the state x = their positions, then velocities
   A                         dx/dt = A (x - x_eq), 2n x 2n
   eigenvalues               complex, unstable first (the log's order), tiny parts set to 0
-  eigenvectors              complex 2n x 2n: column k belongs to eigenvalues[k]
+  states                    the state names: DOFs, DOF_velocity, NEURON_activation
+  eigenvectors              complex, states x modes: column k is eigenvalues[k]'s mode shape,
+                            scaled so that its largest angle component is 1
   modes                     the mode table as columns: type (RBM, POM, SNM, SOM, UNM, UOM),
                             re, im, doubling_time, period, damping_ratio, natural_frequency
   counts                    {type: count}, as the log's header counts them

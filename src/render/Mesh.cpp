@@ -215,6 +215,7 @@ namespace {
 bool isSolid(PrimitiveKind k) { return k != PrimitiveKind::Polyline && k != PrimitiveKind::Lines; }
 
 bool wanted(const Primitive& p, MeshColoring coloring) {
+    if (p.opacity < 1 && coloring != MeshColoring::Display) return false;  // ghosts: seen only
     return coloring != MeshColoring::Highlight || p.highlighted;
 }
 
@@ -222,6 +223,7 @@ Paint paintFor(const Primitive& p, MeshColoring coloring) {
     Paint paint = paintOf(p.color);
     if (coloring == MeshColoring::ObjectId) encodeId(p.object, paint.c);
     if (coloring == MeshColoring::Highlight) paint = {{255, 255, 255, 255}};
+    if (coloring == MeshColoring::Display && p.opacity < 1) paint.c[3] = toByte(p.opacity);
     return paint;
 }
 
@@ -252,7 +254,7 @@ std::uint64_t solidsKey(const Scene& scene, MeshColoring coloring) {
         k.bytes(p.axes.data(), sizeof(double) * 9);
         k.bytes(p.semiAxes.data(), sizeof(double) * 3);
         k.value(p.color.r), k.value(p.color.g), k.value(p.color.b);
-        k.value(p.lit), k.value(p.object), k.value(p.highlighted);
+        k.value(p.lit), k.value(p.object), k.value(p.highlighted), k.value(p.opacity);
     }
     return k.h;
 }
@@ -262,7 +264,9 @@ Mesh buildSolids(const Scene& scene, MeshColoring coloring) {
     for (const Primitive& p : scene.primitives) {
         if (!isSolid(p.kind) || !wanted(p, coloring)) continue;
         const Paint paint = paintFor(p, coloring);
-        Batch& out = p.lit && coloring == MeshColoring::Display ? mesh.lit : mesh.unlit;
+        Batch& out = p.opacity < 1 ? mesh.translucent
+                     : p.lit && coloring == MeshColoring::Display ? mesh.lit
+                                                                   : mesh.unlit;
         switch (p.kind) {
             case PrimitiveKind::Sphere:
                 if (!p.points.empty()) sphere(p.points[0], p.radius, paint, out);

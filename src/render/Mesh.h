@@ -26,6 +26,7 @@ struct Batch {
 struct Mesh {
     Batch lit;    // shaded
     Batch unlit;  // drawn in their exact colour
+    Batch translucent;  // shaded, blended after the rest (Primitive::opacity < 1)
 };
 
 enum class MeshColoring {

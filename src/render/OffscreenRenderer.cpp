@@ -52,7 +52,7 @@ void main() {
     vec3 h = normalize(key + v);
     float specular = 0.22 * pow(max(dot(n, h), 0.0), 60.0);
     vec3 c = base * (ambient + diffuse) + vec3(specular);
-    gl_FragColor = vec4(pow(clamp(c, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0);
+    gl_FragColor = vec4(pow(clamp(c, 0.0, 1.0), vec3(1.0 / 2.2)), vColor.a);
 }
 )";
 
@@ -238,6 +238,24 @@ struct Surface {
         setLighting(false);
         draw(mesh.unlit);
         draw(ribbons);
+        if (!mesh.translucent.indices.empty()) {
+            // Over the opaque picture, hidden by what is in front, not hiding each other;
+            // only the near side of each solid, so a ghost is as translucent as it says
+            // (Mesh.cpp's solids wind clockwise seen from outside).
+            glEnable(GL_BLEND);
+            glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+            glDepthMask(GL_FALSE);
+            glEnable(GL_CULL_FACE);
+            glFrontFace(GL_CW);
+            glCullFace(GL_BACK);
+            setLighting(true);
+            draw(mesh.translucent);
+            setLighting(false);
+            glFrontFace(GL_CCW);
+            glDisable(GL_CULL_FACE);
+            glDepthMask(GL_TRUE);
+            glDisable(GL_BLEND);
+        }
         glFinish();
     }
 
@@ -426,6 +444,7 @@ Image OffscreenRenderer::render(const Scene& scene, const Camera& camera, int wi
         Impl::outline(image, mask, 2.0 * vi.lineScale);
     }
     if (options.drawLegend) detail::drawLegend(image, scene.legend, scene.background);
+    detail::drawCaption(image, options.caption, scene.background);
     return image;
 }
 

@@ -339,3 +339,24 @@ Scene buildScene(const dynamics::Snapshot& snapshot, const RenderPreferences& pr
 }
 
 }  // namespace sinew::render
+
+namespace sinew::render {
+
+void addGhost(Scene& scene, const Scene& ghost, double opacity, const Color& color) {
+    for (const Primitive& g : ghost.primitives) {
+        if (g.role != PrimitiveRole::Body && g.role != PrimitiveRole::Joint) continue;
+        Primitive p = g;
+        p.color = color;
+        p.lit = true;
+        p.object = -1;
+        p.highlighted = false;
+        p.opacity = std::clamp(opacity, 0.0, 1.0);
+        scene.primitives.push_back(std::move(p));
+    }
+    scene.modelMin = scene.modelMin.cwiseMin(ghost.modelMin);
+    scene.modelMax = scene.modelMax.cwiseMax(ghost.modelMax);
+    scene.sceneMin = scene.sceneMin.cwiseMin(ghost.modelMin);
+    scene.sceneMax = scene.sceneMax.cwiseMax(ghost.modelMax);
+}
+
+}  // namespace sinew::render

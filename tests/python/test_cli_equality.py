@@ -94,7 +94,9 @@ def test_eigenvectors_belong_to_their_eigenvalues(tutorial):
                             "link2rz_velocity", "link3rz_velocity"]
     for k in range(6):
         v = vectors[:, k]
-        assert numpy.linalg.norm(A @ v - values[k] * v) < 1e-6 * abs(values[k]) + 1e-9
+        assert numpy.linalg.norm(A @ v - values[k] * v) < 1e-6 * (abs(values[k]) + 1) * numpy.linalg.norm(v)
+        # Scaled so that the largest angle component is 1.
+        assert abs(numpy.max(numpy.abs(v[:3])) - 1) < 1e-12 and abs(v[numpy.argmax(numpy.abs(v[:3]))] - 1) < 1e-12
 
 
 def test_stability_away_from_equilibrium_equals_cli(tutorial):

@@ -297,6 +297,46 @@ TEST_F(Render, HighlightDrawsAnOutline) {
         for (int x = w / 2; x < w; ++x) ASSERT_FALSE(near(image.at(x, y), 255, 184, 0, 3));
 }
 
+TEST_F(Render, GhostsAreTranslucentAndUnpickable) {
+    const RenderPreferences p = plainPrefs();
+    Scene s = buildScene(test::threeLinkPendulum(Eigen::Vector3d(0, 0, 0)), p);
+    const auto bent = test::threeLinkPendulum(Eigen::Vector3d(0.6, 0.3, 0.3));
+    addGhost(s, buildScene(bent, p), 0.3, {0, 0, 1});
+    const int w = 400, h = 400;
+    const Camera c = namedView(s, "front", 1.0);
+    // The ghost's top link leans right, clear of the upright solid model.
+    const auto& l3 = bent.bodies[3];
+    const auto [x, y] = pixelOf(c, w, h, l3.jointLocation + 0.9 * (l3.centerOfMass - l3.jointLocation));
+    const Image image = renderer().render(s, c, w, h);
+    const std::uint8_t* px = image.at(x, y);
+    // Blue over the light background at 30 %: neither the background nor an opaque blue.
+    EXPECT_FALSE(isBackground(px, p.backgroundColor, 8));
+    EXPECT_GT(px[0], 140);
+    EXPECT_LT(px[0], 220);
+    EXPECT_GT(px[2], px[0] + 5);
+    EXPECT_EQ(renderer().pick(s, c, w, h, x, y), "");
+    // Opaque, the same ghost hides the background.
+    Scene solid = buildScene(test::threeLinkPendulum(Eigen::Vector3d(0, 0, 0)), p);
+    addGhost(solid, buildScene(bent, p), 1.0, {0, 0, 1});
+    EXPECT_LT(renderer().render(solid, c, w, h).at(x, y)[0], 60);
+}
+
+TEST_F(Render, CaptionIsDrawnTopLeft) {
+    const Scene s = buildScene(test::threeLinkPendulum(), plainPrefs());
+    const Camera c = namedView(s, "front", 1.0);
+    RenderOptions o;
+    const Image plain = renderer().render(s, c, 300, 300, o);
+    o.caption = "Mode 1 of 6: UNM";
+    const Image captioned = renderer().render(s, c, 300, 300, o);
+    int changedLeft = 0, changedRight = 0;
+    for (int y = 0; y < 40; ++y)
+        for (int x = 0; x < 300; ++x)
+            if (!near(plain.at(x, y), captioned.at(x, y)[0], captioned.at(x, y)[1], captioned.at(x, y)[2], 0))
+                ++(x < 150 ? changedLeft : changedRight);
+    EXPECT_GT(changedLeft, 500);
+    EXPECT_EQ(changedRight, 0);
+}
+
 TEST_F(Render, UltraHdRendersInTilesWithoutSeams) {
     const int w = 3840, h = 2160;
     auto snap = test::verticalMuscles({80}, {40});

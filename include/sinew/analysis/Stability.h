@@ -40,6 +40,11 @@ struct Mode {
     double dampingRatio = 0;
     // |lambda| (rad/s).
     double naturalFrequency = 0;
+    // The mode's shape (StabilityOptions::modeShapes): v with Delta(lambda) v = 0 over the
+    // report's states (x = [q; u; a]), scaled so that its largest position component is 1
+    // (the largest component overall when no position moves). The motion near the
+    // equilibrium is Re(v e^(lambda t)). Empty when not asked for or not found.
+    Eigen::VectorXcd shape;
 };
 
 struct StabilityOptions {
@@ -50,6 +55,9 @@ struct StabilityOptions {
     double absoluteTolerance = 1e-8;
     // The state is "an equilibrium" when every unlocked |acceleration| is at most this.
     double equilibriumTolerance = 1e-6;
+    // Also find each mode's shape (Mode::shape): one eigenvector solve without delays, a
+    // null vector of the characteristic matrix per root with them.
+    bool modeShapes = false;
     // With delays: which roots (DelayEigenOptions: the 20 rightmost and every one with
     // Re > -1 / the longest delay).
     DelayEigenOptions delay;

@@ -23,6 +23,7 @@ struct RenderOptions {
     int supersampling = 0;
     bool drawLegend = true;     // the colour legend, when the scene has one
     bool drawHighlight = true;  // the outline of highlighted primitives
+    std::string caption;        // one line of text at the top left, on a panel ("" = none)
 };
 
 class OffscreenRenderer {

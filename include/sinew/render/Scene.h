@@ -40,6 +40,9 @@ struct Primitive {
     bool lit = true;                   // shaded (false: exactly `color` on every pixel)
     int object = -1;                   // index into Scene::objects, -1 = not pickable
     bool highlighted = false;          // drawn with an outline by the renderer
+    // Below 1: a translucent solid, blended over the opaque picture (ghost poses); never
+    // picked or highlighted.
+    double opacity = 1;
 };
 
 enum class SceneObjectKind { Body, Muscle };
@@ -83,6 +86,11 @@ struct Scene {
 // one body or muscle (case-insensitive) to draw tinted and outlined.
 Scene buildScene(const dynamics::Snapshot& snapshot, const RenderPreferences& prefs,
                  const std::string& highlight = "");
+
+// Adds `ghost`'s bodies and joints to `scene` as translucent solids of one colour and
+// `opacity` (0..1), unpickable, e.g. the poses along a mode shape; the bounds grow to hold
+// them. Muscles, frames and the grid of `ghost` are left out.
+void addGhost(Scene& scene, const Scene& ghost, double opacity, const Color& color);
 
 // The fusiform radius at fraction s (0..1) of the path length for a maximum radius rMax:
 // rMax * (e + (1 - e) sin(pi s)) with e = 0.12, so the ends taper to tendon-thin.
