@@ -127,7 +127,8 @@ Polished polish(const QuadraticProgram& qp, const Eigen::VectorXd& xIn, const Ei
             lambda = -sol.tail(m);
         } else {
             if (maxAbs(qp.Aeq * x - qp.beq) > std::max(r0, 1e-12 * (1 + maxAbs(qp.beq)))) break;
-            if (m > 0) lambda = qp.Aeq.transpose().completeOrthogonalDecomposition().solve(qp.gradient(x));
+            if (m > 0)
+                lambda = qp.Aeq.transpose().completeOrthogonalDecomposition().solve(qp.gradient(x));
         }
         // Ratio test: go as far along d as the bounds allow.
         double alpha = 1;
@@ -177,7 +178,8 @@ Polished polish(const QuadraticProgram& qp, const Eigen::VectorXd& xIn, const Ei
     if (nf > 0) {
         Eigen::MatrixXd AF(m, nf);
         for (int k = 0; k < nf; ++k) AF.col(k) = qp.Aeq.col(F[k]);
-        const Eigen::VectorXd step = AF.completeOrthogonalDecomposition().solve(qp.beq - qp.Aeq * z);
+        const Eigen::VectorXd step =
+            AF.completeOrthogonalDecomposition().solve(qp.beq - qp.Aeq * z);
         for (int k = 0; k < nf; ++k) z[F[k]] += step[k];
     }
     for (int i : F) {

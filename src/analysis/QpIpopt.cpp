@@ -31,8 +31,8 @@ public:
         x0_ = qp.x0.size() ? qp.x0 : Eigen::VectorXd::Zero(n);
     }
 
-    bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnzJac,
-                      Ipopt::Index& nnzHess, IndexStyleEnum& style) override {
+    bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnzJac, Ipopt::Index& nnzHess,
+                      IndexStyleEnum& style) override {
         n = qp_.variables();
         m = static_cast<Ipopt::Index>(rows_.size());
         nnzJac = static_cast<Ipopt::Index>(jac_.size());
@@ -97,8 +97,8 @@ public:
         return true;
     }
     bool eval_h(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Number objFactor, Ipopt::Index,
-                const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index* iRow,
-                Ipopt::Index* jCol, Ipopt::Number* values) override {
+                const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index* iRow, Ipopt::Index* jCol,
+                Ipopt::Number* values) override {
         if (!values) {
             for (size_t e = 0; e < hess_.size(); ++e) {
                 iRow[e] = hess_[e].first;

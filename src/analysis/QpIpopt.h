@@ -12,7 +12,7 @@
 namespace sinew::analysis::detail {
 
 struct IpoptRun {
-    bool succeeded = false;          // Solve_Succeeded or Solved_To_Acceptable_Level
+    bool succeeded = false;                 // Solve_Succeeded or Solved_To_Acceptable_Level
     std::string status = "Internal_Error";  // Ipopt's ApplicationReturnStatus, by name
     int iterations = 0;
     bool finalized = false;

@@ -259,7 +259,8 @@ QpSolution solveQuadraticProgram(const QuadraticProgram& qp, const QpOptions& op
         sol.status = QpStatus::Failed;
         std::ostringstream msg;
         msg << "Ipopt stopped with " << sol.ipoptStatus;
-        if (run.succeeded) msg << " but the constraint residual is " << maxAbs(qp.Aeq * sol.x - qp.beq);
+        if (run.succeeded)
+            msg << " but the constraint residual is " << maxAbs(qp.Aeq * sol.x - qp.beq);
         sol.message = msg.str();
     }
     finish(sol);

@@ -58,8 +58,8 @@ void findShapes(StabilityReport& r, const LinearDelaySystem& sys, Eigen::Index n
         return;
     }
     for (Mode& m : r.modes) {
-        const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(
-            characteristicMatrix(sys, {m.re, m.im}), Eigen::ComputeFullV);
+        const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(characteristicMatrix(sys, {m.re, m.im}),
+                                                     Eigen::ComputeFullV);
         m.shape = normalizedShape(svd.matrixV().col(dim - 1), n);
     }
 }

@@ -67,7 +67,8 @@ void drawCaption(Image& image, const std::string& text, const Color& background)
     const double pad = 5 * u, margin = 8 * u;
     const double w = textWidthUnits(text) * u + 2 * pad, h = kFontAscentUnits * u + 2 * pad;
     const Color ink{0.15, 0.15, 0.17};
-    fillRect(image, margin - u, margin - u, margin + w + u, margin + h + u, lerp(background, ink, 0.25));
+    fillRect(image, margin - u, margin - u, margin + w + u, margin + h + u,
+             lerp(background, ink, 0.25));
     fillRect(image, margin, margin, margin + w, margin + h, lerp(background, {1, 1, 1}, 0.7));
     drawText(image, margin + pad, margin + pad, text, u, ink);
 }

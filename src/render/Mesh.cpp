@@ -264,9 +264,9 @@ Mesh buildSolids(const Scene& scene, MeshColoring coloring) {
     for (const Primitive& p : scene.primitives) {
         if (!isSolid(p.kind) || !wanted(p, coloring)) continue;
         const Paint paint = paintFor(p, coloring);
-        Batch& out = p.opacity < 1 ? mesh.translucent
+        Batch& out = p.opacity < 1                                ? mesh.translucent
                      : p.lit && coloring == MeshColoring::Display ? mesh.lit
-                                                                   : mesh.unlit;
+                                                                  : mesh.unlit;
         switch (p.kind) {
             case PrimitiveKind::Sphere:
                 if (!p.points.empty()) sphere(p.points[0], p.radius, paint, out);

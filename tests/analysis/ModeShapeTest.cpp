@@ -89,7 +89,8 @@ TEST(ModeShapes, TutorialShapesSolveTheirEigenproblem) {
 }
 
 TEST(ModeShapes, WithDelayedFeedbackTheShapesAreNullVectorsOfTheCharacteristicMatrix) {
-    auto loaded = model::loadModel(std::string(SINEW_MODELS) + "/three_link_pendulum_feedback.nmcb");
+    auto loaded =
+        model::loadModel(std::string(SINEW_MODELS) + "/three_link_pendulum_feedback.nmcb");
     ASSERT_TRUE(loaded.compiled.ok());
     model::Model m = *loaded.compiled.model;
     for (auto& b : m.bodies)
@@ -122,8 +123,8 @@ TEST(ModeMotions, ScaledToTheAmplitudeAndMovingAsTheModeDoes) {
     const std::vector<Eigen::VectorXd> poses = real.poses(4);
     ASSERT_EQ(poses.size(), 4u);
     EXPECT_NEAR(poses[3].cwiseAbs().maxCoeff(), 0.2, 1e-12);
-    EXPECT_LT((poses[0] + poses[3]).norm(), 1e-12);        // -1 and +1
-    EXPECT_LT((poses[1] * 2 - poses[0]).norm(), 1e-12);    // -1/2 is half of -1
+    EXPECT_LT((poses[0] + poses[3]).norm(), 1e-12);      // -1 and +1
+    EXPECT_LT((poses[1] * 2 - poses[0]).norm(), 1e-12);  // -1/2 is half of -1
     // The SOM pair: a period of phases, each pose's largest excursion at most the amplitude.
     int pair = -1;
     for (size_t k = 0; k < r.modes.size(); ++k)

@@ -87,7 +87,8 @@ const std::string kTutorialAt20 =
 TEST(RenderCommand, ModeDrawsGhostsOfThatModeWithItsCaption) {
     const fs::path plain = tempDir() / "plain.png", one = tempDir() / "mode1.png",
                    two = tempDir() / "mode2.png";
-    const std::string base = "render " + modelPath("three_link_pendulum_muscles.nmcb") + kTutorialAt20 + kPrefs;
+    const std::string base =
+        "render " + modelPath("three_link_pendulum_muscles.nmcb") + kTutorialAt20 + kPrefs;
     ASSERT_EQ(runSinew(base + " -o " + plain.string()).exitCode, 0);
     const auto r1 = runSinew(base + " --mode 1 -o " + one.string());
     ASSERT_EQ(r1.exitCode, 0) << r1.out;
@@ -97,7 +98,9 @@ TEST(RenderCommand, ModeDrawsGhostsOfThatModeWithItsCaption) {
         << r1.out;
     const auto r2 = runSinew(base + " --mode 2 --ghosts 6 --amplitude 10deg -o " + two.string());
     ASSERT_EQ(r2.exitCode, 0) << r2.out;
-    EXPECT_NE(r2.out.find("Mode 2 of 6: UNM, lambda = 0.762 1/s, doubling time 0.9096 s"), std::string::npos) << r2.out;
+    EXPECT_NE(r2.out.find("Mode 2 of 6: UNM, lambda = 0.762 1/s, doubling time 0.9096 s"),
+              std::string::npos)
+        << r2.out;
     EXPECT_EQ(pngSize(one), std::make_pair(480, 360));
     const std::string a = fileBytes(plain), b = fileBytes(one), c = fileBytes(two);
     EXPECT_NE(a, b);
@@ -106,14 +109,18 @@ TEST(RenderCommand, ModeDrawsGhostsOfThatModeWithItsCaption) {
 
 TEST(RenderCommand, AModeThatIsNotInTheTableIsAnErrorAndWritesNothing) {
     const fs::path out = tempDir() / "nomode.png";
-    const std::string base = "render " + modelPath("three_link_pendulum_muscles.nmcb") + kTutorialAt20 + kPrefs;
+    const std::string base =
+        "render " + modelPath("three_link_pendulum_muscles.nmcb") + kTutorialAt20 + kPrefs;
     const auto r = runSinew(base + " --mode 7 -o " + out.string());
     EXPECT_EQ(r.exitCode, 1);
-    EXPECT_NE(r.out.find("--mode 7: there is no mode 7: the table has modes 1 to 6"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("--mode 7: there is no mode 7: the table has modes 1 to 6"),
+              std::string::npos)
+        << r.out;
     EXPECT_FALSE(fs::exists(out));
     const auto bad = runSinew(base + " --mode 1 --amplitude -3deg -o " + out.string());
     EXPECT_EQ(bad.exitCode, 1);
-    EXPECT_NE(bad.out.find("--amplitude -3deg: expected a positive number"), std::string::npos) << bad.out;
+    EXPECT_NE(bad.out.find("--amplitude -3deg: expected a positive number"), std::string::npos)
+        << bad.out;
     EXPECT_EQ(runSinew(base + " --mode 0 -o " + out.string()).exitCode, 2);
     EXPECT_FALSE(fs::exists(out));
 }

@@ -306,7 +306,8 @@ TEST_F(Render, GhostsAreTranslucentAndUnpickable) {
     const Camera c = namedView(s, "front", 1.0);
     // The ghost's top link leans right, clear of the upright solid model.
     const auto& l3 = bent.bodies[3];
-    const auto [x, y] = pixelOf(c, w, h, l3.jointLocation + 0.9 * (l3.centerOfMass - l3.jointLocation));
+    const auto [x, y] =
+        pixelOf(c, w, h, l3.jointLocation + 0.9 * (l3.centerOfMass - l3.jointLocation));
     const Image image = renderer().render(s, c, w, h);
     const std::uint8_t* px = image.at(x, y);
     // Blue over the light background at 30 %: neither the background nor an opaque blue.
@@ -331,7 +332,8 @@ TEST_F(Render, CaptionIsDrawnTopLeft) {
     int changedLeft = 0, changedRight = 0;
     for (int y = 0; y < 40; ++y)
         for (int x = 0; x < 300; ++x)
-            if (!near(plain.at(x, y), captioned.at(x, y)[0], captioned.at(x, y)[1], captioned.at(x, y)[2], 0))
+            if (!near(plain.at(x, y), captioned.at(x, y)[0], captioned.at(x, y)[1],
+                      captioned.at(x, y)[2], 0))
                 ++(x < 150 ? changedLeft : changedRight);
     EXPECT_GT(changedLeft, 500);
     EXPECT_EQ(changedRight, 0);

@@ -99,7 +99,8 @@ std::function<int()> setup(CLI::App& app) {
     cmd->add_option("--ghosts", o->ghosts,
                     "ghost poses: phases over a period (oscillatory mode), or half on each "
                     "side of the pose (real mode)")
-        ->capture_default_str()->check(CLI::Range(2, 12));
+        ->capture_default_str()
+        ->check(CLI::Range(2, 12));
     return [o]() {
         // Preferences: the shared file first, then --pref overrides.
         std::string error;
