@@ -440,6 +440,17 @@ EquilibrationResult equilibrate(dynamics::Simulation& sim, const EquilibrationOp
     std::vector<double> synapses;
     for (int n = 0; n < static_cast<int>(sim.model().neurons.size()); ++n)
         synapses.push_back(sim.neuronSynapse(n));
+    // The muscles balance gravity and every perturbation's EqWrench, not a pulse that
+    // happens to act at this instant: the shapes are off while the problem is built and
+    // solved, and back as they were after.
+    struct EquilibriumLoads {
+        dynamics::Simulation& sim;
+        bool was = sim.perturbationShapesActive();
+        explicit EquilibriumLoads(dynamics::Simulation& s) : sim(s) {
+            sim.setPerturbationShapesActive(false);
+        }
+        ~EquilibriumLoads() { sim.setPerturbationShapesActive(was); }
+    } loads(sim);
     try {
         return solveAndApply(sim, options);
     } catch (const std::exception& e) {

@@ -56,6 +56,7 @@ std::vector<std::string> recordingColumns(const model::Model& model) {
     for (const auto& m : model.muscles) cols.push_back(m.name + "_force");
     for (const auto& m : model.muscles) cols.push_back(m.name + "_activation");
     for (const auto& n : model.neurons) cols.push_back(n.name + "_output");
+    for (const auto& p : model.perturbations) cols.push_back(p.name + "_value");
     return cols;
 }
 
@@ -67,7 +68,7 @@ Recording makeRecording(const model::Model& model, const std::vector<Sample>& sa
         row.reserve(rec.columns.size());
         row.push_back(s.time);
         for (const Eigen::VectorXd* v :
-             {&s.positions, &s.velocities, &s.forces, &s.activations, &s.outputs})
+             {&s.positions, &s.velocities, &s.forces, &s.activations, &s.outputs, &s.perturbations})
             for (Eigen::Index i = 0; i < v->size(); ++i) row.push_back((*v)[i]);
         row.resize(rec.columns.size(), 0.0);
         rec.rows.push_back(std::move(row));
@@ -86,25 +87,42 @@ bool samplesFromRecording(const model::Model& model, const Recording& rec,
             if (io::equalsIgnoreCase(rec.columns[i], rec.columns[j]))
                 return fail("the column '" + rec.columns[i] + "' appears twice");
     // The column of every entry of a Sample, in makeRecording's order.
-    const std::vector<std::string> wanted = recordingColumns(model);
+    std::vector<std::string> wanted = recordingColumns(model);
     for (size_t i = 0; i < wanted.size(); ++i)
         for (size_t j = 0; j < i; ++j)
             if (io::equalsIgnoreCase(wanted[i], wanted[j]))
                 return fail("the model has two columns named '" + wanted[i] +
                             "' (a DOF or muscle name that clashes with another column)");
-    // The neuron outputs may be missing (recordings made before Sinew wrote them): then the
-    // samples have none.
-    const size_t required = wanted.size() - model.neurons.size();
+    // The neuron outputs and the perturbation values may be missing (recordings made
+    // before Sinew wrote them): then the samples have none of that kind.
+    const size_t np = model.perturbations.size();
+    const size_t required = wanted.size() - model.neurons.size() - np;
     std::vector<int> at;
-    bool outputs = true;
+    bool outputs = true, values = true;
     for (size_t i = 0; i < wanted.size(); ++i) {
         const int c = rec.column(wanted[i]);
-        if (c < 0 && i >= required) {
-            outputs = false;
-            break;
-        }
-        if (c < 0) return fail("the samples have no column '" + wanted[i] + "'");
+        const bool isValue = i >= wanted.size() - np;
+        bool& kind = isValue ? values : outputs;
+        if (c < 0 && i >= required) kind = false;
+        if (c < 0 && i < required) return fail("the samples have no column '" + wanted[i] + "'");
         at.push_back(c);
+    }
+    // Only whole kinds are read: the columns of a missing kind are dropped.
+    {
+        std::vector<int> kept;
+        for (size_t i = 0; i < at.size(); ++i) {
+            const bool isValue = i >= wanted.size() - np;
+            if (i >= required && !(isValue ? values : outputs)) continue;
+            kept.push_back(at[i]);
+        }
+        std::vector<std::string> keptNames;
+        for (size_t i = 0; i < wanted.size(); ++i) {
+            const bool isValue = i >= wanted.size() - np;
+            if (i >= required && !(isValue ? values : outputs)) continue;
+            keptNames.push_back(wanted[i]);
+        }
+        at = std::move(kept);
+        wanted = std::move(keptNames);
     }
     const auto order = model.dofOrder();
     const auto nd = static_cast<Eigen::Index>(order.size());
@@ -128,9 +146,10 @@ bool samplesFromRecording(const model::Model& model, const Recording& rec,
         s.forces.resize(nm);
         s.activations.resize(nm);
         s.outputs.resize(outputs ? static_cast<Eigen::Index>(model.neurons.size()) : 0);
+        s.perturbations.resize(values ? static_cast<Eigen::Index>(np) : 0);
         int k = 1;
         for (Eigen::VectorXd* v :
-             {&s.positions, &s.velocities, &s.forces, &s.activations, &s.outputs})
+             {&s.positions, &s.velocities, &s.forces, &s.activations, &s.outputs, &s.perturbations})
             for (Eigen::Index i = 0; i < v->size(); ++i) (*v)[i] = row[at[k++]];
         samples.push_back(std::move(s));
     }

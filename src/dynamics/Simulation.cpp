@@ -10,6 +10,7 @@
 
 #include "ExceptionText.h"
 #include "MuscleForces.h"
+#include "Perturbations.h"
 #include "sinew/io/Document.h"
 
 namespace sinew::dynamics {
@@ -93,7 +94,11 @@ struct Simulation::Impl {
         bool rotation = true;
         bool locked = false;
         double lockedPosition = 0;  // a locked DOF is part of a fixed frame, not the State
-        MobilizedBodyIndex mobod;   // unlocked DOFs only
+        // A locked DOF a Motion perturbation moves: a mobilizer whose q, u follow the
+        // lock's position plus the perturbation's shape (Simbody prescribed motion).
+        const model::Perturbation* motion = nullptr;
+        bool mobilized() const { return !locked || motion; }
+        MobilizedBodyIndex mobod;  // mobilized DOFs only
         SimTK::UIndex u;
         SimTK::QIndex q;
     };
@@ -103,6 +108,8 @@ struct Simulation::Impl {
     SimTK::GeneralForceSubsystem forces{system};
     SimTK::Force::Gravity gravity;
     MuscleForces* muscles = nullptr;  // owned by its Force::Custom
+    PerturbationForces* loads = nullptr;  // owned by its Force::Custom
+    std::vector<double> jumps;            // of the loads' values, sorted
     Past past;                        // what delayed feedback reads during a run
     std::vector<std::vector<bool>> spans;  // per muscle, per DOF: see spannedDofs
     std::vector<Dof> dofs;            // state order
@@ -191,7 +198,11 @@ Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
             dof.locked = setup.locked[stateIndex[b][k]];
             dof.lockedPosition = setup.positions[stateIndex[b][k]];
             unitAxis(body.dofs[k]);  // every axis is checked, locked or not
-            if (!dof.locked) lastFree = k;
+            for (const auto& p : m.perturbations)  // moves it while it is locked
+                if (dof.locked && p.type == model::PerturbationType::Motion &&
+                    p.dof == stateIndex[b][k])
+                    dof.motion = &p;
+            if (dof.mobilized()) lastFree = k;
         }
         // X_PB = T(FrameLocation) J_1(q_1) ... J_n(q_n). Each unlocked DOF is a mobilizer;
         // the J of locked ones are constant and go into the frames beside them.
@@ -199,7 +210,7 @@ Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
         for (int k = 0; k < n; ++k) {
             const model::DegreeOfFreedom& d = body.dofs[k];
             Dof& dof = dofs[stateIndex[b][k]];
-            if (dof.locked) {
+            if (!dof.mobilized()) {
                 fixed = fixed * dofTransform(d, dof.lockedPosition);
                 continue;
             }
@@ -223,6 +234,8 @@ Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
             else
                 next = MobilizedBody::Slider(parent, inboard, child, outboard);
             dof.mobod = next.getMobilizedBodyIndex();
+            if (dof.motion)
+                SimTK::Motion::Custom(next, new PrescribedDof(*dof.motion, dof.lockedPosition));
             parent = next;
             fixed = Transform();
         }
@@ -262,7 +275,7 @@ Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
         models.push_back(std::move(mm));
     }
     std::vector<DofSensor> sensors;
-    for (const auto& d : dofs) sensors.push_back({d.locked, d.lockedPosition, d.mobod});
+    for (const auto& d : dofs) sensors.push_back({!d.mobilized(), d.lockedPosition, d.mobod});
     physiology::NeuronNetwork network(m);
     past.line.reset(static_cast<int>(network.channels().size()), network.longestDelay());
     muscles = new MuscleForces(matter, forces, std::move(muscleBodies), std::move(models),
@@ -272,11 +285,25 @@ Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
     for (const auto& d : dofs) dofBody.push_back(d.body);
     for (const auto& mu : m.muscles) spans.push_back(spannedDofs(m, mu, dofBody));
     SimTK::Force::Custom(forces, muscles);
+    std::vector<AppliedLoad> applied;
+    auto mobodOf = [&](int body) {
+        return body == model::kGround ? SimTK::GroundIndex : bodyMobod[body];
+    };
+    for (const auto& p : m.perturbations)
+        if (p.type != model::PerturbationType::Motion)
+            applied.push_back({&p, mobodOf(p.body), mobodOf(p.frame)});
+    for (const auto& p : m.perturbations)
+        if (p.type != model::PerturbationType::Motion)
+            for (double t : model::jumpTimes(p)) jumps.push_back(t);
+    std::sort(jumps.begin(), jumps.end());
+    jumps.erase(std::unique(jumps.begin(), jumps.end()), jumps.end());
+    loads = new PerturbationForces(matter, std::move(applied));
+    SimTK::Force::Custom(forces, loads);
 
     state = system.realizeTopology();
     system.realizeModel(state);
     for (auto& d : dofs) {
-        if (d.locked) continue;
+        if (!d.mobilized()) continue;
         d.u = mobod(d.mobod).getFirstUIndex(state);
         d.q = mobod(d.mobod).getFirstQIndex(state);
     }
@@ -286,12 +313,14 @@ Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
         state.updU()[dofs[i].u] = setup.velocities[i];
     }
     state.setTime(setup.time);
+    system.prescribe(state);  // the moved DOFs' q and u at this time
 }
 
 Simulation::Setup Simulation::setup() const {
     Setup s;
     for (int i = 0; i < dofCount(); ++i) {
-        s.positions.push_back(position(i));
+        // A locked DOF's held position (a moved one's position is that plus its motion).
+        s.positions.push_back(isLocked(i) ? impl_->dofs[i].lockedPosition : position(i));
         s.velocities.push_back(velocity(i));
         s.locked.push_back(isLocked(i));
     }
@@ -334,15 +363,16 @@ int Simulation::findDof(const std::string& name) const {
 bool Simulation::isRotation(int dof) const { return impl_->dofs.at(dof).rotation; }
 double Simulation::position(int dof) const {
     const auto& d = impl_->dofs.at(dof);
-    return d.locked ? d.lockedPosition : impl_->state.getQ()[d.q];
+    return d.mobilized() ? impl_->state.getQ()[d.q] : d.lockedPosition;
 }
 double Simulation::velocity(int dof) const {
     const auto& d = impl_->dofs.at(dof);
-    return d.locked ? 0.0 : impl_->state.getU()[d.u];
+    return d.mobilized() ? impl_->state.getU()[d.u] : 0.0;
 }
 void Simulation::setPosition(int dof, double q) {
     forgetPast();
     const auto& d = impl_->dofs.at(dof);
+    if (d.motion) return;  // its position is its motion's at the current time
     if (!d.locked) {
         impl_->state.updQ()[d.q] = q;
     } else if (q != d.lockedPosition) {  // the lock holds the new position
@@ -437,7 +467,7 @@ Eigen::VectorXd Simulation::accelerations() const {
     const SimTK::Vector& udot = impl_->state.getUDot();
     Eigen::VectorXd a(dofCount());
     for (int i = 0; i < dofCount(); ++i)
-        a[i] = isLocked(i) ? 0.0 : udot[impl_->dofs[i].u];
+        a[i] = impl_->dofs[i].mobilized() ? udot[impl_->dofs[i].u] : 0.0;
     return a;
 }
 
@@ -507,7 +537,29 @@ double Simulation::time() const { return impl_->state.getTime(); }
 void Simulation::setTime(double t) {
     forgetPast();
     impl_->state.setTime(t);
+    impl_->system.prescribe(impl_->state);  // a moved DOF is where its motion is at t
 }
+
+int Simulation::perturbationCount() const { return static_cast<int>(model_.perturbations.size()); }
+
+Eigen::VectorXd Simulation::perturbationValues() const {
+    Eigen::VectorXd v(perturbationCount());
+    for (int k = 0; k < perturbationCount(); ++k)
+        v[k] = model::evaluate(model_.perturbations[k], time()).value;
+    return v;
+}
+
+void Simulation::setPerturbationShapesActive(bool on) {
+    if (on == impl_->loads->shapesActive()) return;
+    impl_->loads->setShapesActive(on);
+    impl_->state.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+}
+
+bool Simulation::perturbationShapesActive() const { return impl_->loads->shapesActive(); }
+
+const std::vector<double>& Simulation::perturbationJumps() const { return impl_->jumps; }
+
+void Simulation::setPerturbationsFromLeft(bool on) { impl_->loads->setFromLeft(on); }
 
 Snapshot Simulation::snapshot() const {
     impl_->realize(SimTK::Stage::Velocity);
@@ -562,7 +614,8 @@ void Simulation::resetToInitialState() {
     const Setup& s = *initial_;
     bool sameBuild = true;  // the same locks at the same positions: no rebuild needed
     for (int i = 0; i < dofCount() && sameBuild; ++i)
-        sameBuild = s.locked[i] == isLocked(i) && (!s.locked[i] || s.positions[i] == position(i));
+        sameBuild = s.locked[i] == isLocked(i) &&
+                    (!s.locked[i] || s.positions[i] == impl_->dofs[i].lockedPosition);
     if (!sameBuild) {
         rebuild(s);
         return;
@@ -574,6 +627,7 @@ void Simulation::resetToInitialState() {
     for (size_t n = 0; n < s.synapses.size(); ++n)
         impl_->muscles->setSynapse(impl_->state, static_cast<int>(n), s.synapses[n]);
     impl_->state.setTime(s.time);
+    impl_->system.prescribe(impl_->state);
     forgetPast();
     settleActivations();
 }

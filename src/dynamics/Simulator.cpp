@@ -144,6 +144,7 @@ Sample Simulator::sample(const Simulation& sim) {
     }
     sim.muscleForces(s.forces, s.activations);
     s.outputs = sim.neuronOutputs();
+    s.perturbations = sim.perturbationValues();
     return s;
 }
 
@@ -207,7 +208,23 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         return finish(RunStatus::Failed,
                       std::string("the integrator could not start: ") + e.what());
     }
-    auto countSteps = [&] { result.steps = integ->steps(); };
+    // Steps taken before the integrator was last started again (after a jump).
+    long earlierSteps = 0;
+    auto steps = [&] { return earlierSteps + integ->steps(); };
+    auto countSteps = [&] { result.steps = steps(); };
+    // No step straddles a jump of a perturbation's value (a square pulse's edge): a step
+    // ends on each, reading the values from before it, and the integrator starts afresh
+    // from there with the values after it. Error control alone would not see a jump that
+    // Fehlberg 7(8)'s estimate is blind to.
+    const std::vector<double>& jumps = sim.perturbationJumps();
+    auto nextStop = [&](double now, double t) {
+        const auto it = std::upper_bound(jumps.begin(), jumps.end(), now);
+        return it != jumps.end() && *it < t ? *it : t;
+    };
+    struct FromRight {  // the values after a jump again, however the run ends
+        Simulation& sim;
+        ~FromRight() { sim.setPerturbationsFromLeft(false); }
+    } fromRight{sim};
 
     long stepsAtLastSample = 0;
     const long count = static_cast<long>(sampleIntervals(set));  // in range: checkSettings
@@ -219,7 +236,18 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         const double t = std::min(t0 + static_cast<double>(k) * set.outputInterval, tEnd);
         try {
             while (integ->time() < t) {
-                const auto status = integ->stepTo(t);
+                const double until = nextStop(integ->time(), t);
+                sim.setPerturbationsFromLeft(until < t);
+                const auto status = integ->stepTo(until);
+                if (until < t && integ->time() >= until) {  // on the jump: start afresh after it
+                    sim.setPerturbationsFromLeft(false);
+                    SimTK::State s = integ->state();
+                    s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+                    const long before = integ->steps();
+                    integ->initialize(s);
+                    earlierSteps += before - integ->steps();
+                    continue;
+                }
                 if (status == Stepper::Status::End) break;
                 if (status != Stepper::Status::StepLimit) continue;
                 // Many internal steps without reaching the output time: a stiff or runaway
@@ -227,7 +255,7 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
                 if (!usable(integ->advancedState()))
                     throw std::runtime_error("the state ran away to NaN or beyond 1e8 near t = " +
                                              timeText(integ->advancedTime()));
-                if (integ->steps() - stepsAtLastSample > set.maxStepsPerInterval)
+                if (steps() - stepsAtLastSample > set.maxStepsPerInterval)
                     throw std::runtime_error(
                         "more than " + std::to_string(set.maxStepsPerInterval) +
                         " integrator steps for one output interval (step size " +
@@ -257,7 +285,7 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
                                                  timeText(sim.time()) + ": " + bad);
         }
         syncTrajectory(sim.state(), next);
-        stepsAtLastSample = integ->steps();
+        stepsAtLastSample = steps();
         if (std::string e = record(); !e.empty()) {
             countSteps();
             return finish(RunStatus::Failed, e);

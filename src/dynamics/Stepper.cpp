@@ -123,6 +123,7 @@ private:
         work_.setTime(t);
         SimTK::Vector& Y = work_.updY();
         for (int i = 0; i < Y.size(); ++i) Y[i] = y[static_cast<size_t>(i)];
+        system_.prescribe(work_);  // prescribed motions: their q and u at t, exactly
     }
     void evaluate(const std::vector<double>& y, std::vector<double>& dydt, double t) {
         load(y, t);

@@ -320,6 +320,256 @@ private:
         for (auto* s : io::children(root, "Neurons")) compileNeurons(s);
         for (auto* s : io::children(root, "Muscles")) compileMuscles(s);
         resolveFeedback();
+        // Perturbations name bodies, DOFs and splines: read once those are.
+        for (auto* env : io::children(root, "Environment"))
+            for (auto* s : io::children(env, "Perturbations")) compilePerturbations(s);
+    }
+
+    // ---- perturbations -----------------------------------------------------------------
+    void compilePerturbations(const XMLElement* section) {
+        checkChildren(section);
+        for (auto* e : io::children(section, "Perturbation")) {
+            checkChildren(e);
+            Perturbation p;
+            p.line = e->GetLineNum();
+            p.name =
+                uniqueName(e, perturbationIndex_, static_cast<int>(model_.perturbations.size()));
+            const auto type = typeAttribute(e, "perturbation");
+            if (!type) continue;
+            p.type = *type == "Force"    ? PerturbationType::Force
+                     : *type == "Moment" ? PerturbationType::Moment
+                                         : PerturbationType::Motion;
+            bool ok = p.type == PerturbationType::Motion ? perturbedDof(e, p) : load(e, p);
+            ok = shapes(e, p) && ok;
+            if (ok) model_.perturbations.push_back(std::move(p));
+        }
+    }
+
+    // A Force's or Moment's body, frame, direction, point and EqWrench.
+    bool load(const XMLElement* e, Perturbation& p) {
+        const bool force = p.type == PerturbationType::Force;
+        const char* what = force ? "Force" : "Moment";
+        if (const XMLElement* d = single(e, "DegreeOfFreedom"))
+            warning(d,
+                    where(d) + ": a " + what + " moves no DOF (that is Type=\"Motion\"); ignored");
+        bool ok = true;
+        int frame = -2;  // -2: not given
+        if (const char* parent = io::attribute(e, "Parent")) {
+            frame = parentBody(e, parent);
+            ok = frame != -2;
+        }
+        const XMLElement* point = single(e, "ApplicationPoint");
+        int body = frame;
+        if (point) {
+            if (!vector3(point, p.point)) ok = false;
+            if (const char* parent = io::attribute(point, "Parent")) {
+                body = parentBody(point, parent);
+                if (body == -2) ok = false;
+            }
+            if (!force)
+                warning(point, where(point) +
+                                   ": a Moment has no point of application; only its "
+                                   "Parent (the body it turns) is read");
+        } else if (force) {
+            error(e, where(e) +
+                         ": a Force needs an <ApplicationPoint Parent=\"BODY\">x y z"
+                         "</ApplicationPoint> saying where it acts");
+            ok = false;
+        }
+        if (ok && body == kGround) {
+            error(point ? point : e,
+                  where(point ? point : e) + ": a " + what +
+                      " must act on a body, not ground; name the body in the Parent of " +
+                      (point ? "<ApplicationPoint>" : "<Perturbation>"));
+            ok = false;
+        }
+        if (ok && body == -2) {
+            error(e, where(e) + ": name the body the " + what +
+                         " acts on in the Perturbation's Parent attribute" +
+                         (force ? " or the ApplicationPoint's" : ""));
+            ok = false;
+        }
+        p.body = body;
+        p.frame = frame == -2 ? body : frame;
+        if (const XMLElement* d = single(e, "ApplicationDirection")) {
+            if (vector3(d, p.direction)) {
+                if (!(p.direction.norm() > 1e-12)) {
+                    error(d, where(d) + ": the direction must not be zero");
+                    ok = false;
+                } else {
+                    p.direction.normalize();
+                }
+            } else {
+                ok = false;
+            }
+        } else {
+            error(e, where(e) + ": a " + what +
+                         " needs an <ApplicationDirection>x y z</ApplicationDirection> (in the "
+                         "Parent frame)");
+            ok = false;
+        }
+        if (const XMLElement* w = single(e, "EqWrench"))
+            if (!vector3(w, p.eqWrench)) ok = false;
+        return ok;
+    }
+
+    // A Motion's DOF: named, and locked (an unlocked DOF is moved by the dynamics).
+    bool perturbedDof(const XMLElement* e, Perturbation& p) {
+        for (const char* tag : {"ApplicationDirection", "ApplicationPoint", "EqWrench"})
+            if (const XMLElement* c = single(e, tag))
+                warning(c, where(c) + ": a Motion prescribes a DOF's position; <" + tag +
+                               "> has no meaning for it and is ignored");
+        const XMLElement* d = single(e, "DegreeOfFreedom");
+        if (!d) {
+            error(e, where(e) +
+                         ": a Motion needs <DegreeOfFreedom>NAME</DegreeOfFreedom>, the "
+                         "locked DOF it moves");
+            return false;
+        }
+        const std::string name = trimmed(io::textOf(d));
+        const auto ref = model_.findDof(name);
+        const auto order = model_.dofOrder();
+        if (!ref) {
+            std::vector<std::string> names;
+            for (const auto& r : order) names.push_back(model_.dof(r).name);
+            error(d, referenceMessage(d, "degree of freedom", name, names));
+            return false;
+        }
+        if (!model_.dof(*ref).locked) {
+            error(d, where(d) + ": '" + model_.dof(*ref).name +
+                         "' is not Locked; a Motion moves a locked DOF (a platform), while an "
+                         "unlocked one moves by the dynamics: lock it, or push it with a Force "
+                         "or Moment");
+            return false;
+        }
+        for (int i = 0; i < static_cast<int>(order.size()); ++i)
+            if (order[i].body == ref->body && order[i].dof == ref->dof) p.dof = i;
+        for (const auto& q : model_.perturbations)
+            if (q.type == PerturbationType::Motion && q.dof == p.dof) {
+                error(d, where(d) + ": '" + model_.dof(*ref).name +
+                             "' is already moved by the Motion '" + q.name + "' (line " +
+                             std::to_string(q.line) +
+                             "); one Motion per DOF, with several "
+                             "rows or ShapeParameters if its motion is a sum");
+                return false;
+            }
+        return true;
+    }
+
+    // Every <ShapeParameters>: its type (Type, or the original's Parent), its rows, and each
+    // row's own sense.
+    bool shapes(const XMLElement* e, Perturbation& p) {
+        static const std::vector<std::string_view> kinds{"SquarePulse", "GaussianPulse", "SineWave",
+                                                         "RampAndHold"};
+        bool ok = true;
+        for (auto* sp : io::children(e, "ShapeParameters")) {
+            PerturbationShape shape;
+            shape.line = sp->GetLineNum();
+            const char* type = io::attribute(sp, "Type");
+            if (!type) type = io::attribute(sp, "Parent");
+            const std::string expected =
+                "SquarePulse, GaussianPulse, SineWave, RampAndHold or "
+                "the name of a spline in <Functions>";
+            if (!type) {
+                error(sp, where(sp) + ": missing Type attribute (expected " + expected + ")");
+                ok = false;
+                continue;
+            }
+            std::vector<std::string> names(kinds.begin(), kinds.end());
+            size_t k = 0;
+            while (k < kinds.size() && !equalsIgnoreCase(std::string(kinds[k]), type)) ++k;
+            if (k < kinds.size()) {
+                shape.type = static_cast<ShapeType>(k);
+            } else if (const int spline = splineIndex_.find(type); spline >= 0) {
+                shape.type = ShapeType::Spline;
+                shape.spline = spline;
+                shape.curve = model_.splines[spline].curve;
+            } else {
+                for (const auto& sl : model_.splines) names.push_back(sl.name);
+                std::string msg = where(sp) + ": unknown shape '" + shorten(type) + "' (expected " +
+                                  expected + ")";
+                if (const std::string hint = closestName(type, names); !hint.empty())
+                    msg += "; did you mean '" + hint + "'?";
+                error(sp, msg);
+                ok = false;
+                continue;
+            }
+            std::vector<double> v;
+            if (!numbers(sp, v)) {
+                ok = false;
+                continue;
+            }
+            for (size_t i = 0; i + 2 < v.size(); i += 3)
+                shape.rows.push_back({v[i], v[i + 1], v[i + 2]});
+            if (shape.rows.empty() && shape.type == ShapeType::Spline)
+                shape.rows.push_back({0, 1, 1});
+            if (shape.rows.empty()) {
+                error(sp, where(sp) + ": no rows; give rows of three numbers (" +
+                              rowMeaning(shape.type) + ")");
+                ok = false;
+                continue;
+            }
+            if (!checkRows(sp, shape)) ok = false;
+            if (p.type == PerturbationType::Motion && shape.type == ShapeType::SquarePulse) {
+                error(sp, where(sp) +
+                              ": a SquarePulse jumps, so a DOF moved by it would need an "
+                              "infinite acceleration; move it with RampAndHold, "
+                              "GaussianPulse, SineWave or a spline");
+                ok = false;
+            }
+            p.shapes.push_back(std::move(shape));
+        }
+        if (ok && p.shapes.empty()) {
+            error(e, where(e) + ": a perturbation needs a <ShapeParameters Type=\"...\"> (" +
+                         "SquarePulse, GaussianPulse, SineWave, RampAndHold or a spline's name)");
+            ok = false;
+        }
+        return ok;
+    }
+
+    static std::string rowMeaning(ShapeType t) {
+        switch (t) {
+            case ShapeType::SquarePulse: return "start s, duration s, amplitude";
+            case ShapeType::GaussianPulse: return "centre s, standard deviation s, amplitude";
+            case ShapeType::SineWave: return "frequency Hz, phase rad, amplitude";
+            case ShapeType::RampAndHold: return "start s, duration s, distance";
+            case ShapeType::Spline: return "delay s, time scale, gain";
+        }
+        return "";
+    }
+
+    // The second number of a row is a duration, a deviation, a phase or a time scale.
+    bool checkRows(const XMLElement* sp, const PerturbationShape& shape) {
+        for (size_t r = 0; r < shape.rows.size(); ++r) {
+            const auto& [a, b, c] = shape.rows[r];
+            (void)c;
+            std::string bad;
+            switch (shape.type) {
+                case ShapeType::SquarePulse:
+                    if (!(b >= 0)) bad = "the duration must be >= 0 s, got " + formatValue(b);
+                    break;
+                case ShapeType::GaussianPulse:
+                    if (!(b > 0))
+                        bad = "the standard deviation must be > 0 s, got " + formatValue(b);
+                    break;
+                case ShapeType::SineWave:
+                    if (!(a >= 0 && a <= 1e4))
+                        bad = "the frequency must be between 0 and 1e4 Hz, got " + formatValue(a);
+                    break;
+                case ShapeType::RampAndHold:
+                    if (!(b > 0)) bad = "the duration must be > 0 s, got " + formatValue(b);
+                    break;
+                case ShapeType::Spline:
+                    if (!(b >= 1e-6)) bad = "the time scale must be >= 1e-6, got " + formatValue(b);
+                    break;
+            }
+            if (!bad.empty()) {
+                error(sp, where(sp) + ": row " + std::to_string(r + 1) + " (" +
+                              rowMeaning(shape.type) + "): " + bad);
+                return false;
+            }
+        }
+        return true;
     }
 
     // Feedback paths name DOFs, muscles and neurons: resolved once all are read. Then the
@@ -729,7 +979,7 @@ private:
     };
     std::vector<PendingFeedback> pendingFeedback_;
     NameIndex bodyIndex_{"body"}, dofIndex_{"degree of freedom"}, splineIndex_{"spline"},
-        muscleIndex_{"muscle"}, neuronIndex_{"neuron"};
+        muscleIndex_{"muscle"}, neuronIndex_{"neuron"}, perturbationIndex_{"perturbation"};
 };
 
 }  // namespace

@@ -27,6 +27,9 @@ int Model::findBody(const std::string& name) const { return findByName(bodies, n
 int Model::findMuscle(const std::string& name) const { return findByName(muscles, name); }
 int Model::findNeuron(const std::string& name) const { return findByName(neurons, name); }
 int Model::findSpline(const std::string& name) const { return findByName(splines, name); }
+int Model::findPerturbation(const std::string& name) const {
+    return findByName(perturbations, name);
+}
 
 std::vector<Model::DofRef> Model::dofOrder() const {
     std::vector<DofRef> out;

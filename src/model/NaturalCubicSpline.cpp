@@ -62,4 +62,12 @@ double NaturalCubicSpline::derivative(double x) const {
            (-(3 * a * a - 1) * m_[i] + (3 * b * b - 1) * m_[i + 1]) * h / 6.0;
 }
 
+double NaturalCubicSpline::secondDerivative(double x) const {
+    if (x_.size() < 2 || x <= x_.front() || x >= x_.back()) return 0.0;
+    const int i = interval(x);
+    const double h = x_[i + 1] - x_[i];
+    const double a = (x_[i + 1] - x) / h, b = (x - x_[i]) / h;
+    return a * m_[i] + b * m_[i + 1];
+}
+
 }  // namespace sinew::model

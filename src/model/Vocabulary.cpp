@@ -47,6 +47,10 @@ constexpr Range kGain{-1e6, 1e6};
 // Sensory delays are tens to hundreds of milliseconds; 10 s bounds the history a run keeps.
 constexpr Range kDelay{0, 10};
 constexpr Range kActivationTime{1e-4, 10};
+// A perturbation's shape rows hold times, frequencies, phases and amplitudes (N, N m, m or
+// rad); the compiler checks each column's own sense (a duration >= 0, a deviation > 0).
+constexpr Range kShapeNumber{-1e8, 1e8};
+constexpr Range kWrench{-1e8, 1e8};
 
 const AttributeSpec kName{.name = "Name",
                           .content = Content::Reference,
@@ -97,7 +101,7 @@ std::vector<ElementSpec> build() {
     add(section("Functions", "splines (Spline)"));
     add(section("Parameters", "equilibration and simulation settings"));
     add(section("Bodies", "rigid bodies (RigidBody)"));
-    add(section("Environment", "gravity; contacts and perturbations are kept, not used"));
+    add(section("Environment", "gravity and perturbations; contacts are kept, not used"));
     add(section("Muscles", "muscles (Muscle)"));
     add(section("Neurons", "neurons (Neuron), one motor neuron per muscle"));
     add(section("View", "the original's view settings", Content::Kept));
@@ -163,8 +167,60 @@ std::vector<ElementSpec> build() {
          .meaning = "the original's contacts: kept, not simulated yet"});
     add({.parent = "Environment",
          .tag = "Perturbations",
-         .content = Content::Unsupported,
-         .meaning = "the original's perturbations: kept, not simulated yet"});
+         .meaning = "pushes, pulls and moving platforms (Perturbation)"});
+    add({.parent = "Perturbations",
+         .tag = "Perturbation",
+         .occurs = O::Repeated,
+         .attributes = {kName,
+                        {.name = "Type",
+                         .choices = {"Force", "Moment", "Motion"},
+                         .required = true,
+                         .meaning = "a force at a point, a moment, or a locked DOF's prescribed "
+                                    "motion"},
+                        parentBody("the body acted on, and the frame of ApplicationDirection "
+                                   "and EqWrench (ground: the global frame)",
+                                   false)},
+         .named = true,
+         .meaning = "a force, moment or prescribed motion following a shape of time"});
+    add(numbers("Perturbation", "ApplicationDirection", 3, kAxis, "", O::Optional, "",
+                "Force, Moment: the direction, in the Parent frame; not zero; normalised"));
+    add({.parent = "Perturbation",
+         .tag = "ApplicationPoint",
+         .content = Content::Numbers,
+         .count = 3,
+         .range = kLength,
+         .unit = "m",
+         .attributes = {parentBody("the body the point is fixed in, which the force acts on "
+                                   "(default: the Perturbation's Parent)",
+                                   false)},
+         .meaning = "Force: where it acts, in its Parent body's frame"});
+    add(numbers("Perturbation", "EqWrench", 3, kWrench, "N or N m", O::Optional, "0 0 0",
+                "Force, Moment: a constant load in the Parent frame, present in equilibration "
+                "(F6) and in simulation"));
+    add({.parent = "Perturbation",
+         .tag = "DegreeOfFreedom",
+         .content = Content::Reference,
+         .refers = Refers::Dof,
+         .meaning = "Motion: the locked DOF moved (its position: State plus the shape)"});
+    const std::vector<std::string_view> shapes{"SquarePulse", "GaussianPulse", "SineWave",
+                                               "RampAndHold"};
+    add({.parent = "Perturbation",
+         .tag = "ShapeParameters",
+         .content = Content::Numbers,
+         .count = 0,
+         .columns = 3,
+         .range = kShapeNumber,
+         .occurs = O::Repeated,
+         .attributes = {{.name = "Type",
+                         .choices = shapes,
+                         .refers = Refers::Spline,
+                         .meaning = "the shape, or a spline's name (amplitude against time)"},
+                        {.name = "Parent",
+                         .choices = shapes,
+                         .refers = Refers::Spline,
+                         .meaning = "the original's other spelling of Type"}},
+         .meaning = "rows of 3 numbers whose meaning depends on the shape; rows and elements "
+                    "add up"});
 
     // ---- Bodies ---------------------------------------------------------------------------
     add({.parent = "Bodies",

@@ -13,6 +13,7 @@
 #include "sinew/analysis/Equilibrator.h"
 #include "sinew/analysis/Stability.h"
 #include "sinew/dynamics/Recording.h"
+#include "sinew/dynamics/ResponseSummary.h"
 #include "sinew/dynamics/RunSummary.h"
 #include "sinew/dynamics/Simulator.h"
 #include "sinew/model/Vocabulary.h"
@@ -223,6 +224,7 @@ py::dict simulate(ModelObject& m, const SimulateArgs& args) {
 
     dynamics::Recording rec;
     dynamics::SimulationResult result;
+    dynamics::ResponseSummary response;  // with perturbations only
     std::vector<double> flat;
     double realTime = 0;
     {
@@ -230,6 +232,8 @@ py::dict simulate(ModelObject& m, const SimulateArgs& args) {
         result = dynamics::Simulator(s).run(sim, &stop, onSample);
         realTime = dynamics::realTimeFactor(result);
         rec = dynamics::makeRecording(sim.model(), result.samples);
+        if (!sim.model().perturbations.empty())
+            response = dynamics::summarizeResponse(sim, result.samples);
         result.samples.clear();
         flat.reserve(rec.rows.size() * rec.columns.size());
         for (auto& row : rec.rows) flat.insert(flat.end(), row.begin(), row.end());
@@ -281,6 +285,38 @@ py::dict simulate(ModelObject& m, const SimulateArgs& args) {
     d["velocities"] = block(1 + dofs, dofs);
     d["forces"] = block(1 + 2 * dofs, muscles);
     d["activations"] = block(1 + 2 * dofs + muscles, muscles);
+    // Then the neuron outputs, then each perturbation's shape value (<name>_value).
+    const auto& perturbations = sim.model().perturbations;
+    const py::ssize_t neurons = sim.neuronCount();
+    py::list perturbationNames;
+    for (const auto& p : perturbations) perturbationNames.append(p.name);
+    d["perturbations"] = perturbationNames;
+    d["perturbation_values"] =
+        block(1 + 2 * dofs + 2 * muscles + neurons, static_cast<py::ssize_t>(perturbations.size()));
+    if (!perturbations.empty()) {
+        // As `sinew simulate --json` gives it.
+        auto orNone = [](const std::optional<double>& v) {
+            return v ? py::object(py::float_(*v)) : py::object(py::none());
+        };
+        py::list dofResponses;
+        for (const auto& r : response.dofs) {
+            py::dict one;
+            one["name"] = r.name;
+            one["peak_deviation"] = r.peakDeviation;
+            one["peak_time"] = r.peakTime;
+            one["recovery_time"] = orNone(r.recoveryTime);
+            one["fall_time"] = orNone(r.fallTime);
+            dofResponses.append(one);
+        }
+        py::dict summary;
+        summary["dofs"] = dofResponses;
+        summary["recovered"] = response.recoveryTime().has_value();
+        summary["recovery_time"] = orNone(response.recoveryTime());
+        summary["fell"] = response.fell();
+        d["response"] = summary;
+    } else {
+        d["response"] = py::none();
+    }
     if (result.status == dynamics::RunStatus::Failed) {
         py::module_::import("warnings")
             .attr("warn")(m.path() + ": the simulation failed: " + result.message,

@@ -446,6 +446,12 @@ The model is left at the last sample (reset() goes back). Returns a dict:
   columns                   {column name: 1-D view of table}, in the CSV's order
   time (samples), positions, velocities (samples x DOFs), forces (N), activations
   (samples x muscles): views of table, no copies
+  perturbations             the names of the model's perturbations
+  perturbation_values       samples x perturbations: each one's shape value (N, N m,
+                            m or rad; the <name>_value columns), a view of table
+  response                  with perturbations, as `sinew simulate --json` has it:
+                            dofs (name, peak_deviation, peak_time, recovery_time,
+                            fall_time), recovered, recovery_time, fell; else None
 A failed run (blow-up, too stiff) keeps its samples so far and issues a
 sinew.SimulationWarning.)");
     model.def(

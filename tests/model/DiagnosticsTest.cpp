@@ -240,11 +240,11 @@ TEST(Diagnostics, IntegratorParameterIsReadIgnoringCase) {
 TEST(Diagnostics, UnknownElementsWarnOnceEachAndNeverFail) {
     const std::string text = replaced(
         replaced(kBase, "<Mass>2</Mass>", "<Mass>2</Mass><Colour>red<Shade>dark</Shade></Colour>"),
-        "</NeuromechanicFile>", "<Perturbations><P/><P/></Perturbations></NeuromechanicFile>");
+        "</NeuromechanicFile>", "<FeasibleForces><P/><P/></FeasibleForces></NeuromechanicFile>");
     const auto r = compileText(text);
     ASSERT_TRUE(r.ok()) << r.diagnostics.format();
     EXPECT_EQ(r.diagnostics.errorCount(), 0);
-    EXPECT_EQ(r.diagnostics.warningCount(), 2) << r.diagnostics.format();  // Colour, Perturbations
+    EXPECT_EQ(r.diagnostics.warningCount(), 2) << r.diagnostics.format();  // Colour, FeasibleForces
     EXPECT_NE(r.diagnostics.format().find("unknown element <Colour>"), std::string::npos);
 }
 

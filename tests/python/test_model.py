@@ -257,6 +257,26 @@ def test_simulation_advances_and_reset_goes_back():
     assert run["integrator"] == "RungeKuttaMerson" and run["accuracy"] == 1e-6
 
 
+def test_perturbation_values_and_response():
+    m = sinew.load(os.path.join(SOURCE, "models", "three_link_pendulum_push.nmcb"))
+    run = m.simulate(4.0)
+    assert run["perturbations"] == ["push", "platform"]
+    values = run["perturbation_values"]
+    assert values.shape == (run["samples"], 2)
+    assert numpy.array_equal(values[:, 0], run["columns"]["push_value"])
+    assert values[50, 0] == 0.1 and values[0, 0] == 0  # 0.1 N from 0.5 s to 0.6 s
+    # The platform is where its ramp puts it: 5 cm back once it is over.
+    assert numpy.array_equal(values[:, 1], run["positions"][:, 0])
+    assert values[-1, 1] == -0.05
+    response = run["response"]
+    assert [d["name"] for d in response["dofs"]] == ["link1rz", "link2rz", "link3rz"]
+    assert not response["fell"]
+    assert response["dofs"][0]["peak_time"] == pytest.approx(3.2)
+    plain = sinew.load(TUTORIAL).simulate(0.1)
+    assert plain["perturbations"] == [] and plain["response"] is None
+    assert plain["perturbation_values"].shape == (plain["samples"], 0)
+
+
 def test_progress_function_and_failed_run():
     m = sinew.load(TUTORIAL)
     m.set("link1rz=20deg")

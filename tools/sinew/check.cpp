@@ -16,7 +16,8 @@ nlohmann::json toJson(const model::LoadedModel& loaded, const model::Diagnostics
     json j;
     j["ok"] = ok;
     json bodies = json::array(), dofs = json::array(), muscles = json::array(),
-         neurons = json::array(), splines = json::array(), diags = json::array();
+         neurons = json::array(), splines = json::array(), diags = json::array(),
+         perturbations = json::array();
     if (const auto& m = loaded.compiled.model) {
         for (const auto& b : m->bodies) {
             bodies.push_back({{"name", b.name},
@@ -39,6 +40,8 @@ nlohmann::json toJson(const model::LoadedModel& loaded, const model::Diagnostics
             neurons.push_back({{"name", n.name}, {"synapse", n.synapse}});
         for (const auto& s : m->splines)
             splines.push_back({{"name", s.name}, {"points", s.curve.knots().size()}});
+        for (const auto& p : m->perturbations)
+            perturbations.push_back({{"name", p.name}, {"type", model::toString(p.type)}});
     }
     for (const auto& d : diagnostics.items())
         diags.push_back({{"severity", d.severity == model::Severity::Error ? "error" : "warning"},
@@ -50,6 +53,7 @@ nlohmann::json toJson(const model::LoadedModel& loaded, const model::Diagnostics
     j["muscles"] = muscles;
     j["neurons"] = neurons;
     j["splines"] = splines;
+    j["perturbations"] = perturbations;
     j["diagnostics"] = diags;
     return j;
 }
@@ -73,6 +77,16 @@ void printSummary(const model::Model& m, std::ostream& out) {
     out << "  muscles:  " << m.muscles.size() << "\n";
     out << "  neurons:  " << m.neurons.size() << "\n";
     out << "  splines:  " << m.splines.size() << "\n";
+    if (!m.perturbations.empty()) {
+        out << "  perturbations: " << m.perturbations.size() << "\n";
+        for (const auto& p : m.perturbations) {
+            out << "    " << model::toString(p.type) << " " << p.name;
+            if (p.type == model::PerturbationType::Motion)
+                out << " moves " << m.dof(m.dofOrder()[p.dof]).name;
+            else out << " on " << m.bodies[p.body].name;
+            out << "\n";
+        }
+    }
 }
 
 struct CheckOptions {

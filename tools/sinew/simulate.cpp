@@ -16,6 +16,7 @@
 #include "sinew/io/Document.h"
 #include "Common.h"
 #include "sinew/dynamics/Recording.h"
+#include "sinew/dynamics/ResponseSummary.h"
 #include "sinew/dynamics/RunSummary.h"
 #include "sinew/dynamics/Simulation.h"
 #include "sinew/dynamics/Simulator.h"
@@ -141,6 +142,11 @@ std::function<int()> setup(CLI::App& app) {
             std::cerr << o->file << ": error: " << result.message << "\n";
 
         const auto unlocked = sim->unlockedDofs();
+        // A perturbed run says how the model answered.
+        const bool perturbed = !model.perturbations.empty();
+        const dynamics::ResponseSummary response =
+            perturbed ? dynamics::summarizeResponse(*sim, result.samples)
+                      : dynamics::ResponseSummary{};
         if (o->json) {
             nlohmann::json j;
             j["file"] = o->file;
@@ -161,10 +167,31 @@ std::function<int()> setup(CLI::App& app) {
                                {"position", sim->position(d)},
                                {"velocity", sim->velocity(d)}});
             j["final"] = fin;
+            if (perturbed) {
+                auto orNull = [](const std::optional<double>& v) {
+                    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+                };
+                nlohmann::json dofs = nlohmann::json::array();
+                for (const auto& d : response.dofs)
+                    dofs.push_back({{"name", d.name},
+                                    {"peak_deviation", d.peakDeviation},
+                                    {"peak_time", d.peakTime},
+                                    {"recovery_time", orNull(d.recoveryTime)},
+                                    {"fall_time", orNull(d.fallTime)}});
+                j["response"] = {{"dofs", dofs},
+                                 {"recovered", response.recoveryTime().has_value()},
+                                 {"recovery_time", orNull(response.recoveryTime())},
+                                 {"fell", response.fell()},
+                                 {"recovery_tolerance_rad", dynamics::kRecoveryToleranceRotation},
+                                 {"recovery_tolerance_m", dynamics::kRecoveryToleranceTranslation},
+                                 {"fall_limit_rad", dynamics::kFallLimitRotation},
+                                 {"fall_limit_m", dynamics::kFallLimitTranslation}};
+            }
             j["output"] = o->out.empty() ? nlohmann::json(nullptr) : nlohmann::json(o->out);
             std::cout << jsonText(j) << "\n";
         } else {
             std::cout << dynamics::formatRunSummary(o->file, result, settings, *sim) << "\n";
+            if (perturbed) std::cout << dynamics::formatResponseSummary(response) << "\n";
             if (!o->out.empty()) std::cout << "wrote " << o->out << "\n";
         }
         return result.status == dynamics::RunStatus::Failed ? 1 : 0;

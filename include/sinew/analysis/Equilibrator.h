@@ -95,13 +95,16 @@ struct EquilibrationResult {
 // Builds the QP of the current state (no solve): rows, columns and every coefficient.
 // Fills result.{type, dofs, muscles (q, c, lb, ub), Q, Aeq, beq, statesBefore}; returns
 // the QP. On a problem that cannot be posed, result.status / message say why and the QP
-// is empty.
+// is empty. It balances the loads as sim has them (equilibrate turns the perturbations'
+// shapes off first).
 QuadraticProgram buildEquilibrationProblem(const dynamics::Simulation& sim,
                                            const EquilibrationOptions& options,
                                            EquilibrationResult& result);
 
 // Builds, solves and (on success, when options.apply) sets every motor neuron's synapse in
-// sim. On any other status sim is left exactly as it was.
+// sim. The muscles balance gravity plus every perturbation's EqWrench: the perturbations'
+// shapes are off meanwhile (Simulation::setPerturbationShapesActive) and restored after.
+// On any other status sim is left exactly as it was.
 EquilibrationResult equilibrate(dynamics::Simulation& sim, const EquilibrationOptions& options = {});
 
 // Writes a solved result's synapses into the Document (model::setNeuronSynapse), so a

@@ -13,7 +13,8 @@
 //    row per line (readers reshape by the column count, so line breaks are optional).
 // Columns, in order: time; every DOF position (column = DOF name, state order); every DOF
 // velocity (<dof>_velocity); every muscle force (<muscle>_force, N); every muscle
-// activation (<muscle>_activation); every neuron output (<neuron>_output).
+// activation (<muscle>_activation); every neuron output (<neuron>_output); every
+// perturbation's shape value (<perturbation>_value: N, N m, m or rad).
 #include <string>
 #include <vector>
 
@@ -35,9 +36,9 @@ std::vector<std::string> recordingColumns(const model::Model& model);
 Recording makeRecording(const model::Model& model, const std::vector<Sample>& samples);
 // The samples a Recording holds, for `model` (the inverse of makeRecording). Columns are
 // matched by name, ignoring case, so their order does not matter and extra columns are
-// ignored; the neuron outputs may be missing (older recordings: then the samples have
-// none). False with a message when a column the model needs is missing, a value is not a
-// number or the times do not increase.
+// ignored; the neuron outputs or the perturbation values may be missing (older
+// recordings: then the samples have none of them). False with a message when a column the model
+// needs is missing, a value is not a number or the times do not increase.
 bool samplesFromRecording(const model::Model& model, const Recording& rec,
                           std::vector<Sample>& out, std::string* error);
 

@@ -3,7 +3,9 @@
 // (Pin for a rotation, Slider for a translation, chained through massless bodies), locked
 // DOFs folded into the fixed frames between them (a body with every DOF locked is welded),
 // gravity, and one force element for the Zajac muscles, each activated by its motor
-// neuron's output (NeuronNetwork.h: constant and feedback synapses, activation dynamics).
+// neuron's output (NeuronNetwork.h: constant and feedback synapses, activation dynamics),
+// and one for the perturbations' forces and moments; a locked DOF a Motion perturbation
+// moves is a mobilizer with Simbody prescribed motion instead of a fixed frame.
 // Owns the MultibodySystem, the current State and, during runs, the past that delayed
 // feedback reads (outside a run the past is the present held constant).
 //
@@ -65,6 +67,8 @@ public:
     bool isRotation(int dof) const;
     double position(int dof) const;
     double velocity(int dof) const;
+    // A locked DOF a Motion perturbation moves ignores it: its position is a function of
+    // time (setTime); its held position is its State in the Document.
     void setPosition(int dof, double q);
     void setVelocity(int dof, double u);
     bool isLocked(int dof) const;
@@ -115,7 +119,9 @@ public:
     void muscleForces(Eigen::VectorXd& forces, Eigen::VectorXd& activations) const;
 
     // --- Dynamics at the current state ---
-    Eigen::VectorXd accelerations() const;          // all DOFs, locked ones 0
+    // All DOFs; locked ones 0, but a locked DOF a Motion perturbation moves has its
+    // prescribed acceleration.
+    Eigen::VectorXd accelerations() const;
     Eigen::MatrixXd massMatrix() const;             // unlocked DOFs only
     // Per unlocked DOF, in O(DOFs): its diagonal entry of the mass matrix (the inertia it
     // moves when every DOF it carries is held), its articulated-body pivot (the inertia it
@@ -133,11 +139,31 @@ public:
     double kineticEnergy() const;
     double potentialEnergy() const;  // gravity only
     double time() const;
-    void setTime(double t);  // e.g. to show a recorded sample
+    // E.g. to show a recorded sample; a DOF a Motion perturbation moves goes where it is then.
+    void setTime(double t);
+
+    // --- Perturbations (Model::perturbations, in order) ---
+    // A locked DOF a Motion moves stays locked here (isLocked, not in unlockedDofs): its
+    // position and velocity are the lock's position plus the Motion's shape and its rate.
+    int perturbationCount() const;
+    // Each perturbation's shape value at the current time (N, N m, m or rad; its EqWrench
+    // not included): the <perturbation>_value columns of a recording.
+    Eigen::VectorXd perturbationValues() const;
+    // Off: every Force and Moment is its EqWrench alone (what equilibration balances); on
+    // (the default), EqWrench plus the shape's value along ApplicationDirection. Motions
+    // are not affected.
+    void setPerturbationShapesActive(bool on);
+    bool perturbationShapesActive() const;
+    // The times at which a Force's or Moment's value jumps (model::jumpTimes), sorted.
+    const std::vector<double>& perturbationJumps() const;
+    // For the Simulator: on while an integrator step ends on a jump, so that the step reads
+    // the values from before it (Simbody evaluates at the step's end too). The caller
+    // starts its integrator again after a change: cached accelerations are stale.
+    void setPerturbationsFromLeft(bool on);
 
     Snapshot snapshot() const;
 
-    // The initial state (positions, velocities, locks, synapses) for reset.
+    // The initial state (positions, velocities, locks, synapses, time) for reset.
     void saveInitialState();
     void resetToInitialState();
 

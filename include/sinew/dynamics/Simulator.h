@@ -22,6 +22,7 @@ struct Sample {
     Eigen::VectorXd forces;       // per muscle (N)
     Eigen::VectorXd activations;  // per muscle
     Eigen::VectorXd outputs;      // per neuron
+    Eigen::VectorXd perturbations;  // per perturbation: its shape's value
 };
 
 struct SimulationSettings {

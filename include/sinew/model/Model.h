@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sinew/model/NaturalCubicSpline.h"
+#include "sinew/model/Perturbation.h"
 
 namespace sinew::model {
 
@@ -151,6 +152,7 @@ struct Model {
     std::vector<Spline> splines;
     std::vector<Muscle> muscles;
     std::vector<Neuron> neurons;
+    std::vector<Perturbation> perturbations;  // file order
     Eigen::Vector3d gravity{0, -9.80665, 0};
     Parameters parameters;
 
@@ -159,6 +161,7 @@ struct Model {
     int findMuscle(const std::string& name) const;
     int findNeuron(const std::string& name) const;
     int findSpline(const std::string& name) const;
+    int findPerturbation(const std::string& name) const;
 
     // Every DOF in state order (bodies in file order, DOFs in listed order).
     struct DofRef { int body; int dof; };

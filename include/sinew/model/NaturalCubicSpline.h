@@ -14,6 +14,7 @@ public:
 
     double value(double x) const;
     double derivative(double x) const;
+    double secondDerivative(double x) const;  // 0 outside the knots, where the end is held
 
     const std::vector<double>& knots() const { return x_; }
     const std::vector<double>& values() const { return y_; }

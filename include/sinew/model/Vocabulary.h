@@ -25,7 +25,7 @@ enum class Content {
 };
 
 // What a Reference (or a Parent attribute) names.
-enum class Refers { Nothing, Body, BodyOrGround, Spline, Neuron, FeedbackSource };
+enum class Refers { Nothing, Body, BodyOrGround, Spline, Neuron, FeedbackSource, Dof };
 
 enum class Occurs { Optional, Required, Repeated };
 
