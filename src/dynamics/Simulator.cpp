@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 namespace sinew::dynamics {
@@ -217,9 +218,11 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
     // from there with the values after it. Error control alone would not see a jump that
     // Fehlberg 7(8)'s estimate is blind to.
     const std::vector<double>& jumps = sim.perturbationJumps();
-    auto nextStop = [&](double now, double t) {
+    // The first jump after now and no later than t (an output time may be one), or none.
+    auto nextJump = [&](double now, double t) -> std::optional<double> {
         const auto it = std::upper_bound(jumps.begin(), jumps.end(), now);
-        return it != jumps.end() && *it < t ? *it : t;
+        if (it != jumps.end() && *it <= t) return *it;
+        return std::nullopt;
     };
     struct FromRight {  // the values after a jump again, however the run ends
         Simulation& sim;
@@ -236,10 +239,11 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         const double t = std::min(t0 + static_cast<double>(k) * set.outputInterval, tEnd);
         try {
             while (integ->time() < t) {
-                const double until = nextStop(integ->time(), t);
-                sim.setPerturbationsFromLeft(until < t);
+                const std::optional<double> jump = nextJump(integ->time(), t);
+                const double until = jump ? *jump : t;
+                sim.setPerturbationsFromLeft(jump.has_value());
                 const auto status = integ->stepTo(until);
-                if (until < t && integ->time() >= until) {  // on the jump: start afresh after it
+                if (jump && integ->time() >= until) {  // on the jump: start afresh after it
                     sim.setPerturbationsFromLeft(false);
                     SimTK::State s = integ->state();
                     s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);

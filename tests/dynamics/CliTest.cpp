@@ -271,3 +271,51 @@ TEST(InspectCli, TextAndErrors) {
     EXPECT_EQ(sinewCli("inspect " + tempDir() + "/missing.nmcb").exitCode, 1);
     EXPECT_EQ(sinewCli("inspect " + shipped("pendulum.nmcb") + " --set link1rz=abc").exitCode, 1);
 }
+
+TEST(SimulateCli, PerturbedRunsEndWithTheResponse) {
+    // The shipped push model: the feedback pendulum recovers from a push and a platform
+    // slide; with a push half again as strong it falls.
+    const std::string model = shipped("three_link_pendulum_push.nmcb");
+    const CliResult r = sinewCli("simulate " + model);
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("response to perturbations"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("link1rz  peak"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("did not recover"), std::string::npos) << r.out;
+
+    const CliResult j = sinewCli("simulate --json " + model);
+    ASSERT_EQ(j.exitCode, 0) << j.err;
+    const json out = json::parse(j.out);
+    const json& response = out.at("response");
+    EXPECT_TRUE(response.at("recovered").get<bool>());
+    EXPECT_FALSE(response.at("fell").get<bool>());
+    ASSERT_EQ(response.at("dofs").size(), 3u);
+    const json& link1 = response.at("dofs")[0];
+    EXPECT_EQ(link1.at("name"), "link1rz");
+    // The platform throws link1 back by more than the push does, when it moves (3 to 3.3 s).
+    EXPECT_GT(link1.at("peak_time").get<double>(), 3.0);
+    EXPECT_LT(link1.at("peak_time").get<double>(), 3.5);
+    EXPECT_GT(link1.at("peak_deviation").get<double>(), 1 * M_PI / 180);
+    EXPECT_LE(response.at("recovery_time").get<double>(), 6.0);
+    EXPECT_TRUE(link1.at("fall_time").is_null());
+
+    // A stronger push: 0.15 N.
+    io::Document doc;
+    io::LoadError err;
+    ASSERT_TRUE(doc.loadFile(model, &err)) << err.message;
+    std::string text = doc.toString();
+    const std::string row = "0.5 0.1 0.1</ShapeParameters>";
+    ASSERT_NE(text.find(row), std::string::npos);
+    text.replace(text.find(row), row.size(), "0.5 0.1 0.15</ShapeParameters>");
+    const std::string harder = tempDir() + "/harder.nmcb";
+    std::ofstream(harder) << text;
+    const CliResult fall = sinewCli("simulate --json " + harder);
+    const json fell = json::parse(fall.out);
+    EXPECT_TRUE(fell.at("response").at("fell").get<bool>()) << fall.out;
+    EXPECT_FALSE(fell.at("response").at("recovered").get<bool>());
+    EXPECT_TRUE(fell.at("response").at("recovery_time").is_null());
+
+    // An unperturbed run has no response.
+    const CliResult plain =
+        sinewCli("simulate --json " + shipped("three_link_pendulum_muscles.nmcb"));
+    EXPECT_FALSE(json::parse(plain.out).contains("response"));
+}

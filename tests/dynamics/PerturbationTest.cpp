@@ -147,7 +147,7 @@ TEST(Perturbation, MomentPulseOnAPendulumMatchesTheSmallAngleResponse) {
     std::cout << "[measured] moment pulse: worst angle error " << worst << " rad of a peak "
               << 2 * scale << " rad\n";
     // The neglected sin(theta) - theta is theta^3 / 6, ~1e-13 here.
-    EXPECT_LT(worst, 1e-6 * scale);
+    EXPECT_LT(worst, 1e-7 * scale);
 }
 
 TEST(Perturbation, MovingPivotMatchesTheSmallAngleResponse) {
