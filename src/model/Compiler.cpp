@@ -549,15 +549,15 @@ private:
                     if (!(b >= 0)) bad = "the duration must be >= 0 s, got " + formatValue(b);
                     break;
                 case ShapeType::GaussianPulse:
-                    if (!(b > 0))
-                        bad = "the standard deviation must be > 0 s, got " + formatValue(b);
+                    if (!(b >= 1e-6))  // narrower: its acceleration overflows
+                        bad = "the standard deviation must be >= 1e-6 s, got " + formatValue(b);
                     break;
                 case ShapeType::SineWave:
                     if (!(a >= 0 && a <= 1e4))
                         bad = "the frequency must be between 0 and 1e4 Hz, got " + formatValue(a);
                     break;
                 case ShapeType::RampAndHold:
-                    if (!(b > 0)) bad = "the duration must be > 0 s, got " + formatValue(b);
+                    if (!(b >= 1e-6)) bad = "the duration must be >= 1e-6 s, got " + formatValue(b);
                     break;
                 case ShapeType::Spline:
                     if (!(b >= 1e-6)) bad = "the time scale must be >= 1e-6, got " + formatValue(b);

@@ -146,7 +146,7 @@ TEST(PerturbationDiagnostics, BadNumbersAreRefusedWithTheirMeaning) {
     expectError(replaced(replaced(kPush, "SquarePulse", "GaussianPulse"), "0.5 0.1 20",
                          "0.5 0.1 20\n1 0 3"),
                 "row 2 (centre s, standard deviation s, amplitude): the standard deviation "
-                "must be > 0 s, got 0",
+                "must be >= 1e-6 s, got 0",
                 "<ShapeParameters");
     expectError(replaced(kPush, "0.5 0.1 20", "0.5 nan 20"), "'nan' is not a finite number",
                 "<ShapeParameters");

@@ -23,9 +23,9 @@ enum class ShapeType { SquarePulse, GaussianPulse, SineWave, RampAndHold, Spline
 
 // One <ShapeParameters>: its rows add up.
 //   SquarePulse   start (s), duration (s, >= 0), amplitude: amplitude on [start, start + duration)
-//   GaussianPulse centre (s), standard deviation (s, > 0), amplitude (the peak)
+//   GaussianPulse centre (s), standard deviation (s, >= 1e-6), amplitude (the peak)
 //   SineWave      frequency (Hz, >= 0), phase (rad), amplitude: amplitude sin(2 pi f t + phase)
-//   RampAndHold   start (s), duration (s, > 0), distance: from 0 to distance along the
+//   RampAndHold   start (s), duration (s, >= 1e-6), distance: from 0 to distance along the
 //                 minimum-jerk curve 10 r^3 - 15 r^4 + 6 r^5 (r = (t - start) / duration),
 //                 then held; velocity and acceleration are zero at both ends
 //   Spline        delay (s), time scale (> 0), gain: gain S((t - delay) / scale)
