@@ -9,11 +9,16 @@
 #include <QSet>
 #include <QTableWidget>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 #include "ModelSession.h"
+#include "ModelTreeModel.h"
+#include "ValueDelegate.h"
 #include "sinew/analysis/Equilibrator.h"
+#include "sinew/dynamics/Simulation.h"
 #include "sinew/model/DocumentEdits.h"
+#include "sinew/model/FeedbackPath.h"
 #include "sinew/model/Vocabulary.h"
 
 namespace sinew::gui {
@@ -71,8 +76,45 @@ EquilibrationEditor::EquilibrationEditor(ModelSession* session, QWidget* parent)
     table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 8);
     table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     table_->setSelectionMode(QAbstractItemView::ExtendedSelection);
-    layout->addWidget(table_, 1);
+    layout->addWidget(table_, 2);
+
+    auto* feedbackTitle = new QLabel(tr("Feedback synapses (gain × the source, delay seconds ago):"), box);
+    feedbackTitle->setWordWrap(true);
+    layout->addWidget(feedbackTitle);
+    feedback_ = new QTableWidget(0, FeedbackColumnCount, box);
+    feedback_->setObjectName(QStringLiteral("FeedbackTable"));
+    feedback_->setHorizontalHeaderLabels({tr("Neuron"), tr("Source"), tr("Gain"), tr("Delay (s)")});
+    feedback_->horizontalHeaderItem(SourceColumn)
+        ->setToolTip(tr("The quantity fed back: a DOF's position or velocity, a muscle's length, "
+                        "velocity, fibre length, force or activation, a neuron's output"));
+    feedback_->horizontalHeaderItem(GainColumn)
+        ->setToolTip(tr("Neuron output per unit of the source (per rad, m, N, …)"));
+    feedback_->horizontalHeaderItem(DelayColumn)
+        ->setToolTip(tr("How long ago the source is read; before t = 0 it holds its initial value"));
+    feedback_->verticalHeader()->setVisible(false);
+    feedback_->verticalHeader()->setDefaultSectionSize(feedback_->fontMetrics().height() + 8);
+    feedback_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    feedback_->setSelectionMode(QAbstractItemView::ExtendedSelection);
+    // Neurons and sources are chosen from the model's (ChoicesRole of each item).
+    feedback_->setItemDelegateForColumn(FeedbackNeuronColumn, new ValueDelegate(feedback_));
+    feedback_->setItemDelegateForColumn(SourceColumn, new ValueDelegate(feedback_));
+    layout->addWidget(feedback_, 1);
+    auto* buttons = new QHBoxLayout;
+    addFeedback_ = new QPushButton(tr("Add Feedback"), box);
+    addFeedback_->setObjectName(QStringLiteral("AddFeedback"));
+    addFeedback_->setToolTip(tr("A synapse onto the current row's neuron from the first joint's "
+                                "angle, gain 0, delay 0.05 s: then edit its cells"));
+    removeFeedback_ = new QPushButton(tr("Remove Feedback"), box);
+    removeFeedback_->setObjectName(QStringLiteral("RemoveFeedback"));
+    removeFeedback_->setToolTip(tr("Remove the selected rows' synapses"));
+    buttons->addWidget(addFeedback_);
+    buttons->addWidget(removeFeedback_);
+    buttons->addStretch(1);
+    layout->addLayout(buttons);
     setWidget(box);
+    connect(addFeedback_, &QPushButton::clicked, this, [this] { addFeedback(); });
+    connect(removeFeedback_, &QPushButton::clicked, this, [this] { removeFeedback(); });
+    connect(feedback_, &QTableWidget::itemChanged, this, &EquilibrationEditor::feedbackChanged);
 
     connect(equilibrate_, &QPushButton::clicked, this, &EquilibrationEditor::equilibrateRequested);
     connect(type_, &QComboBox::activated, this, &EquilibrationEditor::typeChosen);
@@ -105,12 +147,17 @@ void EquilibrationEditor::rebuild() {
     updating_ = false;
     type_->setEnabled(m != nullptr);
     equilibrate_->setEnabled(m != nullptr);
+    addFeedback_->setEnabled(m != nullptr && !m->neurons.empty());
+    removeFeedback_->setEnabled(m != nullptr);
     refresh();
 }
 
 void EquilibrationEditor::refresh() {
     const model::Model* m = session_->model();
-    if (!m) return;
+    if (!m) {
+        refreshFeedback();
+        return;
+    }
     if (table_->rowCount() != static_cast<int>(m->neurons.size())) {
         rebuild();
         return;
@@ -119,12 +166,17 @@ void EquilibrationEditor::refresh() {
     const int type = static_cast<int>(m->parameters.equilibrationType);
     type_->setCurrentIndex(type);
     const bool userDefined = m->parameters.equilibrationType == model::EquilibrationType::UserDefined;
+    // The output at the state shown, feedback included (the constant synapse alone when a
+    // run has the Simulation).
+    Eigen::VectorXd outputs;
+    if (dynamics::Simulation* sim = session_->simulation()) outputs = sim->neuronOutputs();
     for (int r = 0; r < table_->rowCount(); ++r) {
         const model::Neuron& n = m->neurons[r];
         QString muscle;
         for (const auto& mu : m->muscles)
             if (mu.neuron == r) muscle = QString::fromStdString(mu.name);
-        const double output = std::clamp(n.synapse, n.outputLower, n.outputUpper);
+        const double output = r < outputs.size() ? outputs[r]
+                                                 : std::clamp(n.synapse, n.outputLower, n.outputUpper);
         table_->item(r, NeuronColumn)->setText(QString::fromStdString(n.name));
         table_->item(r, MuscleColumn)->setText(muscle);
         table_->item(r, CCostColumn)->setText(number(n.eqCCost));
@@ -138,6 +190,217 @@ void EquilibrationEditor::refresh() {
         table_->item(r, ActivationColumn)->setText(QLocale::c().toString(output, 'f', 3));
     }
     updating_ = false;
+    refreshFeedback();
+}
+
+void EquilibrationEditor::refreshFeedback() {
+    const model::Model* m = session_->model();
+    feedbackRows_.clear();
+    if (m)
+        for (int n = 0; n < static_cast<int>(m->neurons.size()); ++n)
+            for (int k = 0; k < static_cast<int>(m->neurons[n].feedback.size()); ++k)
+                feedbackRows_.push_back({n, k});
+    QStringList neurons, sources;
+    if (m) {
+        for (const auto& n : m->neurons) neurons << QString::fromStdString(n.name);
+        for (const auto& s : model::feedbackSources(*m)) sources << QString::fromStdString(s);
+    }
+    updating_ = true;
+    const int rows = static_cast<int>(feedbackRows_.size());
+    const QModelIndex current = feedback_->currentIndex();
+    if (feedback_->rowCount() != rows) {
+        feedback_->clearContents();
+        feedback_->setRowCount(rows);
+    }
+    for (int r = 0; r < rows; ++r) {
+        const model::Neuron& neuron = m->neurons[feedbackRows_[r].neuron];
+        const model::FeedbackSynapse& f = neuron.feedback[feedbackRows_[r].index];
+        const QString texts[FeedbackColumnCount] = {
+            QString::fromStdString(neuron.name),
+            QString::fromStdString(model::shortPath(*m, f.source)), number(f.gain),
+            number(f.delay)};
+        for (int c = 0; c < FeedbackColumnCount; ++c) {
+            QTableWidgetItem* item = feedback_->item(r, c);
+            if (!item) {
+                item = new QTableWidgetItem;
+                if (c == GainColumn || c == DelayColumn)
+                    item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+                feedback_->setItem(r, c, item);
+            }
+            item->setText(texts[c]);
+            if (c == FeedbackNeuronColumn) item->setData(ModelTreeModel::ChoicesRole, neurons);
+            if (c == SourceColumn) {
+                item->setData(ModelTreeModel::ChoicesRole, sources);
+                item->setToolTip(tr("%1 (%2), as written: %3")
+                                     .arg(texts[c],
+                                          QString::fromStdString(model::signalUnit(*m, f.source)),
+                                          QString::fromStdString(f.path)));
+            }
+        }
+    }
+    if (current.isValid() && current.row() < rows)
+        feedback_->setCurrentCell(current.row(), current.column(), QItemSelectionModel::NoUpdate);
+    updating_ = false;
+    removeFeedback_->setEnabled(rows > 0);
+}
+
+int EquilibrationEditor::findFeedback(const QString& neuron, int index) const {
+    const model::Model* m = session_->model();
+    if (!m) return -1;
+    for (int r = 0; r < static_cast<int>(feedbackRows_.size()); ++r)
+        if (feedbackRows_[r].index == index &&
+            io::equalsIgnoreCase(m->neurons[feedbackRows_[r].neuron].name, neuron.toStdString()))
+            return r;
+    return -1;
+}
+
+void EquilibrationEditor::feedbackChanged(QTableWidgetItem* item) {
+    if (updating_) return;
+    setFeedback(item->row(), static_cast<FeedbackColumn>(item->column()), item->text());
+}
+
+bool EquilibrationEditor::setFeedback(int row, FeedbackColumn column, const QString& text) {
+    const model::Model* m = session_->model();
+    if (!m || row < 0 || row >= static_cast<int>(feedbackRows_.size())) return false;
+    QList<int> rows;  // every selected row of this column when the edited one is selected
+    bool rowSelected = false;
+    for (const QTableWidgetItem* i : feedback_->selectedItems())
+        if (i->column() == column && i->row() < static_cast<int>(feedbackRows_.size())) {
+            rows << i->row();
+            rowSelected = rowSelected || i->row() == row;
+        }
+    if (!rowSelected) rows = {row};
+    const QString name = QString::fromStdString(m->neurons[feedbackRows_[row].neuron].name);
+    const QString what = column == FeedbackNeuronColumn ? tr("neuron")
+                         : column == SourceColumn       ? tr("source")
+                         : column == GainColumn         ? tr("gain")
+                                                        : tr("delay");
+    const QString label = rows.size() == 1
+                              ? tr("Set feedback %1 of %2").arg(what, name)
+                              : tr("Set feedback %1 of %2 synapses").arg(what).arg(rows.size());
+    const QString value = text.trimmed();
+    double number = 0;
+    if (column == GainColumn || column == DelayColumn) {
+        bool ok = false;
+        number = QLocale::c().toDouble(value, &ok);
+        if (!ok || !std::isfinite(number)) {
+            refreshFeedback();  // the Document's value comes back
+            session_->refuseEdit(label, column == GainColumn
+                                            ? tr("'%1' is not a number: the gain takes a finite "
+                                                 "number (neuron output per unit of the source)")
+                                                  .arg(value)
+                                            : tr("'%1' is not a number: the delay takes a number "
+                                                 "of seconds, 0 or more")
+                                                  .arg(value));
+            return false;
+        }
+    }
+    // What each row becomes, then the edit: moves (a new neuron) remove from the last index
+    // down, so that the indices of the rest still hold, then add.
+    struct Change {
+        std::string neuron, to;
+        int index;
+        model::FeedbackSynapseSpec spec;
+    };
+    std::vector<Change> changes;
+    for (int r : rows) {
+        const model::Neuron& n = m->neurons[feedbackRows_[r].neuron];
+        const model::FeedbackSynapse& f = n.feedback[feedbackRows_[r].index];
+        Change c{n.name, n.name, feedbackRows_[r].index, {f.path, f.gain, f.delay}};
+        switch (column) {
+            case FeedbackNeuronColumn: c.to = value.toStdString(); break;
+            case SourceColumn:
+                // The same source in another spelling keeps the file's.
+                if (!io::equalsIgnoreCase(model::shortPath(*m, f.source), value.toStdString()))
+                    c.spec.path = value.toStdString();
+                break;
+            case GainColumn: c.spec.gain = number; break;
+            case DelayColumn: c.spec.delay = number; break;
+            default: break;
+        }
+        changes.push_back(std::move(c));
+    }
+    std::sort(changes.begin(), changes.end(), [](const Change& a, const Change& b) {
+        return a.neuron != b.neuron ? a.neuron < b.neuron : a.index > b.index;
+    });
+    std::string why;
+    const bool ok = session_->applyEdit(label, [&](io::Document& doc) {
+        for (const Change& c : changes) {
+            if (io::equalsIgnoreCase(c.neuron, c.to)) {
+                if (!model::setFeedbackSynapse(doc, c.neuron, c.index, c.spec, &why)) return false;
+            } else if (!model::removeFeedbackSynapse(doc, c.neuron, c.index, &why)) {
+                return false;
+            }
+        }
+        for (const Change& c : changes)
+            if (!io::equalsIgnoreCase(c.neuron, c.to) &&
+                !model::addFeedbackSynapse(doc, c.to, c.spec, &why))
+                return false;
+        return true;
+    });
+    if (!ok && !why.empty()) session_->refuseEdit(label, QString::fromStdString(why));
+    refresh();  // a refused edit shows the Document's values again
+    return ok;
+}
+
+bool EquilibrationEditor::addFeedback(const QString& neuron) {
+    const model::Model* m = session_->model();
+    if (!m || m->neurons.empty()) return false;
+    QString to = neuron;
+    if (to.isEmpty()) {
+        const int r = feedback_->currentRow();
+        const int e = table_->currentRow();
+        to = r >= 0 && r < static_cast<int>(feedbackRows_.size())
+                 ? QString::fromStdString(m->neurons[feedbackRows_[r].neuron].name)
+             : e >= 0 && e < static_cast<int>(m->neurons.size())
+                 ? QString::fromStdString(m->neurons[e].name)
+                 : QString::fromStdString(m->neurons.front().name);
+    }
+    const std::vector<std::string> sources = model::feedbackSources(*m);
+    if (sources.empty()) return false;
+    const model::FeedbackSynapseSpec spec{sources.front(), 0.0, 0.05};
+    std::string why;
+    const QString label = tr("Add Synapse %1 to %2").arg(QString::fromStdString(spec.path), to);
+    const bool ok = session_->applyEdit(label, [&](io::Document& doc) {
+        return model::addFeedbackSynapse(doc, to.toStdString(), spec, &why) != nullptr;
+    });
+    if (!ok && !why.empty()) session_->refuseEdit(label, QString::fromStdString(why));
+    refresh();
+    if (ok) {  // the new row, ready for its source and gain
+        int k = 0;
+        while (findFeedback(to, k + 1) >= 0) ++k;
+        if (const int row = findFeedback(to, k); row >= 0) feedback_->setCurrentCell(row, SourceColumn);
+    }
+    return ok;
+}
+
+bool EquilibrationEditor::removeFeedback(QList<int> rows) {
+    const model::Model* m = session_->model();
+    if (!m) return false;
+    if (rows.isEmpty())
+        for (const QTableWidgetItem* i : feedback_->selectedItems()) rows << i->row();
+    if (rows.isEmpty() && feedback_->currentRow() >= 0) rows << feedback_->currentRow();
+    std::vector<std::pair<std::string, int>> doomed;  // by neuron, last index first
+    for (int r : rows)
+        if (r >= 0 && r < static_cast<int>(feedbackRows_.size()))
+            doomed.emplace_back(m->neurons[feedbackRows_[r].neuron].name, feedbackRows_[r].index);
+    std::sort(doomed.begin(), doomed.end(), [](const auto& a, const auto& b) {
+        return a.first != b.first ? a.first < b.first : a.second > b.second;
+    });
+    doomed.erase(std::unique(doomed.begin(), doomed.end()), doomed.end());
+    if (doomed.empty()) return false;
+    const QString label =
+        doomed.size() == 1 ? tr("Remove feedback synapse of %1").arg(QString::fromStdString(doomed[0].first))
+                           : tr("Remove %1 feedback synapses").arg(doomed.size());
+    std::string why;
+    const bool ok = session_->applyEdit(label, [&](io::Document& doc) {
+        for (const auto& [neuron, index] : doomed)
+            if (!model::removeFeedbackSynapse(doc, neuron, index, &why)) return false;
+        return true;
+    });
+    if (!ok && !why.empty()) session_->refuseEdit(label, QString::fromStdString(why));
+    refresh();
+    return ok;
 }
 
 void EquilibrationEditor::typeChosen(int index) {

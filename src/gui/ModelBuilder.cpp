@@ -17,6 +17,7 @@
 #include "ModelTreeModel.h"
 #include "ViewportWidget.h"
 #include "sinew/io/Document.h"
+#include "sinew/model/FeedbackPath.h"
 
 namespace sinew::gui {
 
@@ -86,6 +87,11 @@ ModelBuilder::ModelBuilder(ModelSession* session, ModelTreeDock* tree, ViewportW
                &ModelBuilder::addPathPointToSelected);
     action("AddNeuron", tr("&Neuron…"), tr("A motor neuron with the tutorial's settings"),
            &ModelBuilder::addNeuronDialog);
+    addFeedback_ = action("AddFeedbackSynapse", tr("&Feedback Synapse…"),
+                          tr("Feedback onto a neuron: gain × (a joint angle or velocity, a "
+                             "muscle's length, force or activation, a neuron's output, delay "
+                             "seconds ago)"),
+                          &ModelBuilder::addFeedbackSynapseDialog);
     delete_ = new QAction(tr("&Delete"), window);
     delete_->setObjectName(QStringLiteral("Delete"));
     delete_->setShortcut(QKeySequence::Delete);
@@ -151,6 +157,15 @@ bool ModelBuilder::addNeuron(const model::NeuronSpec& neuron) {
     return apply(tr("Add Neuron %1").arg(QString::fromStdString(neuron.name)),
                  [&](io::Document& doc, std::string* why) {
                      return model::addNeuron(doc, neuron, why) != nullptr;
+                 });
+}
+
+bool ModelBuilder::addFeedbackSynapse(const QString& neuron,
+                                      const model::FeedbackSynapseSpec& synapse) {
+    return apply(tr("Add Synapse %1 to %2").arg(QString::fromStdString(synapse.path), neuron),
+                 [&](io::Document& doc, std::string* why) {
+                     return model::addFeedbackSynapse(doc, neuron.toStdString(), synapse, why) !=
+                            nullptr;
                  });
 }
 
@@ -356,7 +371,7 @@ QString ModelBuilder::selectedMuscle() const {
 
 bool ModelBuilder::deletable(const tinyxml2::XMLElement* e) const {
     if (!e || !session_->hasModel()) return false;
-    for (const char* tag : {"RigidBody", "DegreeOfFreedom", "Muscle", "Neuron", "Spline"})
+    for (const char* tag : {"RigidBody", "DegreeOfFreedom", "Muscle", "Neuron", "Spline", "Synapse"})
         if (is(e, tag)) return true;
     return is(e, "Point") && enclosing(e, "MusclePath");
 }
@@ -365,6 +380,7 @@ void ModelBuilder::updateActions() {
     const bool model = session_->hasModel();
     for (QAction* a : adds_) a->setEnabled(model);
     addPathPoint_->setEnabled(model && !selectedMuscle().isEmpty());
+    addFeedback_->setEnabled(model && session_->model() && !session_->model()->neurons.empty());
     const tinyxml2::XMLElement* e = selectedElement();
     delete_->setEnabled(deletable(e));
     delete_->setText(
@@ -403,6 +419,9 @@ QMenu* ModelBuilder::contextMenu(const QModelIndex& index, QWidget* parent) {
             [this, muscle] { startPathPoint(muscle); });
     if (is(e, "Neurons") || enclosing(e, "Neuron"))
         add(tr("Add Neuron…"), &ModelBuilder::addNeuronDialog);
+    if (const auto* n = enclosing(e, "Neuron"))
+        add(tr("Add Feedback Synapse to %1…").arg(QString::fromStdString(io::nameOf(n))),
+            &ModelBuilder::addFeedbackSynapseDialog);
     if (deletable(e)) {
         if (!menu->isEmpty()) menu->addSeparator();
         QString what = QStringLiteral("%1 %2")
@@ -500,6 +519,33 @@ void ModelBuilder::addNeuronDialog() {
     model::NeuronSpec spec;
     spec.name = d.text("name").toStdString();
     addNeuron(spec);
+}
+
+void ModelBuilder::addFeedbackSynapseDialog() {
+    const model::Model* m = session_->model();
+    if (!m || m->neurons.empty()) return;
+    QStringList neurons, sources;
+    for (const auto& n : m->neurons) neurons << QString::fromStdString(n.name);
+    for (const auto& s : model::feedbackSources(*m)) sources << QString::fromStdString(s);
+    const auto* selected = enclosing(selectedElement(), "Neuron");
+    ElementDialog d(tr("Add Feedback Synapse"),
+                    tr("The neuron's input gains GAIN × (the source, DELAY seconds ago), added "
+                       "to its other synapses; the output saturates into its OutputBounds. "
+                       "Before t = 0 the source holds its initial value."),
+                    window_);
+    d.addChoice("neuron", tr("Neuron:"), neurons,
+                selected ? QString::fromStdString(io::nameOf(selected)) : neurons.front());
+    d.addChoice("source", tr("Source:"), sources, sources.value(0),
+                tr("A DOF's position or velocity, a muscle's length, velocity, normalised fibre "
+                   "length, force or activation, or another neuron's output"));
+    d.addNumbers("gain", tr("Gain:"), {0}, tr("Neuron output per unit of the source (rad, m, N, …)"));
+    d.addNumbers("delay", tr("Delay (s):"), {0.05}, tr("Physiological delays are 0.05 to 0.15 s"));
+    if (d.exec() != QDialog::Accepted) return;
+    model::FeedbackSynapseSpec spec;
+    spec.path = d.text("source").toStdString();
+    spec.gain = d.numbers("gain")[0];
+    spec.delay = d.numbers("delay")[0];
+    addFeedbackSynapse(d.text("neuron"), spec);
 }
 
 void ModelBuilder::addMuscleDialog() {

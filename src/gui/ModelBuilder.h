@@ -1,6 +1,6 @@
 #pragma once
 // Building the model in the window: Add -> Body, Degree of Freedom, Muscle, Path Point,
-// Neuron; Edit -> Delete; the same in the model tree's context menu. A muscle comes with its
+// Neuron, Feedback Synapse; Edit -> Delete; the same in the model tree's context menu. A muscle comes with its
 // motor neuron and the file's curves (or the tutorial's), and its path points are placed by
 // clicking on bodies in the 3-D view; the selected muscle's points are dragged there.
 // Every change is one of model/DocumentEdits' named edits through ModelSession::applyEdit:
@@ -43,6 +43,8 @@ public:
     bool addDof(const QString& body, const model::DofSpec& dof);
     bool addNeuron(const model::NeuronSpec& neuron);
     bool addMuscle(const model::MuscleSpec& muscle);
+    // A feedback synapse (<Synapse Type="treevalue">) of a neuron.
+    bool addFeedbackSynapse(const QString& neuron, const model::FeedbackSynapseSpec& synapse);
     // Removes an element of the live Document (refused, with what refers to it, when
     // anything does).
     bool remove(const tinyxml2::XMLElement* element);
@@ -74,6 +76,8 @@ public slots:
     void addMuscleDialog();
     void addPathPointToSelected();
     void addNeuronDialog();
+    // Neuron (the selected one, else the first), source, gain and delay.
+    void addFeedbackSynapseDialog();
     void deleteSelected();
 
 private:
@@ -95,6 +99,7 @@ private:
     QWidget* window_;
     QList<QAction*> adds_;
     QAction* addPathPoint_;
+    QAction* addFeedback_;
     QAction* delete_;
     Mode mode_ = Mode::None;
     model::MuscleSpec pending_;            // the muscle being placed

@@ -34,14 +34,18 @@ QModelIndex fromRowChain(const QAbstractItemModel* m, const std::vector<int>& ro
 
 // Renaming (the Element column) only on purpose: F2 or a programmatic edit(), never a
 // double click (which expands and collapses, as in every tree) or a click on the selection.
+// A feedback synapse's source (a drop-down; the row has no children to expand) opens on a
+// double click too.
 class ElementTreeView : public QTreeView {
 public:
     using QTreeView::QTreeView;
 
 protected:
     bool edit(const QModelIndex& index, EditTrigger trigger, QEvent* event) override {
+        const bool source =
+            !index.data(ModelTreeModel::ChoicesRole).toStringList().isEmpty();
         if (index.column() == ModelTreeModel::ElementColumn && trigger != EditKeyPressed &&
-            trigger != AllEditTriggers)
+            trigger != AllEditTriggers && !(source && trigger == DoubleClicked))
             return false;
         return QTreeView::edit(index, trigger, event);
     }
@@ -72,6 +76,8 @@ ModelTreeDock::ModelTreeDock(ModelSession* session, QWidget* parent)
     view_->setObjectName(QStringLiteral("ModelTreeView"));
     view_->setModel(proxy_);
     view_->setItemDelegateForColumn(ModelTreeModel::ValueColumn, new ValueDelegate(view_));
+    // A feedback synapse's source is chosen from the model's (other rows rename as text).
+    view_->setItemDelegateForColumn(ModelTreeModel::ElementColumn, new ValueDelegate(view_));
     view_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed |
                            QAbstractItemView::SelectedClicked);
     view_->setAlternatingRowColors(true);

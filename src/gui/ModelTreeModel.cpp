@@ -9,11 +9,29 @@
 #include "ModelSession.h"
 #include "sinew/io/Document.h"
 #include "sinew/model/DocumentEdits.h"
+#include "sinew/model/FeedbackPath.h"
 
 namespace sinew::gui {
 
 namespace {
 constexpr int kDisplayLength = 200;  // characters of a value the tree shows
+
+// <Synapse Type="treevalue">: its Name is the PATH of the source it reads, edited with a
+// drop-down of the model's sources instead of renamed.
+bool isFeedbackSynapse(const tinyxml2::XMLElement* e) {
+    const char* type = io::attribute(e, "Type");
+    return io::equalsIgnoreCase(e->Name(), "Synapse") && type &&
+           io::equalsIgnoreCase(type, "treevalue");
+}
+
+// The short form of a path ("dof:link1rz.position") when it names a source of the model,
+// else the path as written.
+QString shortFormOf(const model::Model* m, const std::string& path) {
+    if (m)
+        if (const auto signal = model::resolveFeedbackPath(*m, path, nullptr))
+            return QString::fromStdString(model::shortPath(*m, *signal));
+    return QString::fromStdString(path);
+}
 }  // namespace
 
 struct ModelTreeModel::Node {
@@ -27,6 +45,7 @@ struct ModelTreeModel::Node {
     QString attributes;
     QString label;       // "RigidBody [link1]"
     bool named = false;  // has a Name attribute (so it can be renamed)
+    bool feedback = false;  // a treevalue synapse: its Name is a source's PATH
 };
 
 ModelTreeModel::ModelTreeModel(ModelSession* session, QObject* parent)
@@ -69,6 +88,7 @@ void ModelTreeModel::rebuild() {
         n->attributes = attributesText(e);
         n->label = elementLabel(e);
         n->named = io::attribute(e, "Name") != nullptr;
+        n->feedback = isFeedbackSynapse(e);
         Node* raw = n.get();
         parent->children.push_back(std::move(n));
         for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) add(raw, c);
@@ -105,6 +125,7 @@ void ModelTreeModel::refreshValues(Node* n) {
             n->attributes = std::move(attributes);
             n->label = std::move(label);
             n->named = io::attribute(n->element, "Name") != nullptr;
+            n->feedback = isFeedbackSynapse(n->element);
             emit dataChanged(indexOf(n, ElementColumn), indexOf(n, AttributesColumn));
         }
     }
@@ -168,9 +189,20 @@ QVariant ModelTreeModel::data(const QModelIndex& index, int role) const {
     switch (index.column()) {
         case ElementColumn:
             if (role == Qt::DisplayRole) return n->label;
-            if (role == Qt::EditRole) return QString::fromStdString(io::nameOf(e));
+            if (role == Qt::EditRole)
+                return n->feedback ? shortFormOf(session_->model(), io::nameOf(e))
+                                   : QString::fromStdString(io::nameOf(e));
+            if (role == ChoicesRole && n->feedback && session_->model()) {
+                QStringList sources;
+                for (const auto& s : model::feedbackSources(*session_->model()))
+                    sources << QString::fromStdString(s);
+                return sources;
+            }
             if (role == Qt::ToolTipRole) {
                 QString tip = QString::fromStdString(io::pathOf(e));
+                if (n->feedback)
+                    tip += tr("\nfeedback from %1 (F2 or double-click: choose another source)")
+                               .arg(shortFormOf(session_->model(), io::nameOf(e)));
                 if (e->GetLineNum() > 0) tip += tr("\nline %1").arg(e->GetLineNum());
                 return tip;
             }
@@ -193,6 +225,9 @@ QVariant ModelTreeModel::data(const QModelIndex& index, int role) const {
             if (role == Qt::DisplayRole)  // long data (control points, samples) shortened
                 return v.text.size() > kDisplayLength ? v.text.left(kDisplayLength) + QStringLiteral(" …")
                                                       : v.text;
+            if (role == Qt::ToolTipRole && n->feedback)
+                return tr("gain delay: %1 (neuron output per unit of the source, then seconds)")
+                    .arg(v.text);
             if (role == Qt::ToolTipRole && v.kind != ValueKind::None)
                 return v.text.size() > 10 * kDisplayLength ? v.text.left(10 * kDisplayLength) + QStringLiteral(" …")
                                                            : QString::fromStdString(io::textOf(e)).trimmed();
@@ -226,7 +261,9 @@ Qt::ItemFlags ModelTreeModel::flags(const QModelIndex& index) const {
 
 bool ModelTreeModel::setData(const QModelIndex& index, const QVariant& value, int role) {
     if (!index.isValid()) return false;
-    if (index.column() == ElementColumn && role == Qt::EditRole) return rename(index, value.toString());
+    if (index.column() == ElementColumn && role == Qt::EditRole)
+        return node(index)->feedback ? setSource(index, value.toString())
+                                     : rename(index, value.toString());
     if (index.column() == AttributesColumn && role == Qt::EditRole)
         return commitAttributes(index, value.toString());
     if (index.column() != ValueColumn) return false;
@@ -275,6 +312,25 @@ bool ModelTreeModel::rename(const QModelIndex& index, const QString& name) {
     });
     if (!ok && !why.empty()) session_->refuseEdit(label, QString::fromStdString(why));
     return ok;
+}
+
+bool ModelTreeModel::setSource(const QModelIndex& index, const QString& path) {
+    tinyxml2::XMLElement* e = node(index)->element;
+    const std::string newPath = path.trimmed().toStdString();
+    const std::string old = io::nameOf(e);
+    // The same source in another spelling is no change (a tree path stays as written).
+    if (newPath == old || (session_->model() && shortFormOf(session_->model(), old) ==
+                                                    shortFormOf(session_->model(), newPath)))
+        return true;
+    const auto* neuron = e->Parent() ? e->Parent()->ToElement() : nullptr;
+    const QString label = tr("Set Synapse source of %1 to %2")
+                              .arg(QString::fromStdString(neuron ? io::nameOf(neuron) : ""),
+                                   QString::fromStdString(newPath));
+    // An unknown PATH does not compile: the session refuses it with the closest names.
+    return session_->applyEdit(label, [e, newPath](io::Document&) {
+        io::setAttribute(e, "Name", newPath.c_str());
+        return true;
+    });
 }
 
 bool ModelTreeModel::commitAttributes(const QModelIndex& index, const QString& text) {

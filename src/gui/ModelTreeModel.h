@@ -1,6 +1,7 @@
 #pragma once
 // The Document's element tree as a Qt item model: column 0 the tag and Name (editing it
-// renames the element and every reference to it), column 1 the value (editable: text, a
+// renames the element and every reference to it; for a feedback synapse, whose Name is the
+// PATH of its source, a drop-down of the model's sources instead), column 1 the value (editable: text, a
 // check box for booleans, a drop-down for enumerations), column 2 the other attributes
 // (editable as the text shows them, `Parent="link1" Type="Rotation"`). Edits go through
 // ModelSession::applyEdit, so they are compiled first (refused with the diagnostic when the
@@ -20,7 +21,8 @@ class ModelTreeModel : public QAbstractItemModel {
 public:
     enum Column { ElementColumn, ValueColumn, AttributesColumn, ColumnCount };
     enum Role {
-        ChoicesRole = Qt::UserRole + 1,  // QStringList for a drop-down value, else empty
+        ChoicesRole = Qt::UserRole + 1,  // QStringList for a drop-down (a value, a feedback
+                                         // synapse's source), else empty
         PathRole,                        // "NeuromechanicFile/Bodies/RigidBody[link1]"
         TagRole,                         // "RigidBody"
         NameRole,                        // the Name attribute, "" when none
@@ -56,6 +58,8 @@ private:
     QModelIndex indexOf(const Node* n, int column = 0) const;
     bool commit(const QModelIndex& index, const QString& text);
     bool rename(const QModelIndex& index, const QString& name);
+    // A feedback synapse's PATH (its Name), not a rename: nothing refers to it.
+    bool setSource(const QModelIndex& index, const QString& path);
     bool commitAttributes(const QModelIndex& index, const QString& text);
 
     ModelSession* session_;

@@ -54,6 +54,7 @@ double valueOf(const dynamics::Sample& s, PlotDock::Quantity q, int index, doubl
     const Eigen::VectorXd& v = q == PlotDock::Quantity::Positions    ? s.positions
                                : q == PlotDock::Quantity::Velocities ? s.velocities
                                : q == PlotDock::Quantity::Forces     ? s.forces
+                               : q == PlotDock::Quantity::Outputs    ? s.outputs
                                                                      : s.activations;
     return index >= 0 && index < v.size() ? v[index] * scale : kNaN;
 }
@@ -129,7 +130,8 @@ PlotDock::PlotDock(ModelSession* session, SimulationController* controller, QWid
     quantityBox_ = new QComboBox(box);
     quantityBox_->setObjectName(QStringLiteral("PlotQuantity"));
     quantityBox_->addItems({tr("Joint positions"), tr("Joint velocities"), tr("Muscle forces"),
-                            tr("Muscle activations"), tr("Eigenvalues (stability)")});
+                            tr("Muscle activations"), tr("Neuron outputs"),
+                            tr("Eigenvalues (stability)")});
     top->addWidget(quantityBox_);
     top->addWidget(new QLabel(tr("against"), box));
     abscissaBox_ = new QComboBox(box);
@@ -264,6 +266,9 @@ std::vector<PlotDock::Curve> PlotDock::curveSources() const {
             const bool rotation = d.type == model::DofType::Rotation;
             out.push_back({QString::fromStdString(d.name), i, rotation ? 180 / std::numbers::pi : 1.0});
         }
+    } else if (quantity_ == Quantity::Outputs) {
+        for (int i = 0; i < static_cast<int>(m->neurons.size()); ++i)
+            out.push_back({QString::fromStdString(m->neurons[i].name), i, 1.0});
     } else {
         for (int i = 0; i < static_cast<int>(m->muscles.size()); ++i)
             out.push_back({QString::fromStdString(m->muscles[i].name), i, 1.0});
@@ -299,6 +304,7 @@ QString PlotDock::valueTitle() const {
                                              : tr("velocity (°/s)");
         case Quantity::Forces: return tr("force (N)");
         case Quantity::Activations: return tr("activation");
+        case Quantity::Outputs: return tr("neuron output");
         case Quantity::Eigenvalues: break;
     }
     return {};
@@ -413,7 +419,10 @@ void PlotDock::rebuildOverlays() {
         if (a.index >= 0 && x < 0) continue;  // that run has no such DOF
         for (int i = 0; i < static_cast<int>(sources_.size()); ++i) {
             if (hidden_.contains(sources_[i].name)) continue;
-            const int index = find(dofs ? run.dofs : run.muscles, sources_[i].name);
+            const int index = find(dofs                          ? run.dofs
+                                   : quantity_ == Quantity::Outputs ? run.neurons
+                                                                    : run.muscles,
+                                   sources_[i].name);
             if (index < 0) continue;
             QColor colour = curveColor(i);
             colour.setAlpha(170 - 45 * k);

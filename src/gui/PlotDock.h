@@ -1,7 +1,8 @@
 #pragma once
 // Plots of the samples (the runs since the last reset, or an opened .nmco's): joint
-// positions, joint velocities, muscle forces or activations, one curve per unlocked DOF or
-// muscle, against time or against a joint's angle, with a cursor at the sample shown.
+// positions, joint velocities, muscle forces or activations, or neuron outputs (what their
+// constant and feedback synapses sum to, saturated), one curve per unlocked DOF, muscle or
+// neuron, against time or against a joint's angle, with a cursor at the sample shown.
 // Every curve has its own colour and an entry in the legend beside the plot that shows or
 // hides it; the axes tick at round values (1, 2 or 5 times a power of ten). The last few
 // runs (before the last resets) are drawn behind as dashed curves of the same colours, for
@@ -34,7 +35,7 @@ class SimulationController;
 class PlotDock : public QDockWidget {
     Q_OBJECT
 public:
-    enum class Quantity { Positions, Velocities, Forces, Activations, Eigenvalues };
+    enum class Quantity { Positions, Velocities, Forces, Activations, Outputs, Eigenvalues };
     static constexpr int kMaxCurves = 16;  // more would be unreadable; the note says so
 
     PlotDock(ModelSession* session, SimulationController* controller, QWidget* parent = nullptr);
@@ -83,7 +84,8 @@ public:
 private:
     struct Curve {  // which entry of a Sample a curve plots
         QString name;
-        int index = 0;     // into Sample::positions/velocities (state order) or forces/activations
+        int index = 0;     // into Sample::positions/velocities (state order), forces/activations
+                           // (muscles) or outputs (neurons)
         double scale = 1;  // radians to degrees for rotations
     };
     struct Abscissa {

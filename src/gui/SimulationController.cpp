@@ -86,7 +86,7 @@ bool SimulationController::samplesFit() const {
 
 void SimulationController::clearSamples() {
     if (samples_.size() > 1 && !fromDocument_) {  // (a file's own samples stay in the file)
-        pastRuns_.push_front({std::move(samples_), recordDofs_, recordMuscles_});
+        pastRuns_.push_front({std::move(samples_), recordDofs_, recordMuscles_, recordNeurons_});
         while (static_cast<int>(pastRuns_.size()) > kPastRuns) pastRuns_.pop_back();
         emit pastRunsChanged();
     }
@@ -97,10 +97,12 @@ void SimulationController::clearSamples() {
 void SimulationController::recordNames() {
     recordDofs_.clear();
     recordMuscles_.clear();
+    recordNeurons_.clear();
     const model::Model* m = session_->model();
     if (!m) return;
     for (const auto& ref : m->dofOrder()) recordDofs_.push_back(m->dof(ref).name);  // state order
     for (const auto& mu : m->muscles) recordMuscles_.push_back(mu.name);
+    for (const auto& n : m->neurons) recordNeurons_.push_back(n.name);
 }
 
 void SimulationController::onSimulationRebuilt() {

@@ -68,7 +68,7 @@ public:
     // hold (plots overlay them for comparison). Another file clears them.
     struct PastRun {
         std::vector<dynamics::Sample> samples;
-        std::vector<std::string> dofs, muscles;
+        std::vector<std::string> dofs, muscles, neurons;
     };
     static constexpr int kPastRuns = 3;
     const std::deque<PastRun>& pastRuns() const { return pastRuns_; }
@@ -137,7 +137,7 @@ private:
     std::vector<dynamics::Sample> samples_;
     dynamics::RunStatus lastStatus_ = dynamics::RunStatus::Completed;
     int shown_ = -1;
-    std::vector<std::string> recordDofs_, recordMuscles_;  // samples_' columns
+    std::vector<std::string> recordDofs_, recordMuscles_, recordNeurons_;  // samples_' columns
     std::deque<PastRun> pastRuns_;
     bool fromDocument_ = false;     // samples_ are the Document's <Dynamic> ones, unextended
     quint64 generation_ = 0;        // ModelSession::modelGeneration() the samples belong to

@@ -698,6 +698,65 @@ std::vector<std::string> referencesTo(const io::Document& doc, const XMLElement*
     return out;
 }
 
+XMLElement* feedbackSynapse(io::Document& doc, const std::string& neuron, int index) {
+    XMLElement* n = doc.root() ? findNeuron(doc, neuron) : nullptr;
+    if (!n || index < 0) return nullptr;
+    for (auto* s : io::children(n, "Synapse")) {
+        const char* type = io::attribute(s, "Type");
+        if (type && io::equalsIgnoreCase(type, "treevalue") && index-- == 0) return s;
+    }
+    return nullptr;
+}
+
+namespace {
+
+void writeFeedbackSynapse(XMLElement* s, const FeedbackSynapseSpec& spec) {
+    s->SetAttribute("Name", spec.path.c_str());
+    s->SetAttribute("Type", "treevalue");
+    io::setText(s, formatNumber(spec.gain) + " " + formatNumber(spec.delay));
+}
+
+// "no neuron 'x'" or "neuron x has no feedback synapse 3 (it has 2)".
+std::string missingSynapse(io::Document& doc, const std::string& neuron, int index) {
+    XMLElement* n = doc.root() ? findNeuron(doc, neuron) : nullptr;
+    if (!n) return "there is no neuron named '" + neuron + "'";
+    int count = 0;
+    while (feedbackSynapse(doc, neuron, count)) ++count;
+    return "neuron " + neuron + " has no feedback synapse " + std::to_string(index + 1) +
+           " (it has " + std::to_string(count) + ")";
+}
+
+}  // namespace
+
+XMLElement* addFeedbackSynapse(io::Document& doc, const std::string& neuron,
+                               const FeedbackSynapseSpec& spec, std::string* error) {
+    XMLElement* n = doc.root() ? findNeuron(doc, neuron) : nullptr;
+    if (!n) return refuse(error, "there is no neuron named '" + neuron + "'");
+    XMLElement* after = nullptr;
+    for (auto* s : io::children(n, "Synapse")) after = s;
+    XMLElement* s = doc.xml().NewElement("Synapse");
+    if (after) n->InsertAfterChild(after, s);
+    else n->InsertEndChild(s);
+    writeFeedbackSynapse(s, spec);
+    return s;
+}
+
+bool setFeedbackSynapse(io::Document& doc, const std::string& neuron, int index,
+                        const FeedbackSynapseSpec& spec, std::string* error) {
+    XMLElement* s = feedbackSynapse(doc, neuron, index);
+    if (!s) return fail(error, missingSynapse(doc, neuron, index));
+    writeFeedbackSynapse(s, spec);
+    return true;
+}
+
+bool removeFeedbackSynapse(io::Document& doc, const std::string& neuron, int index,
+                           std::string* error) {
+    XMLElement* s = feedbackSynapse(doc, neuron, index);
+    if (!s) return fail(error, missingSynapse(doc, neuron, index));
+    s->Parent()->DeleteChild(s);
+    return true;
+}
+
 bool removeElement(io::Document& doc, XMLElement* e, std::string* error, bool withNeuron) {
     if (!e || !e->Parent() || e == doc.root()) return fail(error, "this element cannot be deleted");
     const std::vector<std::string> refs = referencesTo(doc, e);

@@ -72,5 +72,7 @@ add_test(NAME gui.EndToEnd.tutorialWithTheKeyboard
                  --xprop ${SINEW_XPROP} --work ${CMAKE_CURRENT_BINARY_DIR}/EndToEnd)
 set_tests_properties(gui.EndToEnd.tutorialWithTheKeyboard PROPERTIES TIMEOUT 300)
 sinew_gui_test(LayoutTest smallWindowsGiveTheViewPriority resetLayoutPutsEveryDockBack)
+sinew_gui_test(FeedbackTest treeEditsGainDelayAndSource addMenuAddsASynapseAndDeleteRemovesIt
+  feedbackTableEditsAddsAndRemoves plotsShowNeuronOutputsAgainstTime f6AndTheStabilityTableAsTheCliSays)
 sinew_gui_test(BuildTest tutorialMusclesGiveTheTutorialsEquilibrium muscleByClickingOnBodies pathPointByClickThenDragged
   deletingSaysWhatRefersToIt bodiesAndDofsFromTheDialogs)

@@ -50,6 +50,27 @@ bool renameElement(io::Document& doc, tinyxml2::XMLElement* e, const std::string
 // False with a message, the element untouched, when the text is not name="value" pairs.
 bool setAttributesFromText(tinyxml2::XMLElement* e, const std::string& text, std::string* error);
 
+// --- Feedback synapses: <Synapse Type="treevalue" Name="PATH">GAIN DELAY</Synapse> ---
+// A neuron's feedback synapses are counted in file order among its treevalue synapses (as
+// model::Neuron::feedback holds them). Whether PATH names a source, and the gain's and
+// delay's ranges, are the compiler's to say.
+struct FeedbackSynapseSpec {
+    std::string path;  // "dof:link1rz.position" or Neuromechanic's tree path
+    double gain = 0;   // neuron output per unit of the source
+    double delay = 0;  // s
+};
+// The index-th treevalue synapse of the neuron, null when there is none.
+tinyxml2::XMLElement* feedbackSynapse(io::Document& doc, const std::string& neuron, int index);
+// Adds one after the neuron's last synapse; null with a message when there is no such neuron.
+tinyxml2::XMLElement* addFeedbackSynapse(io::Document& doc, const std::string& neuron,
+                                         const FeedbackSynapseSpec& spec, std::string* error);
+// Replaces the index-th one's PATH, gain and delay (its other attributes kept); removes it.
+// False with a message when there is no such neuron or synapse.
+bool setFeedbackSynapse(io::Document& doc, const std::string& neuron, int index,
+                        const FeedbackSynapseSpec& spec, std::string* error);
+bool removeFeedbackSynapse(io::Document& doc, const std::string& neuron, int index,
+                           std::string* error);
+
 // Shortest round-trip text for a number ("0.11", "1e-07").
 std::string formatNumber(double v);
 
