@@ -78,7 +78,8 @@ EquilibrationEditor::EquilibrationEditor(ModelSession* session, QWidget* parent)
     table_->setSelectionMode(QAbstractItemView::ExtendedSelection);
     layout->addWidget(table_, 2);
 
-    auto* feedbackTitle = new QLabel(tr("Feedback synapses (gain × the source, delay seconds ago):"), box);
+    auto* feedbackTitle =
+        new QLabel(tr("Feedback synapses (gain × the source, delay seconds ago):"), box);
     feedbackTitle->setWordWrap(true);
     layout->addWidget(feedbackTitle);
     feedback_ = new QTableWidget(0, FeedbackColumnCount, box);
@@ -90,7 +91,8 @@ EquilibrationEditor::EquilibrationEditor(ModelSession* session, QWidget* parent)
     feedback_->horizontalHeaderItem(GainColumn)
         ->setToolTip(tr("Neuron output per unit of the source (per rad, m, N, …)"));
     feedback_->horizontalHeaderItem(DelayColumn)
-        ->setToolTip(tr("How long ago the source is read; before t = 0 it holds its initial value"));
+        ->setToolTip(
+            tr("How long ago the source is read; before t = 0 it holds its initial value"));
     feedback_->verticalHeader()->setVisible(false);
     feedback_->verticalHeader()->setDefaultSectionSize(feedback_->fontMetrics().height() + 8);
     feedback_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
@@ -102,8 +104,9 @@ EquilibrationEditor::EquilibrationEditor(ModelSession* session, QWidget* parent)
     auto* buttons = new QHBoxLayout;
     addFeedback_ = new QPushButton(tr("Add Feedback"), box);
     addFeedback_->setObjectName(QStringLiteral("AddFeedback"));
-    addFeedback_->setToolTip(tr("A synapse onto the current row's neuron from the first joint's "
-                                "angle, gain 0, delay 0.05 s: then edit its cells"));
+    addFeedback_->setToolTip(
+        tr("A synapse onto the current row's neuron from the first joint's "
+           "angle, gain 0, delay 0.05 s: then edit its cells"));
     removeFeedback_ = new QPushButton(tr("Remove Feedback"), box);
     removeFeedback_->setObjectName(QStringLiteral("RemoveFeedback"));
     removeFeedback_->setToolTip(tr("Remove the selected rows' synapses"));
@@ -175,8 +178,8 @@ void EquilibrationEditor::refresh() {
         QString muscle;
         for (const auto& mu : m->muscles)
             if (mu.neuron == r) muscle = QString::fromStdString(mu.name);
-        const double output = r < outputs.size() ? outputs[r]
-                                                 : std::clamp(n.synapse, n.outputLower, n.outputUpper);
+        const double output =
+            r < outputs.size() ? outputs[r] : std::clamp(n.synapse, n.outputLower, n.outputUpper);
         table_->item(r, NeuronColumn)->setText(QString::fromStdString(n.name));
         table_->item(r, MuscleColumn)->setText(muscle);
         table_->item(r, CCostColumn)->setText(number(n.eqCCost));
@@ -369,7 +372,8 @@ bool EquilibrationEditor::addFeedback(const QString& neuron) {
     if (ok) {  // the new row, ready for its source and gain
         int k = 0;
         while (findFeedback(to, k + 1) >= 0) ++k;
-        if (const int row = findFeedback(to, k); row >= 0) feedback_->setCurrentCell(row, SourceColumn);
+        if (const int row = findFeedback(to, k); row >= 0)
+            feedback_->setCurrentCell(row, SourceColumn);
     }
     return ok;
 }
@@ -390,8 +394,9 @@ bool EquilibrationEditor::removeFeedback(QList<int> rows) {
     doomed.erase(std::unique(doomed.begin(), doomed.end()), doomed.end());
     if (doomed.empty()) return false;
     const QString label =
-        doomed.size() == 1 ? tr("Remove feedback synapse of %1").arg(QString::fromStdString(doomed[0].first))
-                           : tr("Remove %1 feedback synapses").arg(doomed.size());
+        doomed.size() == 1
+            ? tr("Remove feedback synapse of %1").arg(QString::fromStdString(doomed[0].first))
+            : tr("Remove %1 feedback synapses").arg(doomed.size());
     std::string why;
     const bool ok = session_->applyEdit(label, [&](io::Document& doc) {
         for (const auto& [neuron, index] : doomed)

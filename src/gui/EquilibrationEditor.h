@@ -24,8 +24,13 @@ public:
     enum Column { NeuronColumn, MuscleColumn, CCostColumn, LowerColumn, UpperColumn, QCostColumn,
                   ActivationColumn, ColumnCount };
 
-    enum FeedbackColumn { FeedbackNeuronColumn, SourceColumn, GainColumn, DelayColumn,
-                          FeedbackColumnCount };
+    enum FeedbackColumn {
+        FeedbackNeuronColumn,
+        SourceColumn,
+        GainColumn,
+        DelayColumn,
+        FeedbackColumnCount
+    };
 
     explicit EquilibrationEditor(ModelSession* session, QWidget* parent = nullptr);
 

@@ -371,7 +371,8 @@ QString ModelBuilder::selectedMuscle() const {
 
 bool ModelBuilder::deletable(const tinyxml2::XMLElement* e) const {
     if (!e || !session_->hasModel()) return false;
-    for (const char* tag : {"RigidBody", "DegreeOfFreedom", "Muscle", "Neuron", "Spline", "Synapse"})
+    for (const char* tag :
+         {"RigidBody", "DegreeOfFreedom", "Muscle", "Neuron", "Spline", "Synapse"})
         if (is(e, tag)) return true;
     return is(e, "Point") && enclosing(e, "MusclePath");
 }
@@ -538,7 +539,8 @@ void ModelBuilder::addFeedbackSynapseDialog() {
     d.addChoice("source", tr("Source:"), sources, sources.value(0),
                 tr("A DOF's position or velocity, a muscle's length, velocity, normalised fibre "
                    "length, force or activation, or another neuron's output"));
-    d.addNumbers("gain", tr("Gain:"), {0}, tr("Neuron output per unit of the source (rad, m, N, …)"));
+    d.addNumbers("gain", tr("Gain:"), {0},
+                 tr("Neuron output per unit of the source (rad, m, N, …)"));
     d.addNumbers("delay", tr("Delay (s):"), {0.05}, tr("Physiological delays are 0.05 to 0.15 s"));
     if (d.exec() != QDialog::Accepted) return;
     model::FeedbackSynapseSpec spec;

@@ -1,8 +1,8 @@
 #pragma once
 // Building the model in the window: Add -> Body, Degree of Freedom, Muscle, Path Point,
-// Neuron, Feedback Synapse; Edit -> Delete; the same in the model tree's context menu. A muscle comes with its
-// motor neuron and the file's curves (or the tutorial's), and its path points are placed by
-// clicking on bodies in the 3-D view; the selected muscle's points are dragged there.
+// Neuron, Feedback Synapse; Edit -> Delete; the same in the model tree's context menu. A muscle
+// comes with its motor neuron and the file's curves (or the tutorial's), and its path points are
+// placed by clicking on bodies in the 3-D view; the selected muscle's points are dragged there.
 // Every change is one of model/DocumentEdits' named edits through ModelSession::applyEdit:
 // one undo step, refused with the compiler's (or the edit's) message when it would not do.
 #include <Eigen/Core>

@@ -42,8 +42,7 @@ public:
 
 protected:
     bool edit(const QModelIndex& index, EditTrigger trigger, QEvent* event) override {
-        const bool source =
-            !index.data(ModelTreeModel::ChoicesRole).toStringList().isEmpty();
+        const bool source = !index.data(ModelTreeModel::ChoicesRole).toStringList().isEmpty();
         if (index.column() == ModelTreeModel::ElementColumn && trigger != EditKeyPressed &&
             trigger != AllEditTriggers && !(source && trigger == DoubleClicked))
             return false;

@@ -419,7 +419,7 @@ void PlotDock::rebuildOverlays() {
         if (a.index >= 0 && x < 0) continue;  // that run has no such DOF
         for (int i = 0; i < static_cast<int>(sources_.size()); ++i) {
             if (hidden_.contains(sources_[i].name)) continue;
-            const int index = find(dofs                          ? run.dofs
+            const int index = find(dofs                             ? run.dofs
                                    : quantity_ == Quantity::Outputs ? run.neurons
                                                                     : run.muscles,
                                    sources_[i].name);

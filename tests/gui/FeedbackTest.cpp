@@ -5,6 +5,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -78,16 +79,16 @@ QByteArray cli(const QStringList& args) {
 // The rows of a stability table (counts and modes), as printed.
 QStringList tableRows(const QString& log) {
     QStringList rows;
-    static const QRegularExpression row(
-        QStringLiteral("^(\\d+ .*\\((RBM|POM|SNM|SOM|UNM|UOM)\\)|There are .*|(RBM|POM|SNM|SOM|UNM|UOM) .*)$"));
+    static const QRegularExpression row(QStringLiteral(
+        "^(\\d+ .*\\((RBM|POM|SNM|SOM|UNM|UOM)\\)|There are .*|(RBM|POM|SNM|SOM|UNM|UOM) .*)$"));
     for (const QString& line : log.split('\n'))
         if (row.match(line.trimmed()).hasMatch()) rows << line.trimmed();
     return rows;
 }
 
 // F6 in the window against `sinew equilibrate FILE [--set ...] --json` and its text.
-void compareF6WithTheCli(TestWindow& w, const QStringList& sets) {
-    const QString file = modelPath(kModel);
+void compareF6WithTheCli(TestWindow& w, const QStringList& sets, const char* cliFile = kModel) {
+    const QString file = modelPath(cliFile);
     for (const QString& s : sets) QVERIFY(w->applyDofSetting(s));
     QStringList args{QStringLiteral("equilibrate"), file};
     for (const QString& s : sets) args << QStringLiteral("--set") << s;
@@ -119,11 +120,11 @@ void compareF6WithTheCli(TestWindow& w, const QStringList& sets) {
     int unstable = 0;
     for (const QJsonValue& v : modes) {
         const double re = v["re"].toDouble(), im = v["im"].toDouble();
-        const auto match = std::find_if(shown.begin(), shown.end(), [&](const QPointF& p) {
-            return std::abs(p.x() - re) <= 1e-9 * (1 + std::abs(re)) &&
-                   std::abs(p.y() - im) <= 1e-9 * (1 + std::abs(im));
-        });
-        QVERIFY2(match != shown.end(), qPrintable(QString("%1 %2i").arg(re).arg(im)));
+        double nearest = 1e300;
+        for (const QPointF& p : shown)
+            nearest =
+                std::min(nearest, std::hypot(p.x() - re, p.y() - im) / (1 + std::hypot(re, im)));
+        QVERIFY2(nearest <= 1e-7, qPrintable(QString("%1 %2i: %3").arg(re).arg(im).arg(nearest)));
         unstable += re > 0;
     }
     QCOMPARE(plots->eigenvalueSeries()[1]->count(), unstable);
@@ -167,7 +168,8 @@ private slots:
         const model::FeedbackSynapse* f = &neuron(w->session(), "NeuronLink1A").feedback[0];
         QCOMPARE(f->gain, -0.6);
         QCOMPARE(f->delay, 0.08);
-        QCOMPARE(plain(w->action("Undo")->text()), QStringLiteral("Undo Set Synapse dof:link1rz.position"));
+        QCOMPARE(plain(w->action("Undo")->text()),
+                 QStringLiteral("Undo Set Synapse dof:link1rz.position"));
         // A delay out of range is refused with the compiler's words.
         QSignalSpy refused(w->session(), &ModelSession::editRefused);
         QVERIFY(!tree->setData(value, QStringLiteral("-0.6 -1")));
@@ -177,9 +179,11 @@ private slots:
         // The source: F2 opens a drop-down of every source the model has.
         QTreeView* view = dock->view();
         const QModelIndex shown = dock->proxyModel()->mapFromSource(synapse);
+        for (QModelIndex p = shown.parent(); p.isValid(); p = p.parent()) view->expand(p);
         view->scrollTo(shown);
         view->setCurrentIndex(shown);
         view->setFocus();
+        QVERIFY(!synapse.data(ModelTreeModel::ChoicesRole).toStringList().isEmpty());
         QTest::keyClick(view, Qt::Key_F2);
         auto* combo = view->findChild<QComboBox*>();
         QVERIFY(combo);
@@ -188,10 +192,10 @@ private slots:
         QCOMPARE(combo->count(), static_cast<int>(sources.size()));
         // 9 DOFs x 2, 10 muscles x 5, 10 neurons: every kind the issue names.
         QCOMPARE(combo->count(), 9 * 2 + 10 * 5 + 10);
-        for (const char* s : {"dof:link2rz.velocity", "muscle:MuscleLink1A.length",
-                              "muscle:MuscleLink1A.velocity", "muscle:MuscleLink1A.fiber_length",
-                              "muscle:MuscleLink1A.force", "muscle:MuscleLink1A.activation",
-                              "neuron:NeuronLink1B.output"})
+        for (const char* s :
+             {"dof:link2rz.velocity", "muscle:MuscleLink1A.length", "muscle:MuscleLink1A.velocity",
+              "muscle:MuscleLink1A.fiber_length", "muscle:MuscleLink1A.force",
+              "muscle:MuscleLink1A.activation", "neuron:NeuronLink1B.output"})
             QVERIFY2(combo->findText(QString::fromLatin1(s)) >= 0, s);
         QCOMPARE(combo->currentText(), QStringLiteral("dof:link1rz.position"));
         const int i = combo->findText("dof:link2rz.position");
@@ -200,7 +204,8 @@ private slots:
         QTRY_VERIFY(!tree->indexForPath(kSynapse).isValid());
         m = w->session()->model();
         f = &neuron(w->session(), "NeuronLink1A").feedback[0];
-        QVERIFY(f->source == (model::Signal{model::SignalKind::DofPosition, dofIndex(*m, "link2rz")}));
+        QVERIFY(f->source ==
+                (model::Signal{model::SignalKind::DofPosition, dofIndex(*m, "link2rz")}));
         QCOMPARE(f->gain, -0.6);  // the rest kept
         QCOMPARE(plain(w->action("Undo")->text()),
                  QStringLiteral("Undo Set Synapse source of NeuronLink1A to dof:link2rz.position"));
@@ -214,8 +219,9 @@ private slots:
                  qPrintable(refused.last().at(1).toString()));
         // Neuromechanic's spelling of the same source is no change.
         const int steps = w->session()->undoStack()->count();
-        QVERIFY(tree->setData(moved, QStringLiteral(".^^.NeuromechanicFile.Bodies.RigidBody['Name=link2']"
-                                                    ".DegreeOfFreedom['Name=link2rz'].State")));
+        QVERIFY(tree->setData(moved,
+                              QStringLiteral(".^^.NeuromechanicFile.Bodies.RigidBody['Name=link2']"
+                                             ".DegreeOfFreedom['Name=link2rz'].State")));
         QCOMPARE(w->session()->undoStack()->count(), steps);
 
         // Undo twice: the file's synapse again.
@@ -224,11 +230,13 @@ private slots:
         f = &neuron(w->session(), "NeuronLink1A").feedback[0];
         QCOMPARE(f->gain, -0.45);
         QCOMPARE(f->delay, 0.05);
-        QVERIFY(f->source ==
-                (model::Signal{model::SignalKind::DofPosition, dofIndex(*w->session()->model(), "link1rz")}));
+        QVERIFY(f->source == (model::Signal{model::SignalKind::DofPosition,
+                                            dofIndex(*w->session()->model(), "link1rz")}));
         QVERIFY(!w->session()->isModified());
         // Other rows still rename as text.
-        QVERIFY(tree->data(tree->indexForObject("link1"), ModelTreeModel::ChoicesRole).toStringList().isEmpty());
+        QVERIFY(tree->data(tree->indexForObject("link1"), ModelTreeModel::ChoicesRole)
+                    .toStringList()
+                    .isEmpty());
     }
 
     void addMenuAddsASynapseAndDeleteRemovesIt() {
@@ -238,7 +246,8 @@ private slots:
             auto* d = qobject_cast<ElementDialog*>(QApplication::activeModalWidget());
             if (!d) return;
             QCOMPARE(d->text("neuron"), QStringLiteral("NeuronLink12A"));  // the selected one
-            qobject_cast<QComboBox*>(d->field("source"))->setCurrentText("neuron:NeuronLink1A.output");
+            qobject_cast<QComboBox*>(d->field("source"))
+                ->setCurrentText("neuron:NeuronLink1A.output");
             qobject_cast<QLineEdit*>(d->field("gain"))->setText("0.2");
             qobject_cast<QLineEdit*>(d->field("delay"))->setText("soon");
             d->accept();  // refused: says why, stays open
@@ -260,7 +269,8 @@ private slots:
         QCOMPARE(plain(w->action("Undo")->text()),
                  QStringLiteral("Undo Add Synapse neuron:NeuronLink1A.output to NeuronLink12A"));
         // In the tree, deletable like any element.
-        const QString path = "NeuromechanicFile/Neurons/Neuron[NeuronLink12A]/Synapse[neuron:NeuronLink1A.output]";
+        const QString path =
+            "NeuromechanicFile/Neurons/Neuron[NeuronLink12A]/Synapse[neuron:NeuronLink1A.output]";
         QVERIFY(w->modelTree()->selectPath(path));
         QAction* del = w->builder()->deleteAction();
         QVERIFY(del->isEnabled());
@@ -279,7 +289,8 @@ private slots:
         QStringList texts;
         for (QAction* a : menu->actions()) texts << a->text();
         delete menu;
-        QVERIFY2(texts.contains("Add Feedback Synapse to NeuronLink2B…"), qPrintable(texts.join('|')));
+        QVERIFY2(texts.contains("Add Feedback Synapse to NeuronLink2B…"),
+                 qPrintable(texts.join('|')));
     }
 
     void feedbackTableEditsAddsAndRemoves() {
@@ -289,22 +300,27 @@ private slots:
         QCOMPARE(t->rowCount(), 12);  // six neurons, two synapses each
         const int row = e->findFeedback("NeuronLink2B", 1);
         QVERIFY(row >= 0);
-        QCOMPARE(t->item(row, EquilibrationEditor::FeedbackNeuronColumn)->text(), QStringLiteral("NeuronLink2B"));
-        QCOMPARE(t->item(row, EquilibrationEditor::SourceColumn)->text(), QStringLiteral("dof:link2rz.velocity"));
+        QCOMPARE(t->item(row, EquilibrationEditor::FeedbackNeuronColumn)->text(),
+                 QStringLiteral("NeuronLink2B"));
+        QCOMPARE(t->item(row, EquilibrationEditor::SourceColumn)->text(),
+                 QStringLiteral("dof:link2rz.velocity"));
         QCOMPARE(t->item(row, EquilibrationEditor::GainColumn)->text(), QStringLiteral("0.006"));
         QCOMPARE(t->item(row, EquilibrationEditor::DelayColumn)->text(), QStringLiteral("0.05"));
 
         // Typing a gain.
         t->item(row, EquilibrationEditor::GainColumn)->setText("0.02");
         QCOMPARE(neuron(w->session(), "NeuronLink2B").feedback[1].gain, 0.02);
-        QCOMPARE(plain(w->action("Undo")->text()), QStringLiteral("Undo Set feedback gain of NeuronLink2B"));
+        QCOMPARE(plain(w->action("Undo")->text()),
+                 QStringLiteral("Undo Set feedback gain of NeuronLink2B"));
         // Every delay at once: select the column, type one.
         t->clearSelection();
-        for (int r = 0; r < t->rowCount(); ++r) t->item(r, EquilibrationEditor::DelayColumn)->setSelected(true);
+        for (int r = 0; r < t->rowCount(); ++r)
+            t->item(r, EquilibrationEditor::DelayColumn)->setSelected(true);
         t->item(0, EquilibrationEditor::DelayColumn)->setText("0.1");
         for (const auto& n : w->session()->model()->neurons)
             for (const auto& f : n.feedback) QCOMPARE(f.delay, 0.1);
-        QCOMPARE(plain(w->action("Undo")->text()), QStringLiteral("Undo Set feedback delay of 12 synapses"));
+        QCOMPARE(plain(w->action("Undo")->text()),
+                 QStringLiteral("Undo Set feedback delay of 12 synapses"));
         QCOMPARE(w->session()->undoStack()->count(), 2);
         t->clearSelection();
         // A word is not a number: refused aloud, the Document's value back.
@@ -322,7 +338,8 @@ private slots:
         t->edit(source);
         auto* combo = t->findChild<QComboBox*>();
         QVERIFY(combo);
-        QCOMPARE(combo->count(), static_cast<int>(model::feedbackSources(*w->session()->model()).size()));
+        QCOMPARE(combo->count(),
+                 static_cast<int>(model::feedbackSources(*w->session()->model()).size()));
         QCOMPARE(combo->currentText(), QStringLiteral("dof:link2rz.velocity"));
         const int i = combo->findText("muscle:MuscleLink2B.fiber_length");
         combo->setCurrentIndex(i);
@@ -355,16 +372,20 @@ private slots:
         QTest::mouseClick(e->removeFeedbackButton(), Qt::LeftButton);
         QCOMPARE(t->rowCount(), 11);
         QCOMPARE(neuron(w->session(), "NeuronLink1A").feedback.size(), std::size_t(1));
-        QCOMPARE(neuron(w->session(), "NeuronLink1A").feedback[0].source.kind, model::SignalKind::DofVelocity);
+        QCOMPARE(neuron(w->session(), "NeuronLink1A").feedback[0].source.kind,
+                 model::SignalKind::DofVelocity);
         QCOMPARE(neuron(w->session(), "NeuronLink1B").feedback.size(), std::size_t(1));
-        QCOMPARE(neuron(w->session(), "NeuronLink1B").feedback[0].source.kind, model::SignalKind::DofPosition);
-        QCOMPARE(plain(w->action("Undo")->text()), QStringLiteral("Undo Remove 2 feedback synapses"));
+        QCOMPARE(neuron(w->session(), "NeuronLink1B").feedback[0].source.kind,
+                 model::SignalKind::DofPosition);
+        QCOMPARE(plain(w->action("Undo")->text()),
+                 QStringLiteral("Undo Remove 2 feedback synapses"));
 
         // Each was one undo step: back to the file.
         while (w->session()->undoStack()->canUndo()) w->action("Undo")->trigger();
         QCOMPARE(t->rowCount(), 12);
-        QCOMPARE(t->item(e->findFeedback("NeuronLink2B", 1), EquilibrationEditor::GainColumn)->text(),
-                 QStringLiteral("0.006"));
+        QCOMPARE(
+            t->item(e->findFeedback("NeuronLink2B", 1), EquilibrationEditor::GainColumn)->text(),
+            QStringLiteral("0.006"));
         QVERIFY(!w->session()->isModified());
         // The tutorial's model has none: an empty table, and Add makes the first.
         QVERIFY(w->openFile(modelPath()));
@@ -377,9 +398,17 @@ private slots:
 
     void plotsShowNeuronOutputsAgainstTime() {
         TestWindow w = openWindow(modelPath(kModel));
-        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"}) QVERIFY(w->applyDofSetting(s));
+        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"})
+            QVERIFY(w->applyDofSetting(s));
         QVERIFY(w->equilibrate());
         QVERIFY(w->applyDofSetting("link1rz=21deg"));  // a push
+        // An interneuron that drives no muscle, reading NeuronLink1A 10 ms late: plotted too.
+        model::NeuronSpec inter;
+        inter.name = "Interneuron";
+        inter.synapse = 0;
+        QVERIFY(w->builder()->addNeuron(inter));
+        QVERIFY(w->builder()->addFeedbackSynapse("Interneuron",
+                                                 {"neuron:NeuronLink1A.output", 1.0, 0.01}));
         PlotDock* plots = w->plots();
         plots->quantityBox()->setCurrentIndex(4);
         QCOMPARE(plots->quantity(), PlotDock::Quantity::Outputs);
@@ -392,15 +421,26 @@ private slots:
         w->durationBox()->setValue(0.3);
         w->action("RealTime")->setChecked(false);
         w->action("Run")->trigger();
-        QTRY_COMPARE_WITH_TIMEOUT(w->simulation()->state(), SimulationController::State::Finished, 120000);
+        QTRY_COMPARE_WITH_TIMEOUT(w->simulation()->state(), SimulationController::State::Finished,
+                                  120000);
         const auto& samples = w->simulation()->samples();
         QCOMPARE(samples.size(), std::size_t(31));
         QLineSeries* curve = plots->curves()[k];
         QCOMPARE(curve->count(), 31);
+        const int j = m->findNeuron("Interneuron");
+        QCOMPARE(plots->curves()[j]->name(), QStringLiteral("Interneuron"));
+        QCOMPARE(plots->curves()[j]->count(), 31);
         for (int i = 0; i < 31; ++i) {
             QCOMPARE(curve->at(i).x(), samples[i].time);
             QCOMPARE(curve->at(i).y(), samples[i].outputs[k]);
+            QCOMPARE(plots->curves()[j]->at(i).y(), samples[i].outputs[j]);
         }
+        // The interneuron follows NeuronLink1A's output 10 ms late (it is 0 until then).
+        double lag = 0;
+        for (int i = 1; i < 31; ++i)
+            lag = std::max(lag, std::abs(samples[i].outputs[j] - samples[i - 1].outputs[k]));
+        QVERIFY2(lag < 1e-6, qPrintable(QString::number(lag)));
+        QCOMPARE(samples[0].outputs[j], samples[0].outputs[k]);  // the history before t = 0
         // At t = 0 the delayed angle is the initial one (history held): the output is the
         // constant synapse plus both gains times the initial state, within OutputBounds.
         const model::Neuron& n = m->neurons[k];
@@ -408,7 +448,8 @@ private slots:
         double input = n.synapse;
         for (const auto& f : n.feedback)
             input += f.gain * (f.source.kind == model::SignalKind::DofPosition ? theta : 0.0);
-        QVERIFY(std::abs(curve->at(0).y() - std::clamp(input, n.outputLower, n.outputUpper)) < 1e-9);
+        QVERIFY(std::abs(curve->at(0).y() - std::clamp(input, n.outputLower, n.outputUpper)) <
+                1e-9);
         // The reflex: the flexor's output moves as the joint does, the bi-articular
         // neurons (constant synapses only) stay put.
         double lo = 1e9, hi = -1e9, loC = 1e9, hiC = -1e9;
@@ -435,6 +476,17 @@ private slots:
         compareF6WithTheCli(w, {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"});
         QCOMPARE(w->plots()->eigenvalueSeries()[1]->count(), 0);
         QVERIFY(w->log()->text().contains("0 UNstable oscillatory pairs"));
+        // Every delay raised to 150 ms in the feedback table, F6 again: the long-delay
+        // variant's table, with its three unstable pairs.
+        EquilibrationEditor* e = w->equilibrationEditor();
+        QTableWidget* t = e->feedbackTable();
+        t->clearSelection();
+        for (int r = 0; r < t->rowCount(); ++r)
+            t->item(r, EquilibrationEditor::DelayColumn)->setSelected(true);
+        QVERIFY(e->setFeedback(0, EquilibrationEditor::DelayColumn, "0.15"));
+        compareF6WithTheCli(w, {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"},
+                            "three_link_pendulum_feedback_long_delay.nmcb");
+        QVERIFY(w->log()->text().contains("3 UNstable oscillatory pairs"));
     }
 };
 

@@ -213,3 +213,58 @@ TEST(DocumentEdits, DeletingWhatOthersReferToIsRefusedWithTheList) {
     EXPECT_EQ(m.bodies.size(), 3u);
     EXPECT_EQ(m.neurons.size(), 5u);
 }
+
+TEST(DocumentEdits, TheSequelsFeedbackSynapsesGiveTheShippedFeedbackModel) {
+    // The twelve synapses of user-guide part 2, added to the tutorial's muscle model.
+    auto doc = load("three_link_pendulum_muscles.nmcb");
+    const Model shipped = compiled(*load("three_link_pendulum_feedback.nmcb"));
+    for (const Neuron& n : shipped.neurons)
+        for (const FeedbackSynapse& f : n.feedback) {
+            std::string error;
+            ASSERT_TRUE(addFeedbackSynapse(*doc, n.name, {f.path, f.gain, f.delay}, &error))
+                << error;
+        }
+    const Model built = compiled(*doc);
+    ASSERT_EQ(built.neurons.size(), shipped.neurons.size());
+    int count = 0;
+    for (std::size_t i = 0; i < built.neurons.size(); ++i) {
+        const auto &b = built.neurons[i].feedback, &s = shipped.neurons[i].feedback;
+        ASSERT_EQ(b.size(), s.size()) << built.neurons[i].name;
+        for (std::size_t k = 0; k < b.size(); ++k, ++count) {
+            EXPECT_TRUE(b[k].source == s[k].source);
+            EXPECT_EQ(b[k].gain, s[k].gain);
+            EXPECT_EQ(b[k].delay, s[k].delay);
+        }
+        EXPECT_EQ(built.neurons[i].synapse, shipped.neurons[i].synapse);  // constant kept
+    }
+    EXPECT_EQ(count, 12);
+
+    // By index among the neuron's treevalue synapses (a constant one does not count).
+    std::string error;
+    ASSERT_TRUE(setFeedbackSynapse(*doc, "neuronlink1a", 1,
+                                   {"muscle:MuscleLink1A.force", 0.002, 0.1}, &error))
+        << error;
+    Model m = compiled(*doc);
+    const Neuron& n1 = m.neurons[m.findNeuron("NeuronLink1A")];
+    ASSERT_EQ(n1.feedback.size(), 2u);
+    EXPECT_EQ(n1.feedback[0].source.kind, SignalKind::DofPosition);  // untouched
+    EXPECT_TRUE(
+        (n1.feedback[1].source == Signal{SignalKind::MuscleForce, m.findMuscle("MuscleLink1A")}));
+    EXPECT_EQ(n1.feedback[1].delay, 0.1);
+    ASSERT_TRUE(removeFeedbackSynapse(*doc, "NeuronLink1A", 0, &error)) << error;
+    m = compiled(*doc);
+    ASSERT_EQ(m.neurons[m.findNeuron("NeuronLink1A")].feedback.size(), 1u);
+    EXPECT_EQ(m.neurons[m.findNeuron("NeuronLink1A")].feedback[0].source.kind,
+              SignalKind::MuscleForce);
+
+    // What does not exist is refused, saying what there is, the Document untouched.
+    const std::string before = doc->toString();
+    EXPECT_FALSE(addFeedbackSynapse(*doc, "NoSuchNeuron", {"dof:link1rz.position", 1, 0}, &error));
+    EXPECT_NE(error.find("no neuron named 'NoSuchNeuron'"), std::string::npos) << error;
+    EXPECT_FALSE(
+        setFeedbackSynapse(*doc, "NeuronLink1A", 1, {"dof:link1rz.position", 1, 0}, &error));
+    EXPECT_NE(error.find("has no feedback synapse 2 (it has 1)"), std::string::npos) << error;
+    EXPECT_FALSE(removeFeedbackSynapse(*doc, "NeuronLink12A", 0, &error));
+    EXPECT_FALSE(removeFeedbackSynapse(*doc, "NeuronLink1A", -1, &error));
+    EXPECT_EQ(doc->toString(), before);
+}
