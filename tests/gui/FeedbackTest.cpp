@@ -233,6 +233,17 @@ private slots:
         QVERIFY(f->source == (model::Signal{model::SignalKind::DofPosition,
                                             dofIndex(*w->session()->model(), "link1rz")}));
         QVERIFY(!w->session()->isModified());
+        // A double-click on the row opens the drop-down too (a synapse has no children to
+        // expand), and choosing its own source changes nothing.
+        const QModelIndex again = dock->proxyModel()->mapFromSource(tree->indexForPath(kSynapse));
+        view->scrollTo(again);
+        QTest::mouseDClick(view->viewport(), Qt::LeftButton, {}, view->visualRect(again).center());
+        combo = view->findChild<QComboBox*>();
+        QVERIFY(combo && combo->isVisible());
+        QCOMPARE(combo->currentText(), QStringLiteral("dof:link1rz.position"));
+        const int stepsNow = w->session()->undoStack()->count();
+        emit combo->activated(combo->currentIndex());
+        QCOMPARE(w->session()->undoStack()->count(), stepsNow);
         // Other rows still rename as text.
         QVERIFY(tree->data(tree->indexForObject("link1"), ModelTreeModel::ChoicesRole)
                     .toStringList()
