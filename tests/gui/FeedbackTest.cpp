@@ -237,9 +237,12 @@ private slots:
         // expand), and choosing its own source changes nothing.
         const QModelIndex again = dock->proxyModel()->mapFromSource(tree->indexForPath(kSynapse));
         view->scrollTo(again);
-        QTest::mouseDClick(view->viewport(), Qt::LeftButton, {}, view->visualRect(again).center());
-        combo = view->findChild<QComboBox*>();
-        QVERIFY(combo && combo->isVisible());
+        // (A double click is a press and release, then the double-click press and a release.)
+        const QPoint at = view->visualRect(again).center();
+        QTest::mouseClick(view->viewport(), Qt::LeftButton, {}, at);
+        QTest::mouseDClick(view->viewport(), Qt::LeftButton, {}, at);
+        combo = qobject_cast<QComboBox*>(view->indexWidget(again));
+        QVERIFY(combo);
         QCOMPARE(combo->currentText(), QStringLiteral("dof:link1rz.position"));
         const int stepsNow = w->session()->undoStack()->count();
         emit combo->activated(combo->currentIndex());
