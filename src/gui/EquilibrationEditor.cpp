@@ -6,6 +6,8 @@
 #include <QLabel>
 #include <QLocale>
 #include <QPushButton>
+#include <QTabWidget>
+#include <QToolButton>
 #include <QSet>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -76,13 +78,13 @@ EquilibrationEditor::EquilibrationEditor(ModelSession* session, QWidget* parent)
     table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 8);
     table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     table_->setSelectionMode(QAbstractItemView::ExtendedSelection);
-    layout->addWidget(table_, 2);
-
-    auto* feedbackTitle =
-        new QLabel(tr("Feedback synapses (gain × the source, delay seconds ago):"), box);
-    feedbackTitle->setWordWrap(true);
-    layout->addWidget(feedbackTitle);
-    feedback_ = new QTableWidget(0, FeedbackColumnCount, box);
+    // Two pages, so that the dock needs no more height than one table: the neurons'
+    // equilibration settings, and the feedback synapses (Add and Remove beside the tabs).
+    tabs_ = new QTabWidget(box);
+    tabs_->setObjectName(QStringLiteral("EquilibrationTabs"));
+    tabs_->setDocumentMode(true);
+    tabs_->addTab(table_, tr("Neurons"));
+    feedback_ = new QTableWidget(0, FeedbackColumnCount, tabs_);
     feedback_->setObjectName(QStringLiteral("FeedbackTable"));
     feedback_->setHorizontalHeaderLabels({tr("Neuron"), tr("Source"), tr("Gain"), tr("Delay (s)")});
     feedback_->horizontalHeaderItem(SourceColumn)
@@ -100,23 +102,34 @@ EquilibrationEditor::EquilibrationEditor(ModelSession* session, QWidget* parent)
     // Neurons and sources are chosen from the model's (ChoicesRole of each item).
     feedback_->setItemDelegateForColumn(FeedbackNeuronColumn, new ValueDelegate(feedback_));
     feedback_->setItemDelegateForColumn(SourceColumn, new ValueDelegate(feedback_));
-    layout->addWidget(feedback_, 1);
-    auto* buttons = new QHBoxLayout;
-    addFeedback_ = new QPushButton(tr("Add Feedback"), box);
+    tabs_->addTab(feedback_, tr("Feedback"));
+    tabs_->setTabToolTip(1, tr("Feedback synapses: the neuron's input gains GAIN × (the source, "
+                               "DELAY seconds ago)"));
+    auto* corner = new QWidget(tabs_);
+    auto* buttons = new QHBoxLayout(corner);
+    buttons->setContentsMargins(0, 0, 0, 0);
+    buttons->setSpacing(2);
+    addFeedback_ = new QToolButton(corner);
+    addFeedback_->setText(tr("Add Feedback"));
     addFeedback_->setObjectName(QStringLiteral("AddFeedback"));
     addFeedback_->setToolTip(
-        tr("A synapse onto the current row's neuron from the first joint's "
+        tr("A feedback synapse onto the current row's neuron from the first unlocked joint's "
            "angle, gain 0, delay 0.05 s: then edit its cells"));
-    removeFeedback_ = new QPushButton(tr("Remove Feedback"), box);
+    removeFeedback_ = new QToolButton(corner);
+    removeFeedback_->setText(tr("Remove Feedback"));
     removeFeedback_->setObjectName(QStringLiteral("RemoveFeedback"));
-    removeFeedback_->setToolTip(tr("Remove the selected rows' synapses"));
+    removeFeedback_->setToolTip(tr("Remove the feedback synapses of the selected rows"));
     buttons->addWidget(addFeedback_);
     buttons->addWidget(removeFeedback_);
-    buttons->addStretch(1);
-    layout->addLayout(buttons);
+    tabs_->setCornerWidget(corner, Qt::TopRightCorner);
+    // A header and a row at least: what the tab bar takes, the tables give back, so that
+    // small windows keep the room they had for the 3-D view.
+    for (QTableWidget* t : {table_, feedback_})
+        t->setMinimumHeight(2 * t->verticalHeader()->defaultSectionSize());
+    layout->addWidget(tabs_, 1);
     setWidget(box);
-    connect(addFeedback_, &QPushButton::clicked, this, [this] { addFeedback(); });
-    connect(removeFeedback_, &QPushButton::clicked, this, [this] { removeFeedback(); });
+    connect(addFeedback_, &QToolButton::clicked, this, [this] { addFeedback(); });
+    connect(removeFeedback_, &QToolButton::clicked, this, [this] { removeFeedback(); });
     connect(feedback_, &QTableWidget::itemChanged, this, &EquilibrationEditor::feedbackChanged);
 
     connect(equilibrate_, &QPushButton::clicked, this, &EquilibrationEditor::equilibrateRequested);
@@ -245,6 +258,7 @@ void EquilibrationEditor::refreshFeedback() {
         feedback_->setCurrentCell(current.row(), current.column(), QItemSelectionModel::NoUpdate);
     updating_ = false;
     removeFeedback_->setEnabled(rows > 0);
+    tabs_->setTabText(1, rows > 0 ? tr("Feedback (%1)").arg(rows) : tr("Feedback"));
 }
 
 int EquilibrationEditor::findFeedback(const QString& neuron, int index) const {
@@ -359,9 +373,17 @@ bool EquilibrationEditor::addFeedback(const QString& neuron) {
                  ? QString::fromStdString(m->neurons[e].name)
                  : QString::fromStdString(m->neurons.front().name);
     }
+    // The first unlocked DOF's angle (a locked one would feed back a constant).
     const std::vector<std::string> sources = model::feedbackSources(*m);
     if (sources.empty()) return false;
-    const model::FeedbackSynapseSpec spec{sources.front(), 0.0, 0.05};
+    std::string path = sources.front();
+    const auto order = m->dofOrder();
+    for (int i = 0; i < static_cast<int>(order.size()); ++i)
+        if (!m->dof(order[i]).locked) {
+            path = model::shortPath(*m, {model::SignalKind::DofPosition, i});
+            break;
+        }
+    const model::FeedbackSynapseSpec spec{path, 0.0, 0.05};
     std::string why;
     const QString label = tr("Add Synapse %1 to %2").arg(QString::fromStdString(spec.path), to);
     const bool ok = session_->applyEdit(label, [&](io::Document& doc) {
@@ -372,8 +394,10 @@ bool EquilibrationEditor::addFeedback(const QString& neuron) {
     if (ok) {  // the new row, ready for its source and gain
         int k = 0;
         while (findFeedback(to, k + 1) >= 0) ++k;
-        if (const int row = findFeedback(to, k); row >= 0)
+        if (const int row = findFeedback(to, k); row >= 0) {
+            tabs_->setCurrentWidget(feedback_);
             feedback_->setCurrentCell(row, SourceColumn);
+        }
     }
     return ok;
 }

@@ -2,8 +2,9 @@
 // The equilibration editor: the EquilibrationType drop-down and, per motor neuron, its
 // EqCCost, EqBounds and (for UserDefined) EqQCost, all editable (undoable Document edits),
 // plus the neuron's current output; and the Equilibrate button (Tools -> Equilibrate, F6).
-// Below, the feedback table: one row per feedback synapse (<Synapse Type="treevalue">) with
-// its neuron, source (drop-downs), gain and delay, all editable, and Add and Remove.
+// On a second page, the feedback table: one row per feedback synapse (<Synapse
+// Type="treevalue">) with its neuron, source (drop-downs), gain and delay, all editable,
+// and Add and Remove beside the pages' tabs.
 // Editing a cell while several cells of the same column are selected sets them all.
 #include <QDockWidget>
 #include <QList>
@@ -11,6 +12,8 @@
 
 class QComboBox;
 class QPushButton;
+class QTabWidget;
+class QToolButton;
 class QTableWidget;
 class QTableWidgetItem;
 
@@ -44,15 +47,17 @@ public:
     bool setValue(int row, Column column, double value);
 
     QTableWidget* feedbackTable() const { return feedback_; }
-    QPushButton* addFeedbackButton() const { return addFeedback_; }
-    QPushButton* removeFeedbackButton() const { return removeFeedback_; }
+    QToolButton* addFeedbackButton() const { return addFeedback_; }
+    QToolButton* removeFeedbackButton() const { return removeFeedback_; }
+    // The Neurons and Feedback pages.
+    QTabWidget* tabs() const { return tabs_; }
     // The row of a neuron's index-th feedback synapse, -1 when none.
     int findFeedback(const QString& neuron, int index = 0) const;
     // Sets a feedback cell as choosing or typing it would (every selected row of that column
     // when `row` is among them): a neuron's name (the synapse moves to it), a source's path,
     // or a number. False when refused (said).
     bool setFeedback(int row, FeedbackColumn column, const QString& text);
-    // A feedback synapse of gain 0 and delay 0.05 s from the first DOF's position, onto
+    // A feedback synapse of gain 0 and delay 0.05 s from the first unlocked DOF's position, onto
     // `neuron` (empty: the current row's neuron, else the first neuron).
     bool addFeedback(const QString& neuron = {});
     // Removes the feedback synapses of these rows (empty: the selected ones), one undo step.
@@ -74,8 +79,9 @@ private:
     QTableWidget* table_;
     QPushButton* equilibrate_;
     QTableWidget* feedback_;
-    QPushButton* addFeedback_;
-    QPushButton* removeFeedback_;
+    QTabWidget* tabs_;
+    QToolButton* addFeedback_;
+    QToolButton* removeFeedback_;
     struct FeedbackRow {
         int neuron = -1, index = -1;  // model::Neuron::feedback[index] of Model::neurons[neuron]
     };

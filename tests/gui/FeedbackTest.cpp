@@ -14,6 +14,7 @@
 #include <QMenu>
 #include <QProcess>
 #include <QPushButton>
+#include <QToolButton>
 #include <QRegularExpression>
 #include <QScatterSeries>
 #include <QValueAxis>
@@ -312,6 +313,8 @@ private slots:
         EquilibrationEditor* e = w->equilibrationEditor();
         QTableWidget* t = e->feedbackTable();
         QCOMPARE(t->rowCount(), 12);  // six neurons, two synapses each
+        QCOMPARE(e->tabs()->tabText(1), QStringLiteral("Feedback (12)"));
+        e->tabs()->setCurrentWidget(t);
         const int row = e->findFeedback("NeuronLink2B", 1);
         QVERIFY(row >= 0);
         QCOMPARE(t->item(row, EquilibrationEditor::FeedbackNeuronColumn)->text(),
@@ -407,7 +410,8 @@ private slots:
         QVERIFY(e->addFeedback("NeuronLink1A"));
         QCOMPARE(t->rowCount(), 1);
         QCOMPARE(t->item(0, EquilibrationEditor::SourceColumn)->text(),
-                 QString::fromStdString(model::feedbackSources(*w->session()->model()).front()));
+                 QStringLiteral("dof:link1rz.position"));  // the first unlocked joint
+        QVERIFY(e->tabs()->currentWidget() == t);
     }
 
     void plotsShowNeuronOutputsAgainstTime() {
