@@ -116,7 +116,7 @@ EquilibrationEditor::EquilibrationEditor(ModelSession* session, QWidget* parent)
         tr("A feedback synapse onto the current row's neuron from the first unlocked joint's "
            "angle, gain 0, delay 0.05 s: then edit its cells"));
     removeFeedback_ = new QToolButton(corner);
-    removeFeedback_->setText(tr("Remove Feedback"));
+    removeFeedback_->setText(tr("Remove"));
     removeFeedback_->setObjectName(QStringLiteral("RemoveFeedback"));
     removeFeedback_->setToolTip(tr("Remove the feedback synapses of the selected rows"));
     buttons->addWidget(addFeedback_);
@@ -131,6 +131,9 @@ EquilibrationEditor::EquilibrationEditor(ModelSession* session, QWidget* parent)
     connect(addFeedback_, &QToolButton::clicked, this, [this] { addFeedback(); });
     connect(removeFeedback_, &QToolButton::clicked, this, [this] { removeFeedback(); });
     connect(feedback_, &QTableWidget::itemChanged, this, &EquilibrationEditor::feedbackChanged);
+    connect(tabs_, &QTabWidget::currentChanged, this, [this] {
+        removeFeedback_->setEnabled(!feedbackRows_.empty() && tabs_->currentWidget() == feedback_);
+    });
 
     connect(equilibrate_, &QPushButton::clicked, this, &EquilibrationEditor::equilibrateRequested);
     connect(type_, &QComboBox::activated, this, &EquilibrationEditor::typeChosen);
@@ -257,7 +260,8 @@ void EquilibrationEditor::refreshFeedback() {
     if (current.isValid() && current.row() < rows)
         feedback_->setCurrentCell(current.row(), current.column(), QItemSelectionModel::NoUpdate);
     updating_ = false;
-    removeFeedback_->setEnabled(rows > 0);
+    // (Remove on the Neurons page would read as removing neurons.)
+    removeFeedback_->setEnabled(rows > 0 && tabs_->currentWidget() == feedback_);
     tabs_->setTabText(1, rows > 0 ? tr("Feedback (%1)").arg(rows) : tr("Feedback"));
 }
 

@@ -314,7 +314,9 @@ private slots:
         QTableWidget* t = e->feedbackTable();
         QCOMPARE(t->rowCount(), 12);  // six neurons, two synapses each
         QCOMPARE(e->tabs()->tabText(1), QStringLiteral("Feedback (12)"));
+        QVERIFY(!e->removeFeedbackButton()->isEnabled());  // on the Neurons page
         e->tabs()->setCurrentWidget(t);
+        QVERIFY(e->removeFeedbackButton()->isEnabled());
         const int row = e->findFeedback("NeuronLink2B", 1);
         QVERIFY(row >= 0);
         QCOMPARE(t->item(row, EquilibrationEditor::FeedbackNeuronColumn)->text(),
