@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "ModelSession.h"
+#include "sinew/dynamics/ResponseSummary.h"
 #include "sinew/dynamics/RunSummary.h"
 
 namespace sinew::gui {
@@ -18,15 +19,20 @@ namespace {
 std::vector<double> toVector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
 // What `sinew simulate FILE` prints for a run, for the log window (with the reason first
-// when it did not complete).
+// when it did not complete, and the response to the perturbations after it, when the model
+// has any).
 QString runSummary(const QString& file, const dynamics::SimulationResult& result,
                    const dynamics::SimulationSettings& settings, const dynamics::Simulation& sim) {
     QString text;
     if (result.status != dynamics::RunStatus::Completed && !result.message.empty())
         text = file + ": " + (result.status == dynamics::RunStatus::Failed ? "error: " : "") +
                QString::fromStdString(result.message) + "\n";
-    return text + QString::fromStdString(
-                      dynamics::formatRunSummary(file.toStdString(), result, settings, sim));
+    text += QString::fromStdString(
+        dynamics::formatRunSummary(file.toStdString(), result, settings, sim));
+    if (!sim.model().perturbations.empty() && !result.samples.empty())
+        text += "\n" + QString::fromStdString(dynamics::formatResponseSummary(
+                           dynamics::summarizeResponse(sim, result.samples)));
+    return text;
 }
 
 }  // namespace

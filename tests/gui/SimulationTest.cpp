@@ -4,6 +4,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QRegularExpression>
 #include <QSignalSpy>
 #include <QStatusBar>
 #include <QTest>
@@ -127,6 +128,30 @@ private slots:
         w->action("Undo")->trigger();  // the integrator
         QCOMPARE(box->currentText(), QStringLiteral("RungeKuttaMerson"));
         QCOMPARE(w->session()->model()->parameters.integrator, std::string("RungeKuttaMerson"));
+    }
+
+    void perturbedRunLogsTheResponse() {
+        // The push model: the log ends a run with the response summary `sinew simulate`
+        // prints; the tutorial model, without perturbations, has none.
+        TestWindow w = openWindow(QStringLiteral(SINEW_MODELS) + "/three_link_pendulum_push.nmcb");
+        w->action("RealTime")->setChecked(false);
+        w->durationBox()->setValue(0.8);
+        w->log()->clear();
+        w->action("Run")->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(w->simulation()->state(), SimulationController::State::Finished,
+                                  60000);
+        const QString log = w->log()->text();
+        QVERIFY2(log.contains(QStringLiteral("response to perturbations")), qPrintable(log));
+        QVERIFY2(log.contains(QRegularExpression(QStringLiteral("link3rz  peak +[0-9.]+ deg at"))),
+                 qPrintable(log));
+        TestWindow plain = openWindow();
+        plain->action("RealTime")->setChecked(false);
+        plain->durationBox()->setValue(0.05);
+        plain->log()->clear();
+        plain->action("Run")->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(plain->simulation()->state(),
+                                  SimulationController::State::Finished, 60000);
+        QVERIFY(!plain->log()->text().contains(QStringLiteral("response to perturbations")));
     }
 
     void editStopsARun() {
