@@ -43,6 +43,7 @@ void findShapes(StabilityReport& r, const LinearDelaySystem& sys, Eigen::Index n
         Eigen::EigenSolver<Eigen::MatrixXd> es(sys.A0, true);
         if (es.info() != Eigen::Success) return;
         const Eigen::VectorXcd values = es.eigenvalues();
+        const Eigen::MatrixXcd vectors = es.eigenvectors();  // built on each call: once
         std::vector<bool> taken(static_cast<size_t>(dim), false);
         for (Mode& m : r.modes) {
             const std::complex<double> want(m.re, m.im);
@@ -53,7 +54,7 @@ void findShapes(StabilityReport& r, const LinearDelaySystem& sys, Eigen::Index n
                     best = i;
             if (best < 0) break;
             taken[best] = true;
-            m.shape = normalizedShape(es.eigenvectors().col(best), n);
+            m.shape = normalizedShape(vectors.col(best), n);
         }
         return;
     }
