@@ -192,8 +192,7 @@ DelayEigenResult rightmostEigenvalues(const LinearDelaySystem& sys, const DelayE
     int N = 16;
     previous = rootsAt(sys, N, o, residual);
     r.converged = false;
-    // Keep the eigenvalue problem below ~2500 unknowns (seconds on one core).
-    while (2 * N <= o.maximumNodes && d * (2 * N + 1) <= 2500) {
+    while (2 * N <= o.maximumNodes && d * (2 * N + 1) <= o.maximumUnknowns) {
         N *= 2;
         double res = 0;
         std::vector<Complex> next = rootsAt(sys, N, o, res);
@@ -214,8 +213,10 @@ DelayEigenResult rightmostEigenvalues(const LinearDelaySystem& sys, const DelayE
          "Vermiglio), N = "
       << N << " nodes, each root refined by Newton; "
       << (r.converged ? "agrees with N = " + std::to_string(N / 2) + " to 1e-8"
-                      : "NOT converged: N = " + std::to_string(N / 2) + " and " +
-                            std::to_string(N) + " disagree")
+          : N == 16   ? "NOT converged: only N = 16 fits the cap of " +
+                          std::to_string(o.maximumUnknowns) + " unknowns"
+                    : "NOT converged: N = " + std::to_string(N / 2) + " and " + std::to_string(N) +
+                          " disagree")
       << "; max relative residual " << residual;
     r.method = m.str();
     return r;

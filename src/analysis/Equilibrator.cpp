@@ -225,82 +225,12 @@ QuadraticProgram buildEquilibrationProblem(const dynamics::Simulation& sim,
 
 namespace {
 
-EquilibrationResult solveAndApply(dynamics::Simulation& sim, const EquilibrationOptions& options) {
-    const auto t0 = std::chrono::steady_clock::now();
-    EquilibrationResult result;
-    auto done = [&]() -> EquilibrationResult {
-        result.seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        return result;
-    };
-    QuadraticProgram torque;
-    const QuadraticProgram qp = buildProblems(sim, options, result, &torque);
-    if (result.status != EquilibrationStatus::Failed) return done();  // could not be posed
+// Every motor neuron's synapse so that its muscle makes exactly result.muscles[i].x, then
+// (polish) Newton steps on Simbody's accelerations; fills what follows from the forces.
+// Without apply, only what the synapses would be.
+void setNeuronsForForces(dynamics::Simulation& sim, const QuadraticProgram& qp,
+                         EquilibrationResult& result, bool apply, bool polish) {
     const int nm = qp.variables();
-
-    const QpSolution sol = solveQuadraticProgram(torque, options.qp);
-    result.iterations = sol.iterations;
-    result.polished = sol.polished;
-    result.ipoptStatus = sol.ipoptStatus;
-    if (sol.x.size() == nm)
-        for (int i = 0; i < nm; ++i) result.muscles[i].x = sol.x[i];
-    result.f = sol.x.size() == nm ? qp.objective(sol.x) : 0.0;
-    // The residual in the log's units (accelerations).
-    result.residual = sol.x.size() == nm ? Eigen::VectorXd(qp.Aeq * sol.x - qp.beq) : Eigen::VectorXd(-qp.beq);
-    result.maxResidual = maxAbs(result.residual);
-
-    if (sol.status != QpStatus::Solved) {
-        std::set<int> rows(sol.unbalancedRows.begin(), sol.unbalancedRows.end());
-        rows.insert(sol.unreachableRows.begin(), sol.unreachableRows.end());
-        for (int r : rows) result.unbalancedDofs.push_back(result.dofs[r]);
-        if (sol.status == QpStatus::Infeasible) {
-            result.status = EquilibrationStatus::Infeasible;
-            // The same story as the log's table: the torque (generalised force) the muscles
-            // lack where they lack it, and the accelerations that leaves at every DOF (the
-            // AEQ*X-BEQ row, coupled through the mass matrix), each with its unit.
-            const std::vector<int> free = sim.unlockedDofs();
-            auto rounded = [](double v) {
-                return std::abs(v) < 5e-6 ? 0.0 : v;
-            };  // as printed: no -0.00000
-            auto rotation = [&](int row) {
-                return row < static_cast<int>(free.size()) && sim.isRotation(free[row]);
-            };
-            std::ostringstream msg;
-            msg << std::fixed << std::setprecision(5);
-            msg << "Infeasible: the muscles cannot hold this posture within their EqBounds.";
-            if (!result.unbalancedDofs.empty()) {
-                msg << (result.unbalancedDofs.size() == 1 ? " This DOF cannot"
-                                                          : " These DOFs cannot")
-                    << " be balanced:";
-                for (size_t k = 0; k < rows.size(); ++k) {
-                    const int row = *std::next(rows.begin(), static_cast<long>(k));
-                    msg << (k ? ", " : " ") << result.dofs[row];
-                    if (sol.closestResidual.size() > row)
-                        msg << " (short by " << std::abs(sol.closestResidual[row])
-                            << (rotation(row) ? " N m of torque" : " N of force") << ")";
-                }
-                msg << ".";
-            }
-            if (result.residual.size() == static_cast<Eigen::Index>(result.dofs.size())) {
-                msg << " At the closest the muscles come, the accelerations left (the log's "
-                       "AEQ*X-BEQ row) are";
-                for (size_t row = 0; row < result.dofs.size(); ++row)
-                    msg << (row ? ", " : " ") << result.dofs[row] << " "
-                        << rounded(result.residual[static_cast<Eigen::Index>(row)])
-                        << (rotation(static_cast<int>(row)) ? " rad/s^2" : " m/s^2");
-                msg << ".";
-            }
-            msg << " Nothing was changed.";
-            result.message = msg.str();
-        } else {
-            result.status = sol.status == QpStatus::Invalid ? EquilibrationStatus::InvalidProblem
-                                                            : EquilibrationStatus::Failed;
-            result.message = "Equilibration failed: " + sol.message + ". Nothing was changed.";
-        }
-        return done();
-    }
-
-    // Every motor neuron's synapse so that its muscle makes exactly x_i.
     const model::Model& m = sim.model();
     std::vector<double> neuronValue(m.neurons.size(), kNaN);
     auto computeActivations = [&](bool warn) {
@@ -358,7 +288,7 @@ EquilibrationResult solveAndApply(dynamics::Simulation& sim, const Equilibration
         }
     };
     computeActivations(true);
-    if (!options.apply) {  // what the synapses would be, the feedback evaluated as it is now
+    if (!apply) {  // what the synapses would be, the feedback evaluated as it is now
         const Eigen::VectorXd fb = sim.neuronFeedback();
         for (auto& e : result.muscles)
             if (e.neuronIndex >= 0) {
@@ -366,16 +296,14 @@ EquilibrationResult solveAndApply(dynamics::Simulation& sim, const Equilibration
                 e.synapse = e.activation - e.feedback;
             }
     }
-    result.status = EquilibrationStatus::Solved;
-    result.message = "Solved: the muscles balance every unlocked degree of freedom.";
-    if (options.apply) {
+    if (apply) {
         setSynapses();
         // Newton refinement on Simbody's own accelerations (exact to rounding, where Aeq
         // comes from a dense factorisation of M): correct the free forces by the
         // minimum-norm step that cancels what is left, while it helps.
         const std::vector<int> unlocked = sim.unlockedDofs();
         double amax = maxUnlockedAcceleration(sim);
-        for (int pass = 0; pass < 3 && amax > 0; ++pass) {
+        for (int pass = 0; polish && pass < 3 && amax > 0; ++pass) {
             std::vector<int> freeVars;
             for (int i = 0; i < nm; ++i) {
                 const auto& e = result.muscles[i];
@@ -431,6 +359,87 @@ EquilibrationResult solveAndApply(dynamics::Simulation& sim, const Equilibration
             result.warnings.push_back(w.str());
         }
     }
+}
+
+EquilibrationResult solveAndApply(dynamics::Simulation& sim, const EquilibrationOptions& options) {
+    const auto t0 = std::chrono::steady_clock::now();
+    EquilibrationResult result;
+    auto done = [&]() -> EquilibrationResult {
+        result.seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        return result;
+    };
+    QuadraticProgram torque;
+    const QuadraticProgram qp = buildProblems(sim, options, result, &torque);
+    if (result.status != EquilibrationStatus::Failed) return done();  // could not be posed
+    const int nm = qp.variables();
+
+    const QpSolution sol = solveQuadraticProgram(torque, options.qp);
+    result.iterations = sol.iterations;
+    result.polished = sol.polished;
+    result.ipoptStatus = sol.ipoptStatus;
+    if (sol.x.size() == nm)
+        for (int i = 0; i < nm; ++i) result.muscles[i].x = sol.x[i];
+    result.f = sol.x.size() == nm ? qp.objective(sol.x) : 0.0;
+    // The residual in the log's units (accelerations).
+    result.residual =
+        sol.x.size() == nm ? Eigen::VectorXd(qp.Aeq * sol.x - qp.beq) : Eigen::VectorXd(-qp.beq);
+    result.maxResidual = maxAbs(result.residual);
+
+    if (sol.status != QpStatus::Solved) {
+        std::set<int> rows(sol.unbalancedRows.begin(), sol.unbalancedRows.end());
+        rows.insert(sol.unreachableRows.begin(), sol.unreachableRows.end());
+        for (int r : rows) result.unbalancedDofs.push_back(result.dofs[r]);
+        if (sol.status == QpStatus::Infeasible) {
+            result.status = EquilibrationStatus::Infeasible;
+            // The same story as the log's table: the torque (generalised force) the muscles
+            // lack where they lack it, and the accelerations that leaves at every DOF (the
+            // AEQ*X-BEQ row, coupled through the mass matrix), each with its unit.
+            const std::vector<int> free = sim.unlockedDofs();
+            auto rounded = [](double v) {
+                return std::abs(v) < 5e-6 ? 0.0 : v;
+            };  // as printed: no -0.00000
+            auto rotation = [&](int row) {
+                return row < static_cast<int>(free.size()) && sim.isRotation(free[row]);
+            };
+            std::ostringstream msg;
+            msg << std::fixed << std::setprecision(5);
+            msg << "Infeasible: the muscles cannot hold this posture within their EqBounds.";
+            if (!result.unbalancedDofs.empty()) {
+                msg << (result.unbalancedDofs.size() == 1 ? " This DOF cannot"
+                                                          : " These DOFs cannot")
+                    << " be balanced:";
+                for (size_t k = 0; k < rows.size(); ++k) {
+                    const int row = *std::next(rows.begin(), static_cast<long>(k));
+                    msg << (k ? ", " : " ") << result.dofs[row];
+                    if (sol.closestResidual.size() > row)
+                        msg << " (short by " << std::abs(sol.closestResidual[row])
+                            << (rotation(row) ? " N m of torque" : " N of force") << ")";
+                }
+                msg << ".";
+            }
+            if (result.residual.size() == static_cast<Eigen::Index>(result.dofs.size())) {
+                msg << " At the closest the muscles come, the accelerations left (the log's "
+                       "AEQ*X-BEQ row) are";
+                for (size_t row = 0; row < result.dofs.size(); ++row)
+                    msg << (row ? ", " : " ") << result.dofs[row] << " "
+                        << rounded(result.residual[static_cast<Eigen::Index>(row)])
+                        << (rotation(static_cast<int>(row)) ? " rad/s^2" : " m/s^2");
+                msg << ".";
+            }
+            msg << " Nothing was changed.";
+            result.message = msg.str();
+        } else {
+            result.status = sol.status == QpStatus::Invalid ? EquilibrationStatus::InvalidProblem
+                                                            : EquilibrationStatus::Failed;
+            result.message = "Equilibration failed: " + sol.message + ". Nothing was changed.";
+        }
+        return done();
+    }
+
+    result.status = EquilibrationStatus::Solved;
+    result.message = "Solved: the muscles balance every unlocked degree of freedom.";
+    setNeuronsForForces(sim, qp, result, options.apply, true);
     return done();
 }
 
@@ -464,6 +473,28 @@ EquilibrationResult equilibrate(dynamics::Simulation& sim, const EquilibrationOp
             std::string("Equilibration failed: ") + e.what() + ". Nothing was changed.";
         return result;
     }
+}
+
+EquilibrationResult applyMuscleForces(dynamics::Simulation& sim, const QuadraticProgram& problem,
+                                      const EquilibrationResult& posed, const Eigen::VectorXd& x,
+                                      bool polish) {
+    EquilibrationResult result = posed;
+    if (x.size() != problem.variables() ||
+        result.muscles.size() != static_cast<std::size_t>(problem.variables())) {
+        result.status = EquilibrationStatus::InvalidProblem;
+        result.message = "The pattern has " + std::to_string(x.size()) + " forces for " +
+                         std::to_string(problem.variables()) + " muscles. Nothing was changed.";
+        return result;
+    }
+    for (int i = 0; i < problem.variables(); ++i)
+        result.muscles[static_cast<std::size_t>(i)].x = x[i];
+    result.status = EquilibrationStatus::Solved;
+    result.message = "Applied: the muscles make the given pattern.";
+    const bool was = sim.perturbationShapesActive();
+    sim.setPerturbationShapesActive(false);  // the loads F6 balances
+    setNeuronsForForces(sim, problem, result, true, polish);
+    sim.setPerturbationShapesActive(was);
+    return result;
 }
 
 bool writeEquilibrium(const EquilibrationResult& result, io::Document& doc) {

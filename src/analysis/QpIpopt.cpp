@@ -167,16 +167,17 @@ const char* ipoptStatusName(Ipopt::ApplicationReturnStatus s) {
 
 }  // namespace
 
+std::mutex& ipoptMutex() {
+    static std::mutex m;
+    return m;
+}
+
 // One Ipopt solve of qp restricted to `rows`. No console journal at all: Ipopt writes
 // nothing to stdout.
 IpoptRun runIpopt(const QuadraticProgram& qp, const std::vector<int>& rows,
                   const Eigen::VectorXd& start, double tol, int maxIter, bool mehrotra,
                   const std::vector<std::pair<std::string, std::string>>& extra) {
-    // One Ipopt solve at a time in the process: MUMPS, Ipopt's linear solver, is not
-    // thread-safe (Ipopt 3.14 serialises its calls the same way; Debian's 3.11 does not),
-    // and threads do solve concurrently (the atlas's workers, Python threads without the GIL).
-    static std::mutex ipoptMutex;
-    const std::lock_guard<std::mutex> lock(ipoptMutex);
+    const std::lock_guard<std::mutex> lock(ipoptMutex());
     IpoptRun run;
     Ipopt::SmartPtr<QpTnlp> tnlp = new QpTnlp(qp, rows, start);
     // One application per thread and algorithm, kept: creating one registers every Ipopt

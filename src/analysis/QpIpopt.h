@@ -3,6 +3,7 @@
 // MUMPS): one solve of the problem restricted to a linearly independent subset of its
 // equality rows. Ipopt's own types stay in QpIpopt.cpp.
 #include <Eigen/Core>
+#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,6 +19,11 @@ struct IpoptRun {
     bool finalized = false;
     Eigen::VectorXd x, zL, zU, lambda;  // lambda in our convention, all rows of Aeq
 };
+
+// Held during every Ipopt solve in the process: MUMPS, Ipopt's linear solver, is not
+// thread-safe (Ipopt 3.14 serialises its calls the same way; Debian's 3.11 does not), and
+// threads do solve concurrently (the atlas's workers, Python threads without the GIL).
+std::mutex& ipoptMutex();
 
 // One Ipopt solve of qp restricted to `rows`, from `start`, to tolerance `tol`, with
 // Mehrotra's predictor-corrector or the default globalised method, and `extra` options

@@ -197,3 +197,61 @@ TEST_F(Cli, AtlasWritesTheTableThePictureAndStopsOnCtrlC) {
     EXPECT_GE(bigRows, 0);
     EXPECT_LT(bigRows, 10000);
 }
+
+TEST_F(Cli, PatternsWritesTheTableAppliesTheMostStableAndRefusesNonsense) {
+    const std::string csv = (dir_ / "patterns.csv").string();
+    const std::string saved = (dir_ / "most-stable.nmcb").string();
+    const CliResult r =
+        runSinew("patterns " + shippedMuscleModel() + kAt20 +
+                     " --samples 50 --seed 7 --threads 2 -o " + csv + " --apply -o " + saved,
+                 Stderr::Discard);
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    EXPECT_NE(r.out.find("50 of 50 sampled"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("a polytope of dimension 7"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("F6's pattern (MinimumActivation): max Re(lambda) = 4.105"),
+              std::string::npos)
+        << r.out;
+    std::ifstream f(csv);
+    std::string header, line;
+    std::getline(f, header);
+    EXPECT_EQ(header.rfind("pattern,kind,max_real_part,unstable_modes,max_acceleration,"
+                           "MuscleLink1A_force,",
+                           0),
+              0u)
+        << header;
+    int samples = 0;
+    while (std::getline(f, line))
+        if (line.find(",sample,") != std::string::npos) ++samples;
+    EXPECT_EQ(samples, 50);
+
+    // The saved model holds the chosen pattern: F6 is not run on it, but its stability at
+    // that state is the study's chosen pattern's.
+    const CliResult json = runSinew(
+        "patterns " + shippedMuscleModel() + kAt20 + " --samples 50 --seed 7 --threads 1 --json",
+        Stderr::Discard);
+    ASSERT_EQ(json.exitCode, 0) << json.out;
+    const auto j = nlohmann::json::parse(json.out);
+    EXPECT_EQ(j["computed"], 50);
+    EXPECT_EQ(j["dimension"], 7);
+    ASSERT_TRUE(j["refinement"]["attempted"].get<bool>());
+    const double chosen = j["refinement"]["improved"].get<bool>()
+                              ? j["refinement"]["pattern"]["max_real_part"].get<double>()
+                              : j["most_stable"]["max_real_part"].get<double>();
+    EXPECT_LE(chosen, j["f6"]["max_real_part"].get<double>());
+    const CliResult stability = runSinew("stability " + saved + " --json", Stderr::Discard);
+    ASSERT_EQ(stability.exitCode, 0) << stability.out;
+    const auto s = nlohmann::json::parse(stability.out);
+    double rightmost = -1e300;
+    for (const auto& mode : s["modes"]) rightmost = std::max(rightmost, mode["re"].get<double>());
+    EXPECT_NEAR(rightmost, chosen, 1e-6 * (1 + std::abs(chosen)));
+    EXPECT_LT(s["max_acceleration"].get<double>(), 1e-6);
+
+    // Usage errors: exit 2 with the reason; nothing written.
+    for (const char* args : {" --samples 0", " -o x.txt", " -o m.nmcb", " --apply",
+                             " -o a.csv -o b.json", " --type Nonsense"}) {
+        const CliResult bad = runSinew("patterns " + shippedMuscleModel() + args);
+        EXPECT_EQ(bad.exitCode, 2) << args << "\n" << bad.out;
+        EXPECT_FALSE(bad.out.empty()) << args;  // the reason (CLI11's words for ranges)
+    }
+    EXPECT_FALSE(fs::exists("m.nmcb"));
+}

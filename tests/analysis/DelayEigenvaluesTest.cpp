@@ -121,6 +121,21 @@ TEST(DelayEigenvalues, ScalarEquationMatchesLambertWBranches) {
                 worst, worstResidual);
 }
 
+// The cap on the eigenproblem's size stops the doubling of N, and the report says the
+// discretisation did not converge rather than pretending it did.
+TEST(DelayEigenvalues, TheUnknownsCapStopsRefinementAndSaysSo) {
+    const LinearDelaySystem sys = scalar(0.5, -1, 0.8);
+    DelayEigenOptions tiny;
+    tiny.maximumUnknowns = 20;  // d = 1: N = 16 (17 unknowns) is allowed, 32 is not
+    const DelayEigenResult t = rightmostEigenvalues(sys, tiny);
+    EXPECT_EQ(t.nodes, 16);
+    EXPECT_FALSE(t.converged);
+    EXPECT_NE(t.method.find("NOT converged: only N = 16 fits"), std::string::npos) << t.method;
+    DelayEigenOptions some;
+    some.maximumUnknowns = 40;  // N = 32 allowed, 64 not
+    EXPECT_LE(rightmostEigenvalues(sys, some).nodes, 32);
+}
+
 TEST(DelayEigenvalues, WithoutDelayTheyAreTheMatrixEigenvalues) {
     LinearDelaySystem sys;
     sys.A0 = Eigen::MatrixXd::Zero(2, 2);

@@ -1,7 +1,10 @@
 #include "Common.h"
 
 #include <nlohmann/json.hpp>
+#include <cmath>
+#include <csignal>
 #include <ostream>
+#include <sstream>
 
 #include "sinew/dynamics/MakeSimulation.h"
 #include "sinew/model/DofSetting.h"
@@ -54,6 +57,33 @@ std::unique_ptr<dynamics::Simulation> simulationForCommand(const model::Model& m
     auto sim = dynamics::makeSimulation(model, diagnostics);
     err << diagnostics.format();
     return sim;
+}
+
+namespace {
+std::atomic<bool> interrupted{false};
+extern "C" void onInterrupt(int) { interrupted.store(true); }
+}  // namespace
+
+InterruptGuard::InterruptGuard() {
+    interrupted.store(false);
+    previous_ = std::signal(SIGINT, onInterrupt);
+}
+InterruptGuard::~InterruptGuard() { std::signal(SIGINT, previous_); }
+const std::atomic<bool>& InterruptGuard::flag() const { return interrupted; }
+
+std::string csvField(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+}
+
+std::string numberField(double v) {
+    if (!std::isfinite(v)) return "";
+    std::ostringstream s;
+    s.precision(10);
+    s << v;
+    return s.str();
 }
 
 std::string jsonText(const nlohmann::json& j) {

@@ -7,7 +7,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <limits>
@@ -34,9 +33,6 @@ struct AtlasCommandOptions {
     bool json = false, progress = false, noProgress = false;
 };
 
-std::atomic<bool> interrupted{false};
-extern "C" void onInterrupt(int) { interrupted.store(true); }
-
 // Rotations are shown in degrees, translations in the model's unit (m).
 struct AxisUnit {
     double scale = 1;
@@ -46,21 +42,6 @@ AxisUnit unitOf(const model::Model& m, const std::string& dof) {
     const auto ref = m.findDof(dof);
     if (ref && m.dof(*ref).type == model::DofType::Rotation) return {180 / std::numbers::pi, "deg"};
     return {};
-}
-
-std::string csvField(const std::string& s) {
-    if (s.find_first_of(",\"\n") == std::string::npos) return s;
-    std::string q = "\"";
-    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return q + "\"";
-}
-
-std::string number(double v) {
-    if (!std::isfinite(v)) return "";
-    std::ostringstream s;
-    s.precision(10);
-    s << v;
-    return s.str();
 }
 
 std::string joined(const std::vector<std::string>& names) {
@@ -79,13 +60,14 @@ std::string toCsv(const analysis::StabilityAtlas& a, const std::vector<AxisUnit>
     for (const auto& p : a.points) {
         if (!p.computed) continue;  // stopped early: the table holds what was finished
         for (std::size_t i = 0; i < p.posture.size(); ++i)
-            out << number(p.posture[i] * units[i].scale) << ",";
-        out << analysis::toString(p.status) << "," << (p.solved() ? number(p.f) : "") << ","
-            << number(p.maxRealPart) << "," << (p.solved() ? std::to_string(p.unstableModes) : "")
-            << "," << (p.solved() ? number(p.maxResidual) : "") << ","
+            out << numberField(p.posture[i] * units[i].scale) << ",";
+        out << analysis::toString(p.status) << "," << (p.solved() ? numberField(p.f) : "") << ","
+            << numberField(p.maxRealPart) << ","
+            << (p.solved() ? std::to_string(p.unstableModes) : "") << ","
+            << (p.solved() ? numberField(p.maxResidual) : "") << ","
             << csvField(joined(p.unbalancedDofs)) << "," << csvField(p.message);
         for (std::size_t m = 0; m < a.muscles.size(); ++m)
-            out << "," << (m < p.activations.size() ? number(p.activations[m]) : "");
+            out << "," << (m < p.activations.size() ? numberField(p.activations[m]) : "");
         out << "\n";
     }
     return out.str();
@@ -198,17 +180,17 @@ std::string summary(const analysis::StabilityAtlas& a, const std::vector<AxisUni
     }
     std::ostringstream s;
     s << "Stability atlas: " << a.computed << " of " << a.points.size() << " postures in "
-      << number(a.seconds) << " s on " << a.threads << " threads";
+      << numberField(a.seconds) << " s on " << a.threads << " threads";
     if (a.seconds > 0)
         s << " (" << static_cast<long long>(a.computed / a.seconds) << " per second)";
     s << "\n  equilibrated: " << solved << ", infeasible or failed: " << a.computed - solved
       << "\n  stable (no UNM or UOM): " << stable << "\n";
     if (best) {
-        s << "  max Re(lambda) from " << number(lo) << " to " << number(hi)
+        s << "  max Re(lambda) from " << numberField(lo) << " to " << numberField(hi)
           << " 1/s; most stable at";
         for (std::size_t i = 0; i < a.axes.size(); ++i)
-            s << " " << a.axes[i].dof << " = " << number(best->posture[i] * units[i].scale) << " "
-              << units[i].name;
+            s << " " << a.axes[i].dof << " = " << numberField(best->posture[i] * units[i].scale)
+              << " " << units[i].name;
         s << "\n";
     }
     if (a.stopped) s << "  stopped before the end: the table holds the postures finished\n";
@@ -254,7 +236,6 @@ int run(const AtlasCommandOptions& o) {
     auto lastShown = std::chrono::steady_clock::now() - std::chrono::seconds(1);
     bool shown = false;
     options.threads = o.threads;
-    options.stop = &interrupted;
     if (progress)
         options.progress = [&](std::size_t done, std::size_t total) {
             const auto now = std::chrono::steady_clock::now();
@@ -264,10 +245,12 @@ int run(const AtlasCommandOptions& o) {
             std::fprintf(stderr, "\ratlas: %zu of %zu postures (%3.0f%%)", done, total,
                          100.0 * done / total);
         };
-    interrupted.store(false);
-    auto previous = std::signal(SIGINT, onInterrupt);
-    const analysis::StabilityAtlas atlas = analysis::computeStabilityAtlas(model, axes, options);
-    std::signal(SIGINT, previous);
+    analysis::StabilityAtlas atlas;
+    {
+        const InterruptGuard ctrlC;  // Ctrl+C stops the workers; what is done is written
+        options.stop = &ctrlC.flag();
+        atlas = analysis::computeStabilityAtlas(model, axes, options);
+    }
     if (shown) std::fprintf(stderr, "\n");
     if (!atlas.error.empty()) {
         std::cerr << o.file << ": error: " << atlas.error << "\n";

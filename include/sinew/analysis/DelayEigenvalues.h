@@ -36,6 +36,9 @@ struct DelayEigenOptions {
     // A root is accepted when the relative residual of Delta(lambda) is below this.
     double residualTolerance = 1e-10;
     int maximumNodes = 512;
+    // N stops doubling before the discretisation's eigenproblem, d (N + 1) unknowns, would
+    // exceed this: 2500 is seconds on one core.
+    int maximumUnknowns = 2500;
 };
 
 struct DelayEigenResult {

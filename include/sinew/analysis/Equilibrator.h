@@ -107,6 +107,17 @@ QuadraticProgram buildEquilibrationProblem(const dynamics::Simulation& sim,
 // On any other status sim is left exactly as it was.
 EquilibrationResult equilibrate(dynamics::Simulation& sim, const EquilibrationOptions& options = {});
 
+// Sets every motor neuron's synapse so that its muscle makes the force x_i, as equilibrate()
+// does with its own solution, then (polish) Newton steps on Simbody's accelerations cancel
+// what rounding left, moving only forces inside their bounds. problem and posed come from
+// buildEquilibrationProblem at sim's current state; x is a point of that problem's
+// polytope (Aeq x = beq, LB <= x <= UB). The perturbations' shapes are off meanwhile, as in
+// equilibrate(). Returns posed completed as a solved equilibration's result: forces,
+// activations, synapses, f, residual, states after.
+EquilibrationResult applyMuscleForces(dynamics::Simulation& sim, const QuadraticProgram& problem,
+                                      const EquilibrationResult& posed, const Eigen::VectorXd& x,
+                                      bool polish = true);
+
 // Writes a solved result's synapses into the Document (model::setNeuronSynapse), so a
 // save keeps them. Returns false (and writes nothing) unless result.solved().
 bool writeEquilibrium(const EquilibrationResult& result, io::Document& doc);

@@ -45,12 +45,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const auto sim = dynamics::makeSimulation(*compiled.model, diagnostics);
     if (!sim) return 0;
     const analysis::EquilibrationResult eq = analysis::equilibrate(*sim);
-    // The delay equation's discretisation capped at 64 nodes: an input then costs seconds
-    // under the sanitizers. A 150 ms delay needs 128 nodes, an eigenproblem of 774 unknowns:
-    // 1.6 s in a release build, over the 120 s hang limit here. The unit tests cover the
-    // finer discretisations.
+    // The delay equation's discretisation capped at 64 nodes and 600 unknowns: an input then
+    // costs seconds under the sanitizers. A 150 ms delay needs 128 nodes, an eigenproblem of
+    // 774 unknowns: 1.6 s in a release build, over the 120 s hang limit here; and a mutated
+    // model with many states reached 2500 unknowns at 64 nodes (121 s). The unit tests cover
+    // the finer discretisations.
     analysis::StabilityOptions stability;
     stability.delay.maximumNodes = 64;
+    stability.delay.maximumUnknowns = 600;
     if (eq.solved()) analysis::analyzeStability(*sim, stability);
     // A short run: a few samples, and few steps per sample, so a stiff model stops quickly.
     dynamics::SimulationSettings settings = dynamics::settingsFrom(compiled.model->parameters);
