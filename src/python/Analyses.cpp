@@ -46,14 +46,6 @@ py::array_t<double> array(const Eigen::MatrixXd& m) {
     return a;
 }
 
-template <class T, class F>
-py::array_t<T> column(size_t n, F value) {
-    py::array_t<T> a(static_cast<py::ssize_t>(n));
-    T* out = a.mutable_data();
-    for (size_t i = 0; i < n; ++i) out[i] = value(i);
-    return a;
-}
-
 std::string text(double v) {
     std::ostringstream s;
     s.precision(17);

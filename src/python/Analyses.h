@@ -16,6 +16,15 @@ namespace sinew::python {
 
 namespace py = pybind11;
 
+// A 1-D numpy array of n values, value(i) each: a table's column.
+template <class T, class F>
+py::array_t<T> column(size_t n, F value) {
+    py::array_t<T> a(static_cast<py::ssize_t>(n));
+    T* out = a.mutable_data();
+    for (size_t i = 0; i < n; ++i) out[i] = value(i);
+    return a;
+}
+
 py::dict inspect(ModelObject& m);
 
 struct SimulateArgs {

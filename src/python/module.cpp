@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "Analyses.h"
+#include "Studies.h"
 #include "ModelObject.h"
 #include "sinew/Version.h"
 #include "sinew/analysis/Equilibrator.h"
@@ -496,6 +497,64 @@ Returns a dict:
   max_growth_rate, at_equilibrium, max_acceleration, tolerance, warnings
 The modes are a stability verdict only at an equilibrium (equilibrate() first); away from
 one, warnings says so.)");
+    model.def(
+        "patterns",
+        [](ModelObject& o, int samples, std::uint64_t seed, int threads, bool refine, bool apply,
+           std::optional<std::string> type, std::optional<int> burnIn,
+           std::optional<int> thinning) {
+            return sinew::python::patterns(
+                o, {samples, seed, threads, refine, apply, type, burnIn, thinning});
+        },
+        py::arg("samples") = 1000, py::kw_only(), py::arg("seed") = 1, py::arg("threads") = 0,
+        py::arg("refine") = true, py::arg("apply") = false, py::arg("type") = py::none(),
+        py::arg("burn_in") = py::none(), py::arg("thinning") = py::none(),
+        R"(The activation-pattern study at the current posture, as `sinew patterns` runs it.
+
+Samples `samples` muscle-force patterns uniformly (hit-and-run from F6's solution, `seed`)
+from those that hold the posture within the EqBounds, analyses the stability of each, and
+refines the most stable one by Ipopt on the smoothed spectral abscissa (refine=False skips
+it). apply=True sets the neurons to the chosen pattern (the refined one when it helped).
+type: the equilibration type of the F6 that starts the sampler. threads: 0 is one per core;
+the result is the same whatever the number. Ctrl+C stops it (KeyboardInterrupt).
+
+Returns a dict, keyed as `sinew patterns --json`:
+  muscles, dofs, dimension (of the polytope), seed, samples, computed, stopped, threads,
+  seconds, equilibration_type
+  forces, activations       samples x muscles (N; neuron outputs)
+  max_real_part, unstable_modes, stable, max_acceleration      one per sample
+  stable_count, stable_fraction, quantiles ({q: max_real_part quantile})
+  f6                        F6's own pattern: forces, activations, max_real_part, ...
+  most_stable               the index of the most stable sample (None when none)
+  refinement                attempted, improved, iterations, status, message,
+                            smooth_before, smooth_after, smoothing_time, pattern
+  applied                   whether the model's synapses were set
+Raises RuntimeError when F6 finds no pattern that holds the posture.)");
+    model.def(
+        "atlas",
+        [](ModelObject& o, const py::dict& sweeps, std::optional<std::string> type, int threads) {
+            std::vector<sinew::python::AtlasSweep> list;
+            for (const auto& [name, range] : sweeps) {
+                const auto t = range.cast<std::tuple<double, double, int>>();
+                list.push_back({py::str(name).cast<std::string>(), std::get<0>(t), std::get<1>(t),
+                                std::get<2>(t)});
+            }
+            return sinew::python::atlas(o, list, type, threads);
+        },
+        py::arg("sweeps"), py::kw_only(), py::arg("type") = py::none(), py::arg("threads") = 0,
+        R"(The stability atlas from the current state, as `sinew atlas` computes it.
+
+sweeps: {dof: (from, to, count)} in radians for rotations (numpy.radians), metres for
+translations; the first DOF varies slowest. F6 and the stability analysis at every posture
+of the grid, the other DOFs as they are now, on worker threads (threads: 0 is one per core;
+the same result whatever the number). Ctrl+C stops it (KeyboardInterrupt).
+
+Returns a dict of arrays shaped like the grid (count1 x count2 x ...):
+  axes                  [{dof, values}] per swept DOF
+  solved, status        F6's outcome per posture ('solved', 'infeasible', ...)
+  f, max_real_part      NaN where not solved
+  unstable_modes        -1 where not solved
+  activations           grid x muscles
+  muscles, computed, stopped, threads, seconds)");
     model.def(
         "render",
         [](ModelObject& o, int width, int height, const std::string& view, const py::dict& prefs,
