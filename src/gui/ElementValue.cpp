@@ -1,5 +1,7 @@
 #include "ElementValue.h"
 
+#include <QObject>
+
 #include "sinew/io/Document.h"
 #include "sinew/model/Vocabulary.h"
 
@@ -31,14 +33,49 @@ QString attributesText(const tinyxml2::XMLElement* e) {
     return parts.join(' ');
 }
 
+QString shapeType(const tinyxml2::XMLElement* e) {
+    const char* type = io::attribute(e, "Type");
+    if (!type) type = io::attribute(e, "Parent");  // the original's spelling
+    return type ? QString::fromUtf8(type) : QString();
+}
+
+QString perturbationSummary(const tinyxml2::XMLElement* e) {
+    const QString type = QString::fromUtf8(io::attribute(e, "Type") ? io::attribute(e, "Type") : "");
+    QString where;
+    if (type.compare(QLatin1String("Motion"), Qt::CaseInsensitive) == 0) {
+        if (const auto* dof = io::firstChild(e, "DegreeOfFreedom"))
+            where = QObject::tr(" of %1").arg(simplifiedText(dof));
+    } else {
+        const auto* point = io::firstChild(e, "ApplicationPoint");
+        const char* body = point ? io::attribute(point, "Parent") : nullptr;
+        if (!body) body = io::attribute(e, "Parent");
+        if (body) where = QObject::tr(" on %1").arg(QString::fromUtf8(body));
+    }
+    QStringList shapes;
+    for (const auto* sp : io::children(e, "ShapeParameters")) shapes << shapeType(sp);
+    return QStringLiteral("%1%2: %3").arg(type, where, shapes.join(QStringLiteral(" + ")));
+}
+
 QString elementLabel(const tinyxml2::XMLElement* e) {
     const QString tag = QString::fromUtf8(e->Name());
+    if (isPerturbationShape(e))
+        return QStringLiteral("%1 [%2]").arg(tag, shapeType(e));
     const std::string name = io::nameOf(e);
     return name.empty() ? tag : QStringLiteral("%1 [%2]").arg(tag, QString::fromStdString(name));
 }
 
+bool isPerturbationShape(const tinyxml2::XMLElement* e) {
+    const auto* parent = e && e->Parent() ? e->Parent()->ToElement() : nullptr;
+    return parent && io::equalsIgnoreCase(e->Name(), "ShapeParameters") &&
+           io::equalsIgnoreCase(parent->Name(), "Perturbation");
+}
+
 ElementValue elementValue(const tinyxml2::XMLElement* e, const model::Model* model) {
     ElementValue v;
+    if (io::equalsIgnoreCase(e->Name(), "Perturbation")) {  // a summary, edited below it
+        v.text = perturbationSummary(e);
+        return v;
+    }
     v.text = simplifiedText(e);
     const auto* parent = e->Parent() ? e->Parent()->ToElement() : nullptr;
     const model::ElementSpec* spec = model::findElement(parent ? parent->Name() : "", e->Name());

@@ -29,7 +29,15 @@ QString simplifiedText(const tinyxml2::XMLElement* e);
 // model::setAttributesFromText reads back.
 QString attributesText(const tinyxml2::XMLElement* e);
 
-// The tag and, for a named element, its name: "RigidBody [link1]".
+// The tag and, for a named element, its name: "RigidBody [link1]"; a perturbation's shape
+// shows its type: "ShapeParameters [SquarePulse]".
 QString elementLabel(const tinyxml2::XMLElement* e);
+
+// <Perturbation><ShapeParameters>: its type (Type, or the original's Parent), "" when none.
+bool isPerturbationShape(const tinyxml2::XMLElement* e);
+QString shapeType(const tinyxml2::XMLElement* e);
+// What a Perturbation's row shows (its value column, not editable): "Force on link3:
+// SquarePulse", "Motion of base1tx: RampAndHold + SineWave".
+QString perturbationSummary(const tinyxml2::XMLElement* e);
 
 }  // namespace sinew::gui

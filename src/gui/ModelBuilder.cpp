@@ -12,9 +12,11 @@
 #include <limits>
 
 #include "ElementDialog.h"
+#include "ElementValue.h"
 #include "ModelSession.h"
 #include "ModelTreeDock.h"
 #include "ModelTreeModel.h"
+#include "ShapeRowsDialog.h"
 #include "ViewportWidget.h"
 #include "sinew/io/Document.h"
 #include "sinew/model/FeedbackPath.h"
@@ -43,6 +45,18 @@ QStringList bodyNames(const model::Model* m, bool ground) {
 }
 
 model::Vector3 vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+
+// A perturbation shape's place among its perturbation's shapes (0 for the first).
+int shapeIndex(const tinyxml2::XMLElement* shape) {
+    int k = 0;
+    for (const auto* s = shape->PreviousSiblingElement(); s; s = s->PreviousSiblingElement())
+        k += is(s, "ShapeParameters");
+    return k;
+}
+
+bool isShape(const tinyxml2::XMLElement* e) {
+    return is(e, "ShapeParameters") && e->Parent() && is(e->Parent()->ToElement(), "Perturbation");
+}
 
 // "base -0.03 0 0; link1 0 0.12 0": points, each a body and three numbers; none when the
 // text is not that.
@@ -92,6 +106,11 @@ ModelBuilder::ModelBuilder(ModelSession* session, ModelTreeDock* tree, ViewportW
                              "muscle's length, force or activation, a neuron's output, delay "
                              "seconds ago)"),
                           &ModelBuilder::addFeedbackSynapseDialog);
+    addPerturbation_ = action(
+        "AddPerturbation", tr("Pe&rturbation…"),
+        tr("A push or pull at a point of a body, a moment on a body, or the prescribed motion "
+           "of a locked DOF (a moving platform), following a shape of time"),
+        &ModelBuilder::addPerturbationDialog);
     delete_ = new QAction(tr("&Delete"), window);
     delete_->setObjectName(QStringLiteral("Delete"));
     delete_->setShortcut(QKeySequence::Delete);
@@ -100,8 +119,8 @@ ModelBuilder::ModelBuilder(ModelSession* session, ModelTreeDock* tree, ViewportW
     tree_->addAction(delete_);
     view_->addAction(delete_);
     delete_->setToolTip(
-        tr("Delete the body, DOF, muscle (with its motor neuron), path point, neuron or curve "
-           "selected in the model tree"));
+        tr("Delete the body, DOF, muscle (with its motor neuron), path point, neuron, curve, "
+           "perturbation or shape selected in the model tree"));
     connect(delete_, &QAction::triggered, this, &ModelBuilder::deleteSelected);
 
     connect(view_, &ViewportWidget::pointPlaced, this, &ModelBuilder::pointPlaced);
@@ -115,6 +134,9 @@ ModelBuilder::ModelBuilder(ModelSession* session, ModelTreeDock* tree, ViewportW
         updateActions();
     });
     connect(tree_, &ModelTreeDock::currentElementChanged, this, &ModelBuilder::updateActions);
+    connect(tree_, &ModelTreeDock::shapeRowsRequested, this, [this](const QModelIndex& index) {
+        editShapeRowsDialog(tree_->treeModel()->element(index));
+    });
     connect(tree_, &ModelTreeDock::contextMenuRequested, this,
             [this](const QModelIndex& index, const QPoint& at) {
                 QMenu* menu = contextMenu(index, tree_);
@@ -169,6 +191,56 @@ bool ModelBuilder::addFeedbackSynapse(const QString& neuron,
                  });
 }
 
+bool ModelBuilder::addPerturbation(const model::PerturbationSpec& perturbation) {
+    const QString path = QStringLiteral("NeuromechanicFile/Environment/Perturbations/Perturbation[%1]")
+                             .arg(QString::fromStdString(perturbation.name));
+    const bool ok = apply(tr("Add Perturbation %1").arg(QString::fromStdString(perturbation.name)),
+                          [&](io::Document& doc, std::string* why) {
+                              return model::addPerturbation(doc, perturbation, why) != nullptr;
+                          });
+    if (ok) tree_->selectPath(path);
+    return ok;
+}
+
+bool ModelBuilder::setShapeRows(const QString& perturbation, int index,
+                                const std::vector<model::ShapeRow>& rows) {
+    return apply(tr("Set rows of shape %1 of %2").arg(index + 1).arg(perturbation),
+                 [&](io::Document& doc, std::string* why) {
+                     return model::setPerturbationRows(doc, perturbation.toStdString(), index,
+                                                       rows, why);
+                 });
+}
+
+bool ModelBuilder::addShape(const QString& perturbation) {
+    // A copy of the last shape: a valid start the user then edits (its type, its rows).
+    const io::Document* doc = session_->document();
+    if (!doc) return false;
+    const tinyxml2::XMLElement* p = nullptr;
+    for (const auto* env : io::children(doc->root(), "Environment"))
+        for (const auto* list : io::children(env, "Perturbations"))
+            for (const auto* q : io::children(list, "Perturbation"))
+                if (io::equalsIgnoreCase(io::nameOf(q), perturbation.toStdString())) p = q;
+    const auto shapes =
+        p ? io::children(p, "ShapeParameters") : std::vector<const tinyxml2::XMLElement*>{};
+    const std::string type =
+        shapes.empty() ? std::string("GaussianPulse") : shapeType(shapes.back()).toStdString();
+    std::vector<model::ShapeRow> rows =
+        shapes.empty() ? std::vector<model::ShapeRow>{} : model::shapeRows(shapes.back());
+    if (rows.size() > 1) rows.resize(1);
+    if (rows.empty()) rows.push_back({1, 0.1, 1});
+    return apply(tr("Add shape to %1").arg(perturbation), [&](io::Document& d, std::string* why) {
+        return model::addPerturbationShape(d, perturbation.toStdString(), type, rows, why) !=
+               nullptr;
+    });
+}
+
+bool ModelBuilder::setEqWrench(const QString& perturbation, const model::Vector3& wrench) {
+    return apply(tr("Set EqWrench of %1").arg(perturbation), [&](io::Document& doc, std::string* why) {
+        return model::setPerturbationVector(doc, perturbation.toStdString(), "EqWrench", wrench,
+                                            why);
+    });
+}
+
 bool ModelBuilder::addMuscle(const model::MuscleSpec& muscle) {
     const bool ok = apply(tr("Add Muscle %1").arg(QString::fromStdString(muscle.name)),
                           [&](io::Document& doc, std::string* why) {
@@ -184,6 +256,20 @@ bool ModelBuilder::remove(const tinyxml2::XMLElement* element) {
         const_cast<tinyxml2::XMLElement*>(element);  // of the live Document, as the tree's edits
     QString label =
         tr("Delete %1 %2").arg(QString::fromUtf8(e->Name()), QString::fromStdString(io::nameOf(e)));
+    if (is(e, "Perturbation")) {
+        const std::string name = io::nameOf(e);
+        return apply(label, [name](io::Document& doc, std::string* why) {
+            return model::removePerturbation(doc, name, why);
+        });
+    }
+    if (isShape(e)) {
+        const std::string name = io::nameOf(e->Parent()->ToElement());
+        const int k = shapeIndex(e);
+        return apply(tr("Delete shape %1 of %2").arg(k + 1).arg(QString::fromStdString(name)),
+                     [name, k](io::Document& doc, std::string* why) {
+                         return model::removePerturbationShape(doc, name, k, why);
+                     });
+    }
     if (is(e, "Point")) {
         int k = 1;
         for (auto* p = e->PreviousSiblingElement(); p; p = p->PreviousSiblingElement())
@@ -372,9 +458,9 @@ QString ModelBuilder::selectedMuscle() const {
 bool ModelBuilder::deletable(const tinyxml2::XMLElement* e) const {
     if (!e || !session_->hasModel()) return false;
     for (const char* tag :
-         {"RigidBody", "DegreeOfFreedom", "Muscle", "Neuron", "Spline", "Synapse"})
+         {"RigidBody", "DegreeOfFreedom", "Muscle", "Neuron", "Spline", "Synapse", "Perturbation"})
         if (is(e, tag)) return true;
-    return is(e, "Point") && enclosing(e, "MusclePath");
+    return (is(e, "Point") && enclosing(e, "MusclePath")) || isShape(e);
 }
 
 void ModelBuilder::updateActions() {
@@ -385,10 +471,13 @@ void ModelBuilder::updateActions() {
     const tinyxml2::XMLElement* e = selectedElement();
     delete_->setEnabled(deletable(e));
     delete_->setText(
-        deletable(e) ? tr("&Delete %1 %2")
+        !deletable(e) ? tr("&Delete")
+        : isShape(e)  ? tr("&Delete Shape %1 of %2")
+                           .arg(shapeIndex(e) + 1)
+                           .arg(QString::fromStdString(io::nameOf(e->Parent()->ToElement())))
+                      : tr("&Delete %1 %2")
                            .arg(QString::fromUtf8(e->Name()), QString::fromStdString(io::nameOf(e)))
-                           .trimmed()
-                     : tr("&Delete"));
+                           .trimmed());
 }
 
 QMenu* ModelBuilder::contextMenu(const QModelIndex& index, QWidget* parent) {
@@ -423,12 +512,29 @@ QMenu* ModelBuilder::contextMenu(const QModelIndex& index, QWidget* parent) {
     if (const auto* n = enclosing(e, "Neuron"))
         add(tr("Add Feedback Synapse to %1…").arg(QString::fromStdString(io::nameOf(n))),
             &ModelBuilder::addFeedbackSynapseDialog);
+    if (is(e, "Environment") || is(e, "Perturbations") || enclosing(e, "Perturbation"))
+        add(tr("Add Perturbation…"), &ModelBuilder::addPerturbationDialog);
+    if (const auto* p = enclosing(e, "Perturbation")) {
+        const QString name = QString::fromStdString(io::nameOf(p));
+        add(tr("Add Shape to %1").arg(name), [this, name] { addShape(name); });
+        const char* type = io::attribute(p, "Type");
+        if (type && !io::equalsIgnoreCase(type, "Motion") && !io::firstChild(p, "EqWrench"))
+            add(tr("Add EqWrench to %1 (0 0 0, then edit it)").arg(name),
+                [this, name] { setEqWrench(name, {0, 0, 0}); });
+    }
+    if (isShape(e))
+        add(tr("Edit Rows of Shape %1…").arg(shapeIndex(e) + 1),
+            [this, e] { editShapeRowsDialog(e); });
     if (deletable(e)) {
         if (!menu->isEmpty()) menu->addSeparator();
         QString what = QStringLiteral("%1 %2")
                            .arg(QString::fromUtf8(e->Name()), QString::fromStdString(io::nameOf(e)))
                            .trimmed();
         if (is(e, "Muscle")) what += tr(" (and its motor neuron)");
+        if (isShape(e))
+            what = tr("Shape %1 of %2")
+                       .arg(shapeIndex(e) + 1)
+                       .arg(QString::fromStdString(io::nameOf(e->Parent()->ToElement())));
         add(tr("Delete %1").arg(what), [this, e] { remove(e); });
     }
     if (menu->isEmpty()) menu->addAction(tr("(nothing to add or delete here)"))->setEnabled(false);
@@ -548,6 +654,83 @@ void ModelBuilder::addFeedbackSynapseDialog() {
     spec.gain = d.numbers("gain")[0];
     spec.delay = d.numbers("delay")[0];
     addFeedbackSynapse(d.text("neuron"), spec);
+}
+
+void ModelBuilder::addPerturbationDialog() {
+    const model::Model* m = session_->model();
+    const io::Document* doc = session_->document();
+    if (!m || !doc || m->bodies.empty()) return;
+    const QString body =
+        selectedBody().isEmpty() ? QString::fromStdString(m->bodies.back().name) : selectedBody();
+    QStringList locked, shapes{QStringLiteral("SquarePulse"), QStringLiteral("GaussianPulse"),
+                               QStringLiteral("SineWave"), QStringLiteral("RampAndHold")};
+    for (const auto& ref : m->dofOrder())
+        if (m->dof(ref).locked) locked << QString::fromStdString(m->dof(ref).name);
+    for (const auto& sp : m->splines) shapes << QString::fromStdString(sp.name);
+    Eigen::Vector3d tip = Eigen::Vector3d::Zero();  // a link's tip: twice its centre of mass
+    if (const int b = m->findBody(body.toStdString()); b >= 0) tip = 2 * m->bodies[b].centerOfMass;
+    ElementDialog d(
+        tr("Add Perturbation"),
+        tr("A Force at a point of a body, a Moment on a body, or the Motion of a locked DOF (a "
+           "moving platform), following a shape of time. Its load is EqWrench + shape(t) × "
+           "direction; a Motion's DOF is at its State + shape(t). The defaults: a 1 N push "
+           "along global +x for 0.1 s from t = 0.5 s at the tip of %1.")
+            .arg(body),
+        window_);
+    d.addText("name", tr("Name:"),
+              QString::fromStdString(model::freeName(*doc, "Perturbation", "push")));
+    d.addChoice("type", tr("Type:"),
+                {QStringLiteral("Force"), QStringLiteral("Moment"), QStringLiteral("Motion")},
+                QStringLiteral("Force"));
+    d.addChoice("body", tr("Acts on:"), bodyNames(m, false), body,
+                tr("Force: the body the point is fixed in; Moment: the body it turns (also the "
+                   "frame of its direction)"));
+    d.addChoice("frame", tr("Frame (Force):"), bodyNames(m, true), QStringLiteral("ground"),
+                tr("The frame a Force's direction is in: ground keeps it as the body turns"));
+    d.addNumbers("direction", tr("Direction:"), {1, 0, 0},
+                 tr("Force, Moment: normalised; in the frame"));
+    d.addNumbers("point", tr("Point (m):"), {tip.x(), tip.y(), tip.z()},
+                 tr("Force: where it acts, in the body's frame"));
+    d.addChoice("dof", tr("DOF moved (Motion):"), locked, locked.value(0),
+                tr("A locked DOF, such as a base's translation (a moving platform)"));
+    d.addChoice("shape", tr("Shape:"), shapes, QStringLiteral("SquarePulse"),
+                tr("A shape of time, or a spline's name (amplitude against time). A Motion "
+                   "cannot be a SquarePulse (a jump)"));
+    d.addNumbers("row", tr("Row:"), {0.5, 0.1, 1},
+                 tr("SquarePulse, RampAndHold: start (s), duration (s), amplitude; "
+                    "GaussianPulse: centre (s), standard deviation (s), amplitude; SineWave: "
+                    "frequency (Hz), phase (rad), amplitude; a spline: delay (s), time scale, "
+                    "gain. More rows: double-click the shape's value in the model tree"));
+    if (d.exec() != QDialog::Accepted) return;
+    model::PerturbationSpec spec;
+    spec.name = d.text("name").toStdString();
+    spec.type = d.text("type").toStdString();
+    if (spec.type == "Motion") {
+        spec.dof = d.text("dof").toStdString();
+    } else if (spec.type == "Moment") {
+        spec.parent = d.text("body").toStdString();
+    } else {
+        spec.parent = d.text("frame").toStdString();
+        spec.pointBody = d.text("body").toStdString();
+        spec.point = vec3(d.numbers("point"));
+    }
+    spec.direction = vec3(d.numbers("direction"));
+    spec.shape = d.text("shape").toStdString();
+    spec.rows = {vec3(d.numbers("row"))};
+    addPerturbation(spec);
+}
+
+void ModelBuilder::editShapeRowsDialog(const tinyxml2::XMLElement* shape) {
+    if (!isShape(shape) || !session_->hasModel()) return;
+    const QString perturbation = QString::fromStdString(io::nameOf(shape->Parent()->ToElement()));
+    const int index = shapeIndex(shape);
+    const QString type = shapeType(shape);
+    ShapeRowsDialog d(tr("Rows of %1's shape %2 (%3)").arg(perturbation).arg(index + 1).arg(type),
+                      type, model::shapeRows(shape), window_);
+    if (d.exec() != QDialog::Accepted) return;
+    const std::vector<model::ShapeRow> rows = d.rows();
+    if (rows == model::shapeRows(shape)) return;  // (the shape is still the live one: modal)
+    setShapeRows(perturbation, index, rows);
 }
 
 void ModelBuilder::addMuscleDialog() {

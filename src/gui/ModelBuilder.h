@@ -1,6 +1,7 @@
 #pragma once
 // Building the model in the window: Add -> Body, Degree of Freedom, Muscle, Path Point,
-// Neuron, Feedback Synapse; Edit -> Delete; the same in the model tree's context menu. A muscle
+// Neuron, Feedback Synapse, Perturbation; Edit -> Delete; a perturbation's shapes and their
+// rows (a table, ShapeRowsDialog); the same in the model tree's context menu. A muscle
 // comes with its motor neuron and the file's curves (or the tutorial's), and its path points are
 // placed by clicking on bodies in the 3-D view; the selected muscle's points are dragged there.
 // Every change is one of model/DocumentEdits' named edits through ModelSession::applyEdit:
@@ -45,6 +46,13 @@ public:
     bool addMuscle(const model::MuscleSpec& muscle);
     // A feedback synapse (<Synapse Type="treevalue">) of a neuron.
     bool addFeedbackSynapse(const QString& neuron, const model::FeedbackSynapseSpec& synapse);
+    // A perturbation (<Environment><Perturbations>), selected in the tree once added.
+    bool addPerturbation(const model::PerturbationSpec& perturbation);
+    // The rows of a perturbation's index-th shape; one more shape (a copy of its last).
+    bool setShapeRows(const QString& perturbation, int index,
+                      const std::vector<model::ShapeRow>& rows);
+    bool addShape(const QString& perturbation);
+    bool setEqWrench(const QString& perturbation, const model::Vector3& wrench);
     // Removes an element of the live Document (refused, with what refers to it, when
     // anything does).
     bool remove(const tinyxml2::XMLElement* element);
@@ -78,6 +86,10 @@ public slots:
     void addNeuronDialog();
     // Neuron (the selected one, else the first), source, gain and delay.
     void addFeedbackSynapseDialog();
+    // Name, type, frame, direction, point (or the DOF moved), shape and its first row.
+    void addPerturbationDialog();
+    // The table of a perturbation shape's rows (a <ShapeParameters> of the live Document).
+    void editShapeRowsDialog(const tinyxml2::XMLElement* shape);
     void deleteSelected();
 
 private:
@@ -100,6 +112,7 @@ private:
     QList<QAction*> adds_;
     QAction* addPathPoint_;
     QAction* addFeedback_;
+    QAction* addPerturbation_;
     QAction* delete_;
     Mode mode_ = Mode::None;
     model::MuscleSpec pending_;            // the muscle being placed

@@ -36,12 +36,24 @@ QModelIndex fromRowChain(const QAbstractItemModel* m, const std::vector<int>& ro
 // double click (which expands and collapses, as in every tree) or a click on the selection.
 // A feedback synapse's source (a drop-down; the row has no children to expand) opens on a
 // double click too.
+// A perturbation's shape rows are a table of three numbers each: a dialog (onShapeRows), not
+// a line of text.
 class ElementTreeView : public QTreeView {
 public:
     using QTreeView::QTreeView;
+    std::function<void(const QModelIndex&)> onShapeRows;
 
 protected:
     bool edit(const QModelIndex& index, EditTrigger trigger, QEvent* event) override {
+        if (index.column() == ModelTreeModel::ValueColumn && onShapeRows &&
+            (trigger == DoubleClicked || trigger == EditKeyPressed || trigger == AllEditTriggers) &&
+            index.data(ModelTreeModel::TagRole).toString().compare(QLatin1String("ShapeParameters"),
+                                                                   Qt::CaseInsensitive) == 0 &&
+            index.parent().data(ModelTreeModel::TagRole).toString().compare(
+                QLatin1String("Perturbation"), Qt::CaseInsensitive) == 0) {
+            onShapeRows(index);
+            return false;
+        }
         const bool source = !index.data(ModelTreeModel::ChoicesRole).toStringList().isEmpty();
         if (index.column() == ModelTreeModel::ElementColumn && trigger != EditKeyPressed &&
             trigger != AllEditTriggers && !(source && trigger == DoubleClicked))
@@ -71,7 +83,11 @@ ModelTreeDock::ModelTreeDock(ModelSession* session, QWidget* parent)
     search_->setPlaceholderText(tr("Search elements, names and values"));
     search_->setClearButtonEnabled(true);
     layout->addWidget(search_);
-    view_ = new ElementTreeView(box);
+    auto* tree = new ElementTreeView(box);
+    tree->onShapeRows = [this](const QModelIndex& i) {
+        emit shapeRowsRequested(proxy_->mapToSource(i));
+    };
+    view_ = tree;
     view_->setObjectName(QStringLiteral("ModelTreeView"));
     view_->setModel(proxy_);
     view_->setItemDelegateForColumn(ModelTreeModel::ValueColumn, new ValueDelegate(view_));

@@ -41,6 +41,9 @@ signals:
     void currentElementChanged();
     // A right click on a row (a source-model index, invalid on empty space).
     void contextMenuRequested(const QModelIndex& sourceIndex, const QPoint& globalPosition);
+    // F2 or a double-click on a perturbation shape's rows (a source-model index): they are
+    // edited as a table (ModelBuilder's dialog).
+    void shapeRowsRequested(const QModelIndex& sourceIndex);
 
 private:
     // Widens the Element column to its contents (never narrower than the user made it),

@@ -46,6 +46,7 @@ struct ModelTreeModel::Node {
     QString label;       // "RigidBody [link1]"
     bool named = false;  // has a Name attribute (so it can be renamed)
     bool feedback = false;  // a treevalue synapse: its Name is a source's PATH
+    bool shape = false;     // a perturbation's ShapeParameters: its type is a drop-down
 };
 
 ModelTreeModel::ModelTreeModel(ModelSession* session, QObject* parent)
@@ -89,6 +90,7 @@ void ModelTreeModel::rebuild() {
         n->label = elementLabel(e);
         n->named = io::attribute(e, "Name") != nullptr;
         n->feedback = isFeedbackSynapse(e);
+        n->shape = isPerturbationShape(e);
         Node* raw = n.get();
         parent->children.push_back(std::move(n));
         for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) add(raw, c);
@@ -126,6 +128,7 @@ void ModelTreeModel::refreshValues(Node* n) {
             n->label = std::move(label);
             n->named = io::attribute(n->element, "Name") != nullptr;
             n->feedback = isFeedbackSynapse(n->element);
+            n->shape = isPerturbationShape(n->element);
             emit dataChanged(indexOf(n, ElementColumn), indexOf(n, AttributesColumn));
         }
     }
@@ -191,7 +194,9 @@ QVariant ModelTreeModel::data(const QModelIndex& index, int role) const {
             if (role == Qt::DisplayRole) return n->label;
             if (role == Qt::EditRole)
                 return n->feedback ? shortFormOf(session_->model(), io::nameOf(e))
+                       : n->shape  ? shapeType(e)
                                    : QString::fromStdString(io::nameOf(e));
+            if (role == ChoicesRole && n->shape) return shapeChoices(e);
             if (role == ChoicesRole && n->feedback && session_->model()) {
                 QStringList sources;
                 for (const auto& s : model::feedbackSources(*session_->model()))
@@ -203,6 +208,9 @@ QVariant ModelTreeModel::data(const QModelIndex& index, int role) const {
                 if (n->feedback)
                     tip += tr("\nfeedback from %1 (F2 or double-click: choose another source)")
                                .arg(shortFormOf(session_->model(), io::nameOf(e)));
+                if (n->shape)
+                    tip += tr("\nthe shape of time (F2 or double-click: choose another shape "
+                              "or a spline)");
                 if (e->GetLineNum() > 0) tip += tr("\nline %1").arg(e->GetLineNum());
                 return tip;
             }
@@ -228,6 +236,12 @@ QVariant ModelTreeModel::data(const QModelIndex& index, int role) const {
             if (role == Qt::ToolTipRole && n->feedback)
                 return tr("gain delay: %1 (neuron output per unit of the source, then seconds)")
                     .arg(v.text);
+            if (role == Qt::ToolTipRole && n->shape) {
+                const auto words = model::shapeRowMeaning(shapeType(e).toStdString());
+                return tr("rows of %1, %2, %3; they add up (double-click: edit them as a table)")
+                    .arg(QString::fromStdString(words[0]), QString::fromStdString(words[1]),
+                         QString::fromStdString(words[2]));
+            }
             if (role == Qt::ToolTipRole && v.kind != ValueKind::None)
                 return v.text.size() > 10 * kDisplayLength ? v.text.left(10 * kDisplayLength) + QStringLiteral(" …")
                                                            : QString::fromStdString(io::textOf(e)).trimmed();
@@ -252,7 +266,7 @@ Qt::ItemFlags ModelTreeModel::flags(const QModelIndex& index) const {
     } else if (index.column() == ElementColumn) {
         // From the cache: while the model is about to be reset (a file replaced by another)
         // the view still asks for flags, and the old elements are gone.
-        if (node(index)->named) f |= Qt::ItemIsEditable;  // rename
+        if (node(index)->named || node(index)->shape) f |= Qt::ItemIsEditable;  // rename
     } else if (index.column() == AttributesColumn) {
         f |= Qt::ItemIsEditable;
     }
@@ -263,6 +277,7 @@ bool ModelTreeModel::setData(const QModelIndex& index, const QVariant& value, in
     if (!index.isValid()) return false;
     if (index.column() == ElementColumn && role == Qt::EditRole)
         return node(index)->feedback ? setSource(index, value.toString())
+               : node(index)->shape  ? setShapeType(index, value.toString())
                                      : rename(index, value.toString());
     if (index.column() == AttributesColumn && role == Qt::EditRole)
         return commitAttributes(index, value.toString());
@@ -345,6 +360,45 @@ bool ModelTreeModel::commitAttributes(const QModelIndex& index, const QString& t
     const std::string newText = text.toStdString();
     const bool ok = session_->applyEdit(label, [e, newText, &why](io::Document&) {
         return model::setAttributesFromText(e, newText, &why);
+    });
+    if (!ok && !why.empty()) session_->refuseEdit(label, QString::fromStdString(why));
+    return ok;
+}
+
+QStringList ModelTreeModel::shapeChoices(const tinyxml2::XMLElement* shape) const {
+    const auto* p = shape->Parent() ? shape->Parent()->ToElement() : nullptr;
+    const char* type = p ? io::attribute(p, "Type") : nullptr;
+    // A jump cannot move a DOF (it would need an infinite acceleration).
+    const bool motion = type && io::equalsIgnoreCase(type, "Motion");
+    QStringList out;
+    if (!motion) out << QStringLiteral("SquarePulse");
+    out << QStringLiteral("GaussianPulse") << QStringLiteral("SineWave")
+        << QStringLiteral("RampAndHold");
+    // The file's splines (amplitude against time), compiled or not.
+    if (const io::Document* doc = session_->document(); doc && doc->root())
+        for (const auto* f : io::children(doc->root(), "Functions"))
+            for (const auto* sp : io::children(f, "Spline"))
+                if (!io::nameOf(sp).empty()) out << QString::fromStdString(io::nameOf(sp));
+    return out;
+}
+
+bool ModelTreeModel::setShapeType(const QModelIndex& index, const QString& type) {
+    tinyxml2::XMLElement* e = node(index)->element;
+    if (type.trimmed() == shapeType(e)) return true;
+    const auto* p = e->Parent()->ToElement();
+    const std::string perturbation = io::nameOf(p);
+    int k = 0;
+    for (const auto* s = e->PreviousSiblingElement(); s; s = s->PreviousSiblingElement())
+        k += io::equalsIgnoreCase(s->Name(), "ShapeParameters");
+    const QString label = tr("Set shape %1 of %2 to %3")
+                              .arg(k + 1)
+                              .arg(QString::fromStdString(perturbation), type.trimmed());
+    std::string why;
+    const std::string newType = type.trimmed().toStdString();
+    // A type the perturbation cannot take (unknown, a jump for a Motion) does not compile:
+    // the session refuses it with the compiler's words.
+    const bool ok = session_->applyEdit(label, [&](io::Document& doc) {
+        return model::setPerturbationShape(doc, perturbation, k, newType, &why);
     });
     if (!ok && !why.empty()) session_->refuseEdit(label, QString::fromStdString(why));
     return ok;

@@ -1,7 +1,8 @@
 #pragma once
 // The Document's element tree as a Qt item model: column 0 the tag and Name (editing it
 // renames the element and every reference to it; for a feedback synapse, whose Name is the
-// PATH of its source, a drop-down of the model's sources instead), column 1 the value (editable:
+// PATH of its source, a drop-down of the model's sources instead; for a perturbation's
+// ShapeParameters, a drop-down of its shape types and the file's splines), column 1 the value (editable:
 // text, a check box for booleans, a drop-down for enumerations), column 2 the other attributes
 // (editable as the text shows them, `Parent="link1" Type="Rotation"`). Edits go through
 // ModelSession::applyEdit, so they are compiled first (refused with the diagnostic when the
@@ -61,6 +62,9 @@ private:
     // A feedback synapse's PATH (its Name), not a rename: nothing refers to it.
     bool setSource(const QModelIndex& index, const QString& path);
     bool commitAttributes(const QModelIndex& index, const QString& text);
+    // A perturbation's ShapeParameters: the types it may take, and a new one.
+    QStringList shapeChoices(const tinyxml2::XMLElement* shape) const;
+    bool setShapeType(const QModelIndex& index, const QString& type);
 
     ModelSession* session_;
     std::unique_ptr<Node> root_;  // an invisible root holding the NeuromechanicFile node

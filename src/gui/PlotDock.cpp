@@ -55,7 +55,8 @@ double valueOf(const dynamics::Sample& s, PlotDock::Quantity q, int index, doubl
                                : q == PlotDock::Quantity::Velocities ? s.velocities
                                : q == PlotDock::Quantity::Forces     ? s.forces
                                : q == PlotDock::Quantity::Outputs    ? s.outputs
-                                                                     : s.activations;
+                               : q == PlotDock::Quantity::Perturbations ? s.perturbations
+                                                                        : s.activations;
     return index >= 0 && index < v.size() ? v[index] * scale : kNaN;
 }
 
@@ -130,7 +131,7 @@ PlotDock::PlotDock(ModelSession* session, SimulationController* controller, QWid
     quantityBox_ = new QComboBox(box);
     quantityBox_->setObjectName(QStringLiteral("PlotQuantity"));
     quantityBox_->addItems({tr("Joint positions"), tr("Joint velocities"), tr("Muscle forces"),
-                            tr("Muscle activations"), tr("Neuron outputs"),
+                            tr("Muscle activations"), tr("Neuron outputs"), tr("Perturbations"),
                             tr("Eigenvalues (stability)")});
     top->addWidget(quantityBox_);
     top->addWidget(new QLabel(tr("against"), box));
@@ -205,9 +206,20 @@ PlotDock::PlotDock(ModelSession* session, SimulationController* controller, QWid
     connect(abscissaBox_, &QComboBox::activated, this,
             [this](int i) { setAbscissa(i <= 0 ? QString() : abscissaBox_->itemText(i)); });
     connect(overlayBox_, &QCheckBox::toggled, this, &PlotDock::rebuild);
-    connect(controller_, &SimulationController::samplesChanged, this, &PlotDock::update);
+    connect(controller_, &SimulationController::samplesChanged, this, [this] {
+        trackRecordNames();
+        update();
+    });
     connect(controller_, &SimulationController::sampleShown, this, &PlotDock::moveCursor);
-    connect(controller_, &SimulationController::pastRunsChanged, this, &PlotDock::rebuild);
+    connect(controller_, &SimulationController::pastRunsChanged, this, [this] {
+        // The record just ended is the newest past run (or they were all cleared).
+        const std::size_t runs = controller_->pastRuns().size();
+        if (runs == 0) pastPerturbations_.clear();
+        else pastPerturbations_.push_front(recordPerturbations_);
+        if (pastPerturbations_.size() > runs) pastPerturbations_.resize(runs);
+        recordedSamples_ = 0;
+        rebuild();
+    });
     connect(session_, &ModelSession::modelReplaced, this, [this] {
         modes_.clear();  // they were another model's
         hidden_.clear();
@@ -269,6 +281,10 @@ std::vector<PlotDock::Curve> PlotDock::curveSources() const {
     } else if (quantity_ == Quantity::Outputs) {
         for (int i = 0; i < static_cast<int>(m->neurons.size()); ++i)
             out.push_back({QString::fromStdString(m->neurons[i].name), i, 1.0});
+    } else if (quantity_ == Quantity::Perturbations) {
+        // The shape's value as recorded (<name>_value): N, N m, m or rad, without EqWrench.
+        for (int i = 0; i < static_cast<int>(m->perturbations.size()); ++i)
+            out.push_back({QString::fromStdString(m->perturbations[i].name), i, 1.0});
     } else {
         for (int i = 0; i < static_cast<int>(m->muscles.size()); ++i)
             out.push_back({QString::fromStdString(m->muscles[i].name), i, 1.0});
@@ -305,6 +321,23 @@ QString PlotDock::valueTitle() const {
         case Quantity::Forces: return tr("force (N)");
         case Quantity::Activations: return tr("activation");
         case Quantity::Outputs: return tr("neuron output");
+        case Quantity::Perturbations: {
+            const model::Model* m = session_->model();
+            QStringList units;
+            if (m)
+                for (const auto& p : m->perturbations) {
+                QString unit = p.type == model::PerturbationType::Force    ? tr("N")
+                               : p.type == model::PerturbationType::Moment ? tr("N m")
+                                                                           : tr("m");
+                if (p.type == model::PerturbationType::Motion && p.dof >= 0 &&
+                    p.dof < static_cast<int>(m->dofOrder().size()) &&
+                    m->dof(m->dofOrder()[p.dof]).type == model::DofType::Rotation)
+                    unit = tr("rad");
+                if (!units.contains(unit)) units << unit;
+            }
+            return units.isEmpty() ? tr("perturbation")
+                                   : tr("perturbation (%1)").arg(units.join(QStringLiteral(", ")));
+        }
         case Quantity::Eigenvalues: break;
     }
     return {};
@@ -313,6 +346,17 @@ QString PlotDock::valueTitle() const {
 void PlotDock::setStability(const analysis::StabilityReport& report) {
     modes_ = report.modes;
     if (quantity_ == Quantity::Eigenvalues) rebuild();
+}
+
+void PlotDock::trackRecordNames() {
+    const std::size_t n = controller_->samples().size();
+    // A record starts (its first samples): its perturbations are the model's now.
+    if (n > 0 && (recordedSamples_ == 0 || n < recordedSamples_)) {
+        recordPerturbations_.clear();
+        if (const model::Model* m = session_->model())
+            for (const auto& p : m->perturbations) recordPerturbations_.push_back(p.name);
+    }
+    recordedSamples_ = n;
 }
 
 void PlotDock::setCurveVisible(const QString& name, bool visible) {
@@ -419,9 +463,13 @@ void PlotDock::rebuildOverlays() {
         if (a.index >= 0 && x < 0) continue;  // that run has no such DOF
         for (int i = 0; i < static_cast<int>(sources_.size()); ++i) {
             if (hidden_.contains(sources_[i].name)) continue;
-            const int index = find(dofs                             ? run.dofs
-                                   : quantity_ == Quantity::Outputs ? run.neurons
-                                                                    : run.muscles,
+            static const std::vector<std::string> none;
+            const std::vector<std::string>& perturbations =
+                k < static_cast<int>(pastPerturbations_.size()) ? pastPerturbations_[k] : none;
+            const int index = find(dofs                                   ? run.dofs
+                                   : quantity_ == Quantity::Outputs       ? run.neurons
+                                   : quantity_ == Quantity::Perturbations ? perturbations
+                                                                          : run.muscles,
                                    sources_[i].name);
             if (index < 0) continue;
             QColor colour = curveColor(i);

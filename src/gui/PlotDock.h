@@ -1,8 +1,9 @@
 #pragma once
 // Plots of the samples (the runs since the last reset, or an opened .nmco's): joint
-// positions, joint velocities, muscle forces or activations, or neuron outputs (what their
-// constant and feedback synapses sum to, saturated), one curve per unlocked DOF, muscle or
-// neuron, against time or against a joint's angle, with a cursor at the sample shown.
+// positions, joint velocities, muscle forces or activations, neuron outputs (what their
+// constant and feedback synapses sum to, saturated), or perturbations (each one's shape
+// value, the `<name>_value` column of a recording), one curve per unlocked DOF, muscle,
+// neuron or perturbation, against time or against a joint's angle, with a cursor at the sample shown.
 // Every curve has its own colour and an entry in the legend beside the plot that shows or
 // hides it; the axes tick at round values (1, 2 or 5 times a power of ten). The last few
 // runs (before the last resets) are drawn behind as dashed curves of the same colours, for
@@ -13,6 +14,8 @@
 #include <QList>
 #include <QSet>
 #include <QString>
+#include <deque>
+#include <string>
 #include <vector>
 
 #include "sinew/analysis/Stability.h"
@@ -35,7 +38,15 @@ class SimulationController;
 class PlotDock : public QDockWidget {
     Q_OBJECT
 public:
-    enum class Quantity { Positions, Velocities, Forces, Activations, Outputs, Eigenvalues };
+    enum class Quantity {
+        Positions,
+        Velocities,
+        Forces,
+        Activations,
+        Outputs,
+        Perturbations,
+        Eigenvalues
+    };
     static constexpr int kMaxCurves = 16;  // more would be unreadable; the note says so
 
     PlotDock(ModelSession* session, SimulationController* controller, QWidget* parent = nullptr);
@@ -95,6 +106,9 @@ private:
     void rebuild();        // every curve from the first sample
     void update();         // appends new samples, or rebuilds when they are not a continuation
     void rebuildOverlays();
+    // The names of the current record's perturbations, taken when it starts, and kept with
+    // it among the past runs (SimulationController::PastRun names DOFs, muscles and neurons).
+    void trackRecordNames();
     void rebuildLegend();
     void rebuildAbscissaChoices();
     void moveCursor();
@@ -125,6 +139,9 @@ private:
     std::vector<analysis::Mode> modes_;
     std::vector<Curve> sources_;
     QSet<QString> hidden_;  // curves the user switched off
+    std::vector<std::string> recordPerturbations_;
+    std::deque<std::vector<std::string>> pastPerturbations_;  // as controller_->pastRuns()
+    std::size_t recordedSamples_ = 0;
     QLineSeries* cursor_;
     double cursorTime_;
     int plotted_ = 0;        // samples in the curves

@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cstring>
 #include <charconv>
+#include <cstdlib>
 #include <functional>
 #include <sstream>
 
@@ -100,14 +101,24 @@ bool renameElement(io::Document& doc, XMLElement* e, const std::string& newName,
                             io::setAttribute(ref, "Name", newName.c_str());
                         renameTextReference(ref, old, newName);
                     }
-        } else if (isTag(e, "DegreeOfFreedom") || isTag(e, "Muscle")) {
-            // The columns of recorded samples (<Dynamic>) are named after DOFs and muscles.
+        } else if (isTag(e, "DegreeOfFreedom") || isTag(e, "Muscle") || isTag(e, "Perturbation")) {
+            // The columns of recorded samples (<Dynamic>) are named after DOFs, muscles and
+            // perturbations.
             const bool dof = isTag(e, "DegreeOfFreedom");
             const std::vector<std::pair<std::string, std::string>> renames =
                 dof ? std::vector<std::pair<std::string, std::string>>{{old, newName},
                                                                        {old + "_velocity", newName + "_velocity"}}
+                : isTag(e, "Perturbation")
+                    ? std::vector<std::pair<std::string, std::string>>{{old + "_value", newName + "_value"}}
                     : std::vector<std::pair<std::string, std::string>>{{old + "_force", newName + "_force"},
                                                                        {old + "_activation", newName + "_activation"}};
+            // A Motion perturbation names the DOF it moves.
+            if (dof)
+                for (auto* env : io::children(doc.root(), "Environment"))
+                    for (auto* list : io::children(env, "Perturbations"))
+                        for (auto* p : io::children(list, "Perturbation"))
+                            for (auto* ref : io::children(p, "DegreeOfFreedom"))
+                                renameTextReference(ref, old, newName);
             for (auto* dynamic : io::children(doc.root(), "Dynamic"))
                 for (auto* columns : io::children(dynamic, "Columns")) {
                     std::istringstream in(io::textOf(columns));
@@ -126,6 +137,15 @@ bool renameElement(io::Document& doc, XMLElement* e, const std::string& newName,
                         for (auto* refs : io::children(model, "FunctionReferences"))
                             for (auto* ref = refs->FirstChildElement(); ref; ref = ref->NextSiblingElement())
                                 renameTextReference(ref, old, newName);
+            // A perturbation's shape may be a spline (its Type, or the original's Parent).
+            for (auto* env : io::children(doc.root(), "Environment"))
+                for (auto* list : io::children(env, "Perturbations"))
+                    for (auto* p : io::children(list, "Perturbation"))
+                        for (auto* sp : io::children(p, "ShapeParameters"))
+                            for (const char* attr : {"Type", "Parent"})
+                                if (const char* v = io::attribute(sp, attr);
+                                    v && io::equalsIgnoreCase(v, old))
+                                    io::setAttribute(sp, attr, newName.c_str());
         }
     }
     io::setAttribute(e, "Name", newName.c_str());
@@ -381,6 +401,12 @@ std::vector<const XMLElement*> sameKind(const io::Document& doc, const char* tag
     if (io::equalsIgnoreCase(tag, "Muscle")) return allOf(doc, "Muscles", "Muscle");
     if (io::equalsIgnoreCase(tag, "Neuron")) return allOf(doc, "Neurons", "Neuron");
     if (io::equalsIgnoreCase(tag, "Spline")) return allOf(doc, "Functions", "Spline");
+    if (io::equalsIgnoreCase(tag, "Perturbation")) {
+        std::vector<const XMLElement*> out;
+        for (const auto* env : allOf(doc, "Environment", "Perturbations"))
+            for (const auto* p : io::children(env, "Perturbation")) out.push_back(p);
+        return out;
+    }
     return {};
 }
 
@@ -694,6 +720,20 @@ std::vector<std::string> referencesTo(const io::Document& doc, const XMLElement*
                          ref = ref->NextSiblingElement())
                         if (io::equalsIgnoreCase(trimmed(io::textOf(ref)), name))
                             out.push_back("Muscle " + io::nameOf(m) + " (its " + ref->Name() + ")");
+        for (const auto* p : sameKind(doc, "Perturbation"))
+            for (const auto* sp : io::children(p, "ShapeParameters")) {
+                const char* type = io::attribute(sp, "Type");
+                if (!type) type = io::attribute(sp, "Parent");
+                if (type && io::equalsIgnoreCase(type, name)) {
+                    out.push_back("Perturbation " + io::nameOf(p) + " (its shape)");
+                    break;
+                }
+            }
+    } else if (isTag(e, "DegreeOfFreedom")) {
+        for (const auto* p : sameKind(doc, "Perturbation"))
+            for (const auto* ref : io::children(p, "DegreeOfFreedom"))
+                if (io::equalsIgnoreCase(trimmed(io::textOf(ref)), name))
+                    out.push_back("Perturbation " + io::nameOf(p) + " (the DOF it moves)");
     }
     return out;
 }
@@ -784,6 +824,173 @@ bool removeElement(io::Document& doc, XMLElement* e, std::string* error, bool wi
     }
     e->Parent()->DeleteChild(e);
     if (neuron) neuron->Parent()->DeleteChild(neuron);
+    return true;
+}
+
+// ---------------------------------------------------------------------------------------
+// Perturbations
+
+namespace {
+
+const char* const kShapes[] = {"SquarePulse", "GaussianPulse", "SineWave", "RampAndHold"};
+
+std::string rowsText(const std::vector<ShapeRow>& rows) {
+    std::string out;
+    for (std::size_t r = 0; r < rows.size(); ++r)
+        out += (r ? "\n" : "") + vectorText(rows[r].data(), 3);
+    return out;
+}
+
+// "no perturbation 'x'" or "perturbation push has no shape 3 (it has 1)".
+std::string missingShape(io::Document& doc, const std::string& name, int index) {
+    XMLElement* p = findPerturbation(doc, name);
+    if (!p) return "there is no perturbation named '" + name + "'";
+    const auto shapes = io::children(p, "ShapeParameters");
+    return "perturbation " + io::nameOf(p) + " has no shape " + std::to_string(index + 1) +
+           " (it has " + std::to_string(shapes.size()) + ")";
+}
+
+void writeShapeType(XMLElement* sp, const std::string& type) {
+    // The original's other spelling goes: one Type, as the compiler reads it first.
+    for (const auto* a = sp->FirstAttribute(); a;) {
+        const auto* next = a->Next();
+        if (io::equalsIgnoreCase(a->Name(), "Parent")) sp->DeleteAttribute(a->Name());
+        a = next;
+    }
+    io::setAttribute(sp, "Type", type.c_str());
+}
+
+}  // namespace
+
+XMLElement* findPerturbation(io::Document& doc, const std::string& name) {
+    return doc.root() ? findOfKind(doc, "Perturbation", name) : nullptr;
+}
+
+XMLElement* addPerturbation(io::Document& doc, const PerturbationSpec& spec, std::string* error) {
+    if (!checkNewName(doc, "Perturbation", "perturbation", spec.name, error)) return nullptr;
+    XMLElement* env = section(doc, "Environment");
+    XMLElement* list = io::firstChild(env, "Perturbations");
+    if (!list) list = env->InsertNewChildElement("Perturbations");
+    XMLElement* p = list->InsertNewChildElement("Perturbation");
+    p->SetAttribute("Name", spec.name.c_str());
+    p->SetAttribute("Type", spec.type.c_str());
+    if (io::equalsIgnoreCase(spec.type, "Motion")) {
+        child(p, "DegreeOfFreedom", spec.dof);
+    } else {
+        if (!spec.parent.empty()) p->SetAttribute("Parent", spec.parent.c_str());
+        child(p, "ApplicationDirection", vectorText(spec.direction.data(), 3));
+        if (!spec.pointBody.empty())
+            child(p, "ApplicationPoint", vectorText(spec.point.data(), 3))
+                ->SetAttribute("Parent", spec.pointBody.c_str());
+        child(p, "EqWrench", vectorText(spec.eqWrench.data(), 3));
+    }
+    XMLElement* sp = child(p, "ShapeParameters", rowsText(spec.rows));
+    sp->SetAttribute("Type", spec.shape.c_str());
+    return p;
+}
+
+bool removePerturbation(io::Document& doc, const std::string& name, std::string* error) {
+    XMLElement* p = findPerturbation(doc, name);
+    if (!p) return fail(error, "there is no perturbation named '" + name + "'");
+    p->Parent()->DeleteChild(p);
+    return true;
+}
+
+XMLElement* perturbationShape(io::Document& doc, const std::string& name, int index) {
+    XMLElement* p = findPerturbation(doc, name);
+    if (!p || index < 0) return nullptr;
+    const auto shapes = io::children(p, "ShapeParameters");
+    return index < static_cast<int>(shapes.size()) ? shapes[index] : nullptr;
+}
+
+bool setPerturbationShape(io::Document& doc, const std::string& name, int index,
+                          const std::string& type, std::string* error) {
+    XMLElement* sp = perturbationShape(doc, name, index);
+    if (!sp) return fail(error, missingShape(doc, name, index));
+    if (trimmed(type).empty()) return fail(error, "a shape needs a type");
+    writeShapeType(sp, trimmed(type));
+    return true;
+}
+
+bool setPerturbationRows(io::Document& doc, const std::string& name, int index,
+                         const std::vector<ShapeRow>& rows, std::string* error) {
+    XMLElement* sp = perturbationShape(doc, name, index);
+    if (!sp) return fail(error, missingShape(doc, name, index));
+    io::setText(sp, rowsText(rows));
+    return true;
+}
+
+XMLElement* addPerturbationShape(io::Document& doc, const std::string& name,
+                                 const std::string& type, const std::vector<ShapeRow>& rows,
+                                 std::string* error) {
+    XMLElement* p = findPerturbation(doc, name);
+    if (!p) return refuse(error, "there is no perturbation named '" + name + "'");
+    XMLElement* after = nullptr;
+    for (auto* s : io::children(p, "ShapeParameters")) after = s;
+    XMLElement* sp = doc.xml().NewElement("ShapeParameters");
+    if (after) p->InsertAfterChild(after, sp);
+    else p->InsertEndChild(sp);
+    writeShapeType(sp, trimmed(type));
+    io::setText(sp, rowsText(rows));
+    return sp;
+}
+
+bool removePerturbationShape(io::Document& doc, const std::string& name, int index,
+                             std::string* error) {
+    XMLElement* sp = perturbationShape(doc, name, index);
+    if (!sp) return fail(error, missingShape(doc, name, index));
+    XMLElement* p = sp->Parent()->ToElement();
+    if (io::children(p, "ShapeParameters").size() == 1)
+        return fail(error, "perturbation " + io::nameOf(p) +
+                               " has no other shape (a perturbation needs one); delete the "
+                               "perturbation instead");
+    p->DeleteChild(sp);
+    return true;
+}
+
+std::vector<ShapeRow> shapeRows(const XMLElement* shape) {
+    std::vector<ShapeRow> rows;
+    if (!shape) return rows;
+    std::istringstream in(io::textOf(shape));
+    std::vector<double> v;
+    std::string word;
+    while (in >> word) {
+        char* end = nullptr;
+        const double x = std::strtod(word.c_str(), &end);
+        if (end != word.c_str() + word.size()) return {};
+        v.push_back(x);
+    }
+    for (std::size_t i = 0; i + 2 < v.size(); i += 3) rows.push_back({v[i], v[i + 1], v[i + 2]});
+    return rows;
+}
+
+std::array<std::string, 3> shapeRowMeaning(const std::string& type) {
+    const std::string t = trimmed(type);
+    if (io::equalsIgnoreCase(t, kShapes[0])) return {"start (s)", "duration (s)", "amplitude"};
+    if (io::equalsIgnoreCase(t, kShapes[1]))
+        return {"centre (s)", "standard deviation (s)", "amplitude"};
+    if (io::equalsIgnoreCase(t, kShapes[2])) return {"frequency (Hz)", "phase (rad)", "amplitude"};
+    if (io::equalsIgnoreCase(t, kShapes[3])) return {"start (s)", "duration (s)", "distance"};
+    return {"delay (s)", "time scale", "gain"};
+}
+
+bool setPerturbationVector(io::Document& doc, const std::string& name, const char* tag,
+                           const std::array<double, 3>& v, std::string* error) {
+    XMLElement* p = findPerturbation(doc, name);
+    if (!p) return fail(error, "there is no perturbation named '" + name + "'");
+    const bool known = io::equalsIgnoreCase(tag, "ApplicationDirection") ||
+                       io::equalsIgnoreCase(tag, "ApplicationPoint") ||
+                       io::equalsIgnoreCase(tag, "EqWrench");
+    if (!known) return fail(error, std::string("a perturbation has no 3-vector ") + tag);
+    XMLElement* e = io::firstChild(p, tag);
+    if (!e) {  // before the shapes, as the files write it
+        e = doc.xml().NewElement(tag);
+        XMLElement* first = io::firstChild(p, "ShapeParameters");
+        XMLNode* previous = first ? first->PreviousSibling() : p->LastChild();
+        if (previous) p->InsertAfterChild(previous, e);
+        else p->InsertFirstChild(e);
+    }
+    io::setText(e, vectorText(v.data(), 3));
     return true;
 }
 

@@ -108,7 +108,7 @@ private slots:
         for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"}) QVERIFY(w->applyDofSetting(s));
         PlotDock* plots = w->plots();
         plots->setQuantity(PlotDock::Quantity::Eigenvalues);
-        QCOMPARE(plots->quantityBox()->currentIndex(), 5);
+        QCOMPARE(plots->quantityBox()->currentIndex(), 6);
         QCOMPARE(plots->eigenvalueSeries().size(), 3);
         QCOMPARE(plots->eigenvalueSeries()[0]->count() + plots->eigenvalueSeries()[1]->count(), 0);
         QVERIFY(plots->curves().isEmpty());

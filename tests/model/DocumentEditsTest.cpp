@@ -13,6 +13,7 @@
 
 using namespace sinew;
 using namespace sinew::model;
+using tinyxml2::XMLElement;
 
 namespace {
 
@@ -267,4 +268,125 @@ TEST(DocumentEdits, TheSequelsFeedbackSynapsesGiveTheShippedFeedbackModel) {
     EXPECT_FALSE(removeFeedbackSynapse(*doc, "NeuronLink12A", 0, &error));
     EXPECT_FALSE(removeFeedbackSynapse(*doc, "NeuronLink1A", -1, &error));
     EXPECT_EQ(doc->toString(), before);
+}
+
+// The push model's two perturbations, added by name to the feedback model it was made from,
+// compile to the shipped ones; then each edit of a shape, its rows and its vectors.
+TEST(DocumentEdits, PerturbationsAddedByNameGiveThePushModels) {
+    auto doc = load("three_link_pendulum_feedback.nmcb");
+    PerturbationSpec push;
+    push.name = "push";
+    push.pointBody = "link3";
+    push.point = {0, 0.24, 0};
+    push.rows = {{0.5, 0.1, 0.1}};
+    std::string error;
+    ASSERT_TRUE(addPerturbation(*doc, push, &error)) << error;
+    PerturbationSpec platform;
+    platform.name = "platform";
+    platform.type = "Motion";
+    platform.dof = "base1tx";
+    platform.shape = "RampAndHold";
+    platform.rows = {{3, 0.3, -0.05}};
+    ASSERT_TRUE(addPerturbation(*doc, platform, &error)) << error;
+    EXPECT_FALSE(addPerturbation(*doc, push, &error));
+    EXPECT_EQ(error, "there is already a perturbation named 'push'");
+    platform.name = "two words";
+    EXPECT_FALSE(addPerturbation(*doc, platform, &error));
+
+    const Model built = compiled(*doc);
+    const Model shipped = compiled(*load("three_link_pendulum_push.nmcb"));
+    ASSERT_EQ(built.perturbations.size(), 2u);
+    for (std::size_t i = 0; i < 2; ++i) {
+        const Perturbation &b = built.perturbations[i], &s = shipped.perturbations[i];
+        EXPECT_EQ(b.name, s.name);
+        EXPECT_EQ(b.type, s.type);
+        EXPECT_EQ(b.body, s.body);
+        EXPECT_EQ(b.frame, s.frame);
+        EXPECT_EQ(b.dof, s.dof);
+        EXPECT_EQ(b.direction, s.direction);
+        EXPECT_EQ(b.point, s.point);
+        EXPECT_EQ(b.eqWrench, s.eqWrench);
+        ASSERT_EQ(b.shapes.size(), 1u);
+        EXPECT_EQ(b.shapes[0].type, s.shapes[0].type);
+        EXPECT_EQ(b.shapes[0].rows, s.shapes[0].rows);
+    }
+
+    // A shape's type, its rows, one more shape: each compiles to what it says.
+    ASSERT_TRUE(setPerturbationShape(*doc, "push", 0, "GaussianPulse", &error)) << error;
+    ASSERT_TRUE(setPerturbationRows(*doc, "push", 0, {{0.5, 0.02, 2}, {1.5, 0.05, -1}}, &error));
+    ASSERT_TRUE(addPerturbationShape(*doc, "PUSH", "velocityforcecurve", {}, &error)) << error;
+    ASSERT_TRUE(setPerturbationVector(*doc, "push", "EqWrench", {0.01, 0, 0}, &error));
+    EXPECT_FALSE(setPerturbationVector(*doc, "push", "Mass", {0, 0, 0}, &error));
+    EXPECT_EQ(shapeRows(perturbationShape(*doc, "push", 0)),
+              (std::vector<ShapeRow>{{0.5, 0.02, 2}, {1.5, 0.05, -1}}));
+    Model m = compiled(*doc);
+    ASSERT_EQ(m.perturbations[0].shapes.size(), 2u);
+    EXPECT_EQ(m.perturbations[0].shapes[0].type, ShapeType::GaussianPulse);
+    EXPECT_EQ(m.perturbations[0].shapes[0].rows.size(), 2u);
+    EXPECT_EQ(m.perturbations[0].shapes[1].type, ShapeType::Spline);
+    EXPECT_EQ(m.perturbations[0].shapes[1].rows, (std::vector<ShapeRow>{{0, 1, 1}}));
+    EXPECT_EQ(m.perturbations[0].eqWrench, Eigen::Vector3d(0.01, 0, 0));
+    // The Gaussians' peaks add up with the spline's value at 0.5 (velocity curve: 0.5 -> 1.7505).
+    EXPECT_NEAR(evaluate(m.perturbations[0], 0.5).value,
+                2 + m.splines[2].curve.value(0.5), 1e-12);
+
+    // The original's Parent spelling becomes Type.
+    XMLElement* sp = perturbationShape(*doc, "platform", 0);
+    sp->DeleteAttribute("Type");
+    sp->SetAttribute("Parent", "RampAndHold");
+    ASSERT_TRUE(setPerturbationShape(*doc, "platform", 0, "SineWave", &error));
+    EXPECT_EQ(io::attribute(sp, "Parent"), nullptr);
+    EXPECT_STREQ(io::attribute(sp, "Type"), "SineWave");
+    EXPECT_EQ(shapeRowMeaning("SineWave")[0], "frequency (Hz)");
+    EXPECT_EQ(shapeRowMeaning("velocityforcecurve")[1], "time scale");
+
+    // A SquarePulse cannot move a DOF: the compiler says so.
+    ASSERT_TRUE(setPerturbationShape(*doc, "platform", 0, "SquarePulse", &error));
+    CompileResult r = compile(*doc);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.diagnostics.items().front().format().find("infinite acceleration"),
+              std::string::npos);
+    ASSERT_TRUE(setPerturbationShape(*doc, "platform", 0, "RampAndHold", &error));
+
+    // Missing shapes and perturbations are said; the last shape stays.
+    EXPECT_FALSE(setPerturbationRows(*doc, "push", 5, {}, &error));
+    EXPECT_EQ(error, "perturbation push has no shape 6 (it has 2)");
+    EXPECT_FALSE(setPerturbationShape(*doc, "nudge", 0, "SineWave", &error));
+    EXPECT_EQ(error, "there is no perturbation named 'nudge'");
+    ASSERT_TRUE(removePerturbationShape(*doc, "push", 1, &error)) << error;
+    EXPECT_FALSE(removePerturbationShape(*doc, "push", 0, &error));
+    EXPECT_NE(error.find("delete the perturbation instead"), std::string::npos) << error;
+
+    // What perturbations refer to: a DOF and a spline cannot go while they are in use, and
+    // renaming them (or a perturbation, in the recorded columns) carries the reference.
+    XMLElement* base1tx = nullptr;
+    for (auto* b : io::children(io::firstChild(doc->root(), "Bodies"), "RigidBody"))
+        for (auto* d : io::children(b, "DegreeOfFreedom"))
+            if (io::nameOf(d) == "base1tx") base1tx = d;
+    ASSERT_TRUE(base1tx);
+    EXPECT_FALSE(removeElement(*doc, base1tx, &error));
+    EXPECT_NE(error.find("Perturbation platform (the DOF it moves)"), std::string::npos) << error;
+    ASSERT_TRUE(renameElement(*doc, base1tx, "platformx", &error)) << error;
+    {
+        const Model renamed = compiled(*doc);
+        const int moved = renamed.perturbations[1].dof;
+        ASSERT_GE(moved, 0);
+        EXPECT_EQ(renamed.dof(renamed.dofOrder()[moved]).name, "platformx");
+    }
+    ASSERT_TRUE(addPerturbationShape(*doc, "push", "velocityforcecurve", {{0, 2, 1}}, &error));
+    XMLElement* curve = io::children(io::firstChild(doc->root(), "Functions"), "Spline")[2];
+    EXPECT_EQ(referencesTo(*doc, curve).back(), "Perturbation push (its shape)");
+    ASSERT_TRUE(renameElement(*doc, curve, "fv", &error)) << error;
+    EXPECT_STREQ(io::attribute(perturbationShape(*doc, "push", 1), "Type"), "fv");
+    ASSERT_TRUE(compile(*doc).ok());
+    XMLElement* dynamic = doc->root()->InsertNewChildElement("Dynamic");
+    io::setText(dynamic->InsertNewChildElement("Columns"), "time push_value platform_value");
+    ASSERT_TRUE(renameElement(*doc, findPerturbation(*doc, "push"), "nudge", &error)) << error;
+    EXPECT_EQ(io::textOf(io::firstChild(dynamic, "Columns")), "time nudge_value platform_value");
+    doc->root()->DeleteChild(dynamic);
+
+    ASSERT_TRUE(removePerturbation(*doc, "nudge", &error)) << error;
+    ASSERT_TRUE(removePerturbation(*doc, "platform", &error)) << error;
+    EXPECT_FALSE(removePerturbation(*doc, "platform", &error));
+    EXPECT_TRUE(compiled(*doc).perturbations.empty());
 }

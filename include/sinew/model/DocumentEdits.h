@@ -71,6 +71,56 @@ bool setFeedbackSynapse(io::Document& doc, const std::string& neuron, int index,
 bool removeFeedbackSynapse(io::Document& doc, const std::string& neuron, int index,
                            std::string* error);
 
+// --- Perturbations: <Environment><Perturbations><Perturbation Name Type Parent> ---
+// Each holds ApplicationDirection, ApplicationPoint and EqWrench (Force, Moment) or a
+// DegreeOfFreedom (Motion), then its <ShapeParameters Type="..."> in file order. Whether
+// the bodies, the DOF, a shape's type and its rows are valid is the compiler's to say
+// (a SquarePulse cannot move a DOF; a GaussianPulse's deviation must be >= 1e-6 s, ...).
+using ShapeRow = std::array<double, 3>;
+struct PerturbationSpec {
+    std::string name;
+    std::string type = "Force";      // Force, Moment or Motion
+    std::string parent = "ground";   // Force, Moment: the frame of direction and EqWrench
+    std::array<double, 3> direction{1, 0, 0};
+    std::string pointBody;           // Force: the body the point is in ("": none written)
+    std::array<double, 3> point{0, 0, 0};
+    std::array<double, 3> eqWrench{0, 0, 0};  // written for Force and Moment (editable later)
+    std::string dof;                 // Motion: the locked DOF moved
+    std::string shape = "SquarePulse";  // a shape's name or a spline's
+    std::vector<ShapeRow> rows{{0.5, 0.1, 1}};
+};
+// The perturbation of that name (ignoring case), null when there is none.
+tinyxml2::XMLElement* findPerturbation(io::Document& doc, const std::string& name);
+// Adds it at the end of <Environment><Perturbations> (both created when missing); null with a
+// message when the name is empty, holds spaces or is another perturbation's.
+tinyxml2::XMLElement* addPerturbation(io::Document& doc, const PerturbationSpec& spec,
+                                      std::string* error);
+bool removePerturbation(io::Document& doc, const std::string& name, std::string* error);
+// The index-th <ShapeParameters> of the perturbation, null when there is none.
+tinyxml2::XMLElement* perturbationShape(io::Document& doc, const std::string& name, int index);
+// Its type (a shape or a spline's name), written in Type (the original's Parent spelling
+// removed); its rows, one a line (none: a spline's own curve).
+bool setPerturbationShape(io::Document& doc, const std::string& name, int index,
+                          const std::string& type, std::string* error);
+bool setPerturbationRows(io::Document& doc, const std::string& name, int index,
+                         const std::vector<ShapeRow>& rows, std::string* error);
+// One more <ShapeParameters> after the last (the shapes add up); removing one is refused
+// when it is the perturbation's only shape (delete the perturbation instead).
+tinyxml2::XMLElement* addPerturbationShape(io::Document& doc, const std::string& name,
+                                           const std::string& type,
+                                           const std::vector<ShapeRow>& rows, std::string* error);
+bool removePerturbationShape(io::Document& doc, const std::string& name, int index,
+                             std::string* error);
+// The rows of a <ShapeParameters> as written (three numbers each; a trailing incomplete row
+// ignored, as the compiler does), empty when its text is not numbers.
+std::vector<ShapeRow> shapeRows(const tinyxml2::XMLElement* shape);
+// The words for a row's three numbers under a shape type: {"start (s)", "duration (s)",
+// "amplitude"}; a spline's name gives {"delay (s)", "time scale", "gain"}.
+std::array<std::string, 3> shapeRowMeaning(const std::string& type);
+// ApplicationDirection, ApplicationPoint or EqWrench (`tag`), created when missing.
+bool setPerturbationVector(io::Document& doc, const std::string& name, const char* tag,
+                           const std::array<double, 3>& v, std::string* error);
+
 // Shortest round-trip text for a number ("0.11", "1e-07").
 std::string formatNumber(double v);
 
