@@ -40,7 +40,8 @@ QString shapeType(const tinyxml2::XMLElement* e) {
 }
 
 QString perturbationSummary(const tinyxml2::XMLElement* e) {
-    const QString type = QString::fromUtf8(io::attribute(e, "Type") ? io::attribute(e, "Type") : "");
+    const QString type =
+        QString::fromUtf8(io::attribute(e, "Type") ? io::attribute(e, "Type") : "");
     QString where;
     if (type.compare(QLatin1String("Motion"), Qt::CaseInsensitive) == 0) {
         if (const auto* dof = io::firstChild(e, "DegreeOfFreedom"))
@@ -58,8 +59,7 @@ QString perturbationSummary(const tinyxml2::XMLElement* e) {
 
 QString elementLabel(const tinyxml2::XMLElement* e) {
     const QString tag = QString::fromUtf8(e->Name());
-    if (isPerturbationShape(e))
-        return QStringLiteral("%1 [%2]").arg(tag, shapeType(e));
+    if (isPerturbationShape(e)) return QStringLiteral("%1 [%2]").arg(tag, shapeType(e));
     const std::string name = io::nameOf(e);
     return name.empty() ? tag : QStringLiteral("%1 [%2]").arg(tag, QString::fromStdString(name));
 }

@@ -192,8 +192,9 @@ bool ModelBuilder::addFeedbackSynapse(const QString& neuron,
 }
 
 bool ModelBuilder::addPerturbation(const model::PerturbationSpec& perturbation) {
-    const QString path = QStringLiteral("NeuromechanicFile/Environment/Perturbations/Perturbation[%1]")
-                             .arg(QString::fromStdString(perturbation.name));
+    const QString path =
+        QStringLiteral("NeuromechanicFile/Environment/Perturbations/Perturbation[%1]")
+            .arg(QString::fromStdString(perturbation.name));
     const bool ok = apply(tr("Add Perturbation %1").arg(QString::fromStdString(perturbation.name)),
                           [&](io::Document& doc, std::string* why) {
                               return model::addPerturbation(doc, perturbation, why) != nullptr;
@@ -206,8 +207,8 @@ bool ModelBuilder::setShapeRows(const QString& perturbation, int index,
                                 const std::vector<model::ShapeRow>& rows) {
     return apply(tr("Set rows of shape %1 of %2").arg(index + 1).arg(perturbation),
                  [&](io::Document& doc, std::string* why) {
-                     return model::setPerturbationRows(doc, perturbation.toStdString(), index,
-                                                       rows, why);
+                     return model::setPerturbationRows(doc, perturbation.toStdString(), index, rows,
+                                                       why);
                  });
 }
 
@@ -235,10 +236,11 @@ bool ModelBuilder::addShape(const QString& perturbation) {
 }
 
 bool ModelBuilder::setEqWrench(const QString& perturbation, const model::Vector3& wrench) {
-    return apply(tr("Set EqWrench of %1").arg(perturbation), [&](io::Document& doc, std::string* why) {
-        return model::setPerturbationVector(doc, perturbation.toStdString(), "EqWrench", wrench,
-                                            why);
-    });
+    return apply(tr("Set EqWrench of %1").arg(perturbation),
+                 [&](io::Document& doc, std::string* why) {
+                     return model::setPerturbationVector(doc, perturbation.toStdString(),
+                                                         "EqWrench", wrench, why);
+                 });
 }
 
 bool ModelBuilder::addMuscle(const model::MuscleSpec& muscle) {
@@ -475,7 +477,7 @@ void ModelBuilder::updateActions() {
         : isShape(e)  ? tr("&Delete Shape %1 of %2")
                            .arg(shapeIndex(e) + 1)
                            .arg(QString::fromStdString(io::nameOf(e->Parent()->ToElement())))
-                      : tr("&Delete %1 %2")
+                     : tr("&Delete %1 %2")
                            .arg(QString::fromUtf8(e->Name()), QString::fromStdString(io::nameOf(e)))
                            .trimmed());
 }
@@ -519,8 +521,9 @@ QMenu* ModelBuilder::contextMenu(const QModelIndex& index, QWidget* parent) {
         add(tr("Add Shape to %1").arg(name), [this, name] { addShape(name); });
         const char* type = io::attribute(p, "Type");
         if (type && !io::equalsIgnoreCase(type, "Motion") && !io::firstChild(p, "EqWrench"))
-            add(tr("Add EqWrench to %1 (0 0 0, then edit it)").arg(name),
-                [this, name] { setEqWrench(name, {0, 0, 0}); });
+            add(tr("Add EqWrench to %1 (0 0 0, then edit it)").arg(name), [this, name] {
+                setEqWrench(name, {0, 0, 0});
+            });
     }
     if (isShape(e))
         add(tr("Edit Rows of Shape %1…").arg(shapeIndex(e) + 1),

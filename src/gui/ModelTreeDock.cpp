@@ -47,10 +47,13 @@ protected:
     bool edit(const QModelIndex& index, EditTrigger trigger, QEvent* event) override {
         if (index.column() == ModelTreeModel::ValueColumn && onShapeRows &&
             (trigger == DoubleClicked || trigger == EditKeyPressed || trigger == AllEditTriggers) &&
-            index.data(ModelTreeModel::TagRole).toString().compare(QLatin1String("ShapeParameters"),
-                                                                   Qt::CaseInsensitive) == 0 &&
-            index.parent().data(ModelTreeModel::TagRole).toString().compare(
-                QLatin1String("Perturbation"), Qt::CaseInsensitive) == 0) {
+            index.data(ModelTreeModel::TagRole)
+                    .toString()
+                    .compare(QLatin1String("ShapeParameters"), Qt::CaseInsensitive) == 0 &&
+            index.parent()
+                    .data(ModelTreeModel::TagRole)
+                    .toString()
+                    .compare(QLatin1String("Perturbation"), Qt::CaseInsensitive) == 0) {
             onShapeRows(index);
             return false;
         }

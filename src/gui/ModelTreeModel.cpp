@@ -209,8 +209,9 @@ QVariant ModelTreeModel::data(const QModelIndex& index, int role) const {
                     tip += tr("\nfeedback from %1 (F2 or double-click: choose another source)")
                                .arg(shortFormOf(session_->model(), io::nameOf(e)));
                 if (n->shape)
-                    tip += tr("\nthe shape of time (F2 or double-click: choose another shape "
-                              "or a spline)");
+                    tip +=
+                        tr("\nthe shape of time (F2 or double-click: choose another shape "
+                           "or a spline)");
                 if (e->GetLineNum() > 0) tip += tr("\nline %1").arg(e->GetLineNum());
                 return tip;
             }

@@ -2,9 +2,9 @@
 // The Document's element tree as a Qt item model: column 0 the tag and Name (editing it
 // renames the element and every reference to it; for a feedback synapse, whose Name is the
 // PATH of its source, a drop-down of the model's sources instead; for a perturbation's
-// ShapeParameters, a drop-down of its shape types and the file's splines), column 1 the value (editable:
-// text, a check box for booleans, a drop-down for enumerations), column 2 the other attributes
-// (editable as the text shows them, `Parent="link1" Type="Rotation"`). Edits go through
+// ShapeParameters, a drop-down of its shape types and the file's splines), column 1 the value
+// (editable: text, a check box for booleans, a drop-down for enumerations), column 2 the other
+// attributes (editable as the text shows them, `Parent="link1" Type="Rotation"`). Edits go through
 // ModelSession::applyEdit, so they are compiled first (refused with the diagnostic when the
 // Document would not compile) and undoable.
 #include <QAbstractItemModel>

@@ -51,10 +51,10 @@ const QColor kPalette[PlotDock::kMaxCurves] = {
 
 // The entry of a sample a curve plots (NaN when the sample has none).
 double valueOf(const dynamics::Sample& s, PlotDock::Quantity q, int index, double scale) {
-    const Eigen::VectorXd& v = q == PlotDock::Quantity::Positions    ? s.positions
-                               : q == PlotDock::Quantity::Velocities ? s.velocities
-                               : q == PlotDock::Quantity::Forces     ? s.forces
-                               : q == PlotDock::Quantity::Outputs    ? s.outputs
+    const Eigen::VectorXd& v = q == PlotDock::Quantity::Positions       ? s.positions
+                               : q == PlotDock::Quantity::Velocities    ? s.velocities
+                               : q == PlotDock::Quantity::Forces        ? s.forces
+                               : q == PlotDock::Quantity::Outputs       ? s.outputs
                                : q == PlotDock::Quantity::Perturbations ? s.perturbations
                                                                         : s.activations;
     return index >= 0 && index < v.size() ? v[index] * scale : kNaN;
@@ -326,15 +326,15 @@ QString PlotDock::valueTitle() const {
             QStringList units;
             if (m)
                 for (const auto& p : m->perturbations) {
-                QString unit = p.type == model::PerturbationType::Force    ? tr("N")
-                               : p.type == model::PerturbationType::Moment ? tr("N m")
-                                                                           : tr("m");
-                if (p.type == model::PerturbationType::Motion && p.dof >= 0 &&
-                    p.dof < static_cast<int>(m->dofOrder().size()) &&
-                    m->dof(m->dofOrder()[p.dof]).type == model::DofType::Rotation)
-                    unit = tr("rad");
-                if (!units.contains(unit)) units << unit;
-            }
+                    QString unit = p.type == model::PerturbationType::Force    ? tr("N")
+                                   : p.type == model::PerturbationType::Moment ? tr("N m")
+                                                                               : tr("m");
+                    if (p.type == model::PerturbationType::Motion && p.dof >= 0 &&
+                        p.dof < static_cast<int>(m->dofOrder().size()) &&
+                        m->dof(m->dofOrder()[p.dof]).type == model::DofType::Rotation)
+                        unit = tr("rad");
+                    if (!units.contains(unit)) units << unit;
+                }
             return units.isEmpty() ? tr("perturbation")
                                    : tr("perturbation (%1)").arg(units.join(QStringLiteral(", ")));
         }

@@ -3,8 +3,8 @@
 // positions, joint velocities, muscle forces or activations, neuron outputs (what their
 // constant and feedback synapses sum to, saturated), or perturbations (each one's shape
 // value, the `<name>_value` column of a recording), one curve per unlocked DOF, muscle,
-// neuron or perturbation, against time or against a joint's angle, with a cursor at the sample shown.
-// Every curve has its own colour and an entry in the legend beside the plot that shows or
+// neuron or perturbation, against time or against a joint's angle, with a cursor at the sample
+// shown. Every curve has its own colour and an entry in the legend beside the plot that shows or
 // hides it; the axes tick at round values (1, 2 or 5 times a power of ten). The last few
 // runs (before the last resets) are drawn behind as dashed curves of the same colours, for
 // comparison. Clicking a plot shows the sample nearest the click. Curves grow as a run

@@ -73,17 +73,21 @@ void ShapeRowsDialog::addRow(const model::ShapeRow& row) {
     const int r = table_->rowCount();
     table_->insertRow(r);
     for (int c = 0; c < 3; ++c)
-        table_->setItem(r, c, new QTableWidgetItem(QString::fromStdString(model::formatNumber(row[c]))));
+        table_->setItem(r, c,
+                        new QTableWidgetItem(QString::fromStdString(model::formatNumber(row[c]))));
 }
 
-QString ShapeRowsDialog::problem() const { return problem_->isVisible() ? problem_->text() : QString(); }
+QString ShapeRowsDialog::problem() const {
+    return problem_->isVisible() ? problem_->text() : QString();
+}
 
 void ShapeRowsDialog::accept() {
     std::vector<model::ShapeRow> rows;
     for (int r = 0; r < table_->rowCount(); ++r) {
         model::ShapeRow row{};
         for (int c = 0; c < 3; ++c) {
-            const QString text = table_->item(r, c) ? table_->item(r, c)->text().trimmed() : QString();
+            const QString text =
+                table_->item(r, c) ? table_->item(r, c)->text().trimmed() : QString();
             bool ok = false;
             const double v = QLocale::c().toDouble(text, &ok);
             if (!ok || !std::isfinite(v)) {

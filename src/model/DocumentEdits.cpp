@@ -107,11 +107,14 @@ bool renameElement(io::Document& doc, XMLElement* e, const std::string& newName,
             const bool dof = isTag(e, "DegreeOfFreedom");
             const std::vector<std::pair<std::string, std::string>> renames =
                 dof ? std::vector<std::pair<std::string, std::string>>{{old, newName},
-                                                                       {old + "_velocity", newName + "_velocity"}}
+                                                                       {old + "_velocity",
+                                                                        newName + "_velocity"}}
                 : isTag(e, "Perturbation")
-                    ? std::vector<std::pair<std::string, std::string>>{{old + "_value", newName + "_value"}}
-                    : std::vector<std::pair<std::string, std::string>>{{old + "_force", newName + "_force"},
-                                                                       {old + "_activation", newName + "_activation"}};
+                    ? std::vector<std::pair<std::string, std::string>>{{old + "_value",
+                                                                        newName + "_value"}}
+                    : std::vector<std::pair<std::string, std::string>>{
+                          {old + "_force", newName + "_force"},
+                          {old + "_activation", newName + "_activation"}};
             // A Motion perturbation names the DOF it moves.
             if (dof)
                 for (auto* env : io::children(doc.root(), "Environment"))

@@ -41,7 +41,8 @@ using namespace sinew::gui::testing;
 namespace {
 
 const char* const kPushModel = "three_link_pendulum_push.nmcb";
-const QString kPush = QStringLiteral("NeuromechanicFile/Environment/Perturbations/Perturbation[push]");
+const QString kPush =
+    QStringLiteral("NeuromechanicFile/Environment/Perturbations/Perturbation[push]");
 const QString kPlatform =
     QStringLiteral("NeuromechanicFile/Environment/Perturbations/Perturbation[platform]");
 
@@ -141,7 +142,8 @@ private slots:
         const int gaussian = combo->findText("GaussianPulse");
         combo->setCurrentIndex(gaussian);
         emit combo->activated(gaussian);
-        QTRY_COMPARE(perturbation(session, "push")->shapes[0].type, model::ShapeType::GaussianPulse);
+        QTRY_COMPARE(perturbation(session, "push")->shapes[0].type,
+                     model::ShapeType::GaussianPulse);
         QCOMPARE(plain(w->action("Undo")->text()),
                  QStringLiteral("Undo Set shape 1 of push to GaussianPulse"));
         QCOMPARE(shapeRow(tree, tree->indexForPath(kPush), 0).data().toString(),
@@ -183,7 +185,8 @@ private slots:
         QCOMPARE(problem, QStringLiteral("Row 2, amplitude: 'minus' is not a number."));
         QCOMPARE(perturbation(session, "push")->shapes[0].rows,
                  (std::vector<std::array<double, 3>>{{1, 0.05, 0.2}, {2, 0.05, -0.2}}));
-        QCOMPARE(plain(w->action("Undo")->text()), QStringLiteral("Undo Set rows of shape 1 of push"));
+        QCOMPARE(plain(w->action("Undo")->text()),
+                 QStringLiteral("Undo Set rows of shape 1 of push"));
         const int steps = session->undoStack()->count();
 
         // What would not compile is refused with the compiler's words, the model kept.
@@ -294,7 +297,8 @@ private slots:
         QStringList texts;
         for (QAction* a : menu->actions()) texts << a->text();
         delete menu;
-        QVERIFY2(texts.contains("Add Shape to push") && texts.contains("Delete Perturbation push") &&
+        QVERIFY2(texts.contains("Add Shape to push") &&
+                     texts.contains("Delete Perturbation push") &&
                      texts.contains("Add Perturbation…"),
                  qPrintable(texts.join('|')));
         QVERIFY(w->builder()->addShape("push"));

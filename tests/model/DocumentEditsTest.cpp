@@ -327,8 +327,7 @@ TEST(DocumentEdits, PerturbationsAddedByNameGiveThePushModels) {
     EXPECT_EQ(m.perturbations[0].shapes[1].rows, (std::vector<ShapeRow>{{0, 1, 1}}));
     EXPECT_EQ(m.perturbations[0].eqWrench, Eigen::Vector3d(0.01, 0, 0));
     // The Gaussians' peaks add up with the spline's value at 0.5 (velocity curve: 0.5 -> 1.7505).
-    EXPECT_NEAR(evaluate(m.perturbations[0], 0.5).value,
-                2 + m.splines[2].curve.value(0.5), 1e-12);
+    EXPECT_NEAR(evaluate(m.perturbations[0], 0.5).value, 2 + m.splines[2].curve.value(0.5), 1e-12);
 
     // The original's Parent spelling becomes Type.
     XMLElement* sp = perturbationShape(*doc, "platform", 0);

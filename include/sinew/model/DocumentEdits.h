@@ -79,14 +79,14 @@ bool removeFeedbackSynapse(io::Document& doc, const std::string& neuron, int ind
 using ShapeRow = std::array<double, 3>;
 struct PerturbationSpec {
     std::string name;
-    std::string type = "Force";      // Force, Moment or Motion
-    std::string parent = "ground";   // Force, Moment: the frame of direction and EqWrench
+    std::string type = "Force";     // Force, Moment or Motion
+    std::string parent = "ground";  // Force, Moment: the frame of direction and EqWrench
     std::array<double, 3> direction{1, 0, 0};
-    std::string pointBody;           // Force: the body the point is in ("": none written)
+    std::string pointBody;  // Force: the body the point is in ("": none written)
     std::array<double, 3> point{0, 0, 0};
     std::array<double, 3> eqWrench{0, 0, 0};  // written for Force and Moment (editable later)
-    std::string dof;                 // Motion: the locked DOF moved
-    std::string shape = "SquarePulse";  // a shape's name or a spline's
+    std::string dof;                          // Motion: the locked DOF moved
+    std::string shape = "SquarePulse";        // a shape's name or a spline's
     std::vector<ShapeRow> rows{{0.5, 0.1, 1}};
 };
 // The perturbation of that name (ignoring case), null when there is none.
