@@ -246,7 +246,8 @@ EquilibrationResult solveAndApply(dynamics::Simulation& sim, const Equilibration
         for (int i = 0; i < nm; ++i) result.muscles[i].x = sol.x[i];
     result.f = sol.x.size() == nm ? qp.objective(sol.x) : 0.0;
     // The residual in the log's units (accelerations).
-    result.residual = sol.x.size() == nm ? Eigen::VectorXd(qp.Aeq * sol.x - qp.beq) : Eigen::VectorXd(-qp.beq);
+    result.residual =
+        sol.x.size() == nm ? Eigen::VectorXd(qp.Aeq * sol.x - qp.beq) : Eigen::VectorXd(-qp.beq);
     result.maxResidual = maxAbs(result.residual);
 
     if (sol.status != QpStatus::Solved) {

@@ -30,6 +30,11 @@ ShapeRowsDialog::ShapeRowsDialog(const QString& title, const QString& shapeType,
                                        QString::fromStdString(words[1]),
                                        QString::fromStdString(words[2])});
     table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+    // Wide enough for every header ("standard deviation (s)") in full.
+    int width = 0;
+    for (const auto& w : words)
+        width += table_->fontMetrics().horizontalAdvance(QString::fromStdString(w)) + 24;
+    table_->setMinimumWidth(width + 60);
     table_->setSelectionBehavior(QAbstractItemView::SelectRows);
     for (const auto& r : rows) addRow(r);
     layout->addWidget(table_);
