@@ -12,6 +12,10 @@
 //                          default integrator and accuracy; counter rtf = model s / wall s
 //   simulate_rkf78         the same with Fehlberg 7(8) (Boost.Odeint driving Simbody)
 //   simulate_cpodes        the same with Simbody's implicit CPodes integrator
+//   atlas                  the stability atlas over a 21 x 21 grid of two joints (F6 and the
+//                          stability analysis at 441 postures, every core); counter postures/s
+//   patterns               the activation-pattern study: 10 000 sampled patterns, each one's
+//                          stability, and the Ipopt refinement of the most stable (every core)
 //   render_720p            snapshot + scene + one 1280x720 frame (the GUI's per-frame work)
 //   render_720p_moving     the same at one sample per pixel, as the viewport draws while the
 //                          camera moves or a simulation plays
@@ -27,9 +31,11 @@
 #include <memory>
 
 #include "BenchModels.h"
+#include "sinew/analysis/ActivationPatterns.h"
 #include "sinew/analysis/Equilibrator.h"
 #include "sinew/analysis/QuadraticProgram.h"
 #include "sinew/analysis/Stability.h"
+#include "sinew/analysis/StabilityAtlas.h"
 #include "sinew/dynamics/Simulation.h"
 #include "sinew/dynamics/Simulator.h"
 #include "sinew/model/Compiler.h"
@@ -77,6 +83,44 @@ void loadBuild(benchmark::State& state, const BenchModel& m) {
     }
     state.counters["compile_ms"] = average(compile * 1e3);
     state.counters["build_ms"] = average(build * 1e3);
+}
+
+// The model with its unlocked DOFs at the posture angle, as the studies take it.
+model::Model posturedModel(const BenchModel& m) {
+    model::Model out = m.model;
+    for (auto& body : out.bodies)
+        for (auto& dof : body.dofs)
+            if (!dof.locked) dof.position = m.jointDegrees * M_PI / 180;
+    return out;
+}
+
+void atlas(benchmark::State& state, const BenchModel& m) {
+    const model::Model at = posturedModel(m);
+    const double r = 40 * M_PI / 180;
+    const std::vector<analysis::AtlasAxis> axes = {{"link1rz", -r, r, 21}, {"link2rz", -r, r, 21}};
+    analysis::StabilityAtlas a;
+    for (auto _ : state) {
+        a = analysis::computeStabilityAtlas(at, axes);
+        benchmark::DoNotOptimize(a.points.data());
+    }
+    if (!a.error.empty()) state.SkipWithError(a.error.c_str());
+    state.counters["postures_per_s"] = a.seconds > 0 ? a.computed / a.seconds : 0;
+    state.counters["threads"] = a.threads;
+}
+
+void patterns(benchmark::State& state, const BenchModel& m, int samples) {
+    const model::Model at = posturedModel(m);
+    analysis::PatternStudyOptions options;
+    options.samples = samples;
+    analysis::PatternStudy s;
+    for (auto _ : state) {
+        s = analysis::studyActivationPatterns(at, options);
+        benchmark::DoNotOptimize(s.patterns.data());
+    }
+    if (!s.error.empty()) state.SkipWithError(s.error.c_str());
+    state.counters["patterns_per_s"] = s.seconds > 0 ? s.computed / s.seconds : 0;
+    state.counters["refine_iterations"] = s.refinement.iterations;
+    state.counters["threads"] = s.threads;
 }
 
 void qpBuild(benchmark::State& state, const BenchModel& m) {
@@ -346,6 +390,19 @@ void registerBenchmarks(bool fullChainSimulations) {
         b->Unit(kMillisecond)->UseRealTime();
         if (m.chain) b->Iterations(1);
     }
+    // The studies on the ten-muscle model (one iteration: each takes from a second to tens).
+    const BenchModel& tenMuscles = all.front();
+    benchmark::RegisterBenchmark("atlas/ten_muscle",
+                                 [&tenMuscles](benchmark::State& s) { atlas(s, tenMuscles); })
+        ->Unit(kMillisecond)
+        ->UseRealTime()
+        ->Iterations(3);
+    benchmark::RegisterBenchmark(
+        "patterns/ten_muscle",
+        [&tenMuscles](benchmark::State& s) { patterns(s, tenMuscles, 10000); })
+        ->Unit(kMillisecond)
+        ->UseRealTime()
+        ->Iterations(1);
 #ifdef SINEW_BENCH_RENDER
     const BenchModel& ten = all.front();
     benchmark::RegisterBenchmark("render_720p/ten_muscle",

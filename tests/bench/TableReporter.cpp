@@ -22,6 +22,9 @@ const std::map<std::string, Target>& targets() {
         {"equilibrate_stability/ten_muscle", {Target::MaxMs, 5}},
         {"equilibrate_stability/chain_100", {Target::MaxMs, 200}},
         {"simulate/ten_muscle", {Target::MinRtf, 200}},
+        // 441 postures at 1000 per second; 10 000 patterns in 20 s (issue 16).
+        {"atlas/ten_muscle", {Target::MaxMs, 441}},
+        {"patterns/ten_muscle", {Target::MaxMs, 20000}},
         {"render_1080p_png/ten_muscle", {Target::MaxMs, 150}},
         {"render_720p/ten_muscle", {Target::MaxMs, 33}},
         {"render_720p_moving/ten_muscle", {Target::MaxMs, 33}},
