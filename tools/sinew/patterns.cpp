@@ -19,6 +19,7 @@
 #include "Common.h"
 #include "sinew/analysis/ActivationPatterns.h"
 #include "sinew/analysis/MostStablePattern.h"
+#include "sinew/analysis/PatternReport.h"
 #include "sinew/io/AtomicFile.h"
 #include "sinew/io/Document.h"
 
@@ -37,9 +38,6 @@ struct PatternsCommandOptions {
 bool endsWith(const std::string& s, const std::string& tail) {
     return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
-
-constexpr double kQuantiles[] = {0, 0.05, 0.25, 0.5, 0.75, 0.95, 1};
-const char* const kQuantileNames[] = {"min", "5%", "25%", "median", "75%", "95%", "max"};
 
 std::string toCsv(const analysis::PatternStudy& s) {
     std::ostringstream out;
@@ -96,9 +94,9 @@ nlohmann::json toJson(const analysis::PatternStudy& s, const std::string& file,
     j["stable_count"] = s.stableCount();
     j["stable_fraction"] = s.computed ? static_cast<double>(s.stableCount()) / s.computed : 0.0;
     j["quantiles"] = nlohmann::json::object();
-    for (std::size_t k = 0; k < std::size(kQuantiles); ++k) {
-        const double q = s.quantile(kQuantiles[k]);
-        j["quantiles"][kQuantileNames[k]] = std::isfinite(q) ? nlohmann::json(q) : nullptr;
+    for (const analysis::ReportedQuantile& rq : analysis::kReportedQuantiles) {
+        const double q = s.quantile(rq.q);
+        j["quantiles"][rq.name] = std::isfinite(q) ? nlohmann::json(q) : nullptr;
     }
     if (s.mostStable < s.patterns.size()) {
         j["most_stable"] = patternJson(s.patterns[s.mostStable], s.muscles);
@@ -116,41 +114,6 @@ nlohmann::json toJson(const analysis::PatternStudy& s, const std::string& file,
             if (p.computed) j["patterns"].push_back(patternJson(p, s.muscles));
     }
     return j;
-}
-
-std::string summary(const analysis::PatternStudy& s, const std::string& file) {
-    std::ostringstream o;
-    o.precision(4);
-    o << "Activation patterns of " << file << ": " << s.computed << " of " << s.patterns.size()
-      << " sampled in " << std::setprecision(3) << s.seconds << std::setprecision(4) << " s on " << s.threads << " threads\n";
-    o << "  the patterns that hold the posture: " << s.muscles.size() << " muscles balance "
-      << s.dofs.size() << " DOFs, a polytope of dimension " << s.dimension << "\n";
-    o << "  F6's pattern (" << model::toString(s.equilibrium.type)
-      << "): max Re(lambda) = " << s.f6.maxRealPart << " 1/s, " << s.f6.unstableModes
-      << " unstable modes\n";
-    const std::size_t stable = s.stableCount();
-    o << "  stable (no UNM or UOM): " << stable << " of " << s.computed << " ("
-      << (s.computed ? 100.0 * stable / s.computed : 0.0) << "%)\n";
-    o << "  max Re(lambda) (1/s):";
-    for (std::size_t k = 0; k < std::size(kQuantiles); ++k)
-        o << (k ? ", " : " ") << kQuantileNames[k] << " " << s.quantile(kQuantiles[k]);
-    o << "\n";
-    if (s.mostStable < s.patterns.size()) {
-        const auto& p = s.patterns[s.mostStable];
-        o << "  most stable sampled: pattern " << s.mostStable + 1
-          << ", max Re(lambda) = " << p.maxRealPart << " 1/s, " << p.unstableModes
-          << " unstable modes\n";
-    }
-    if (!s.refinement.message.empty()) o << "  " << s.refinement.message << "\n";
-    if (s.best.solved()) {
-        o << "  the chosen pattern (force N, activation):";
-        for (const auto& m : s.best.muscles)
-            o << "\n    " << m.name << " " << numberField(m.x) << " N, "
-              << numberField(m.activation);
-        o << "\n";
-    }
-    if (s.stopped) o << "  stopped before the end: the table holds the patterns finished\n";
-    return o.str();
 }
 
 int run(const PatternsCommandOptions& o) {
@@ -248,7 +211,7 @@ int run(const PatternsCommandOptions& o) {
         j["output"] = saved.empty() ? nlohmann::json(nullptr) : nlohmann::json(saved);
         std::cout << jsonText(j) << "\n";
     } else {
-        std::cout << summary(study, o.file);
+        std::cout << analysis::formatPatternStudy(study, o.file);
         if (!saved.empty()) std::cout << "saved " << saved << "\n";
     }
     return study.stopped ? 130 : 0;
