@@ -32,6 +32,7 @@ public:
     // on a jump.
     void setFromLeft(bool on) { fromLeft_ = on; }
 
+    const std::vector<AppliedLoad>& loads() const { return loads_; }
     // The load in Ground at s (Stage::Position): a force (N) or a moment (N m).
     SimTK::Vec3 load(const SimTK::State& s, const AppliedLoad& l) const;
 

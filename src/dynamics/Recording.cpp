@@ -3,6 +3,7 @@
 #include "sinew/io/AtomicFile.h"
 #include "sinew/io/TextInput.h"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -60,9 +61,22 @@ std::vector<std::string> recordingColumns(const model::Model& model) {
     return cols;
 }
 
+const std::vector<std::string>& pushColumns() {
+    static const std::vector<std::string> names{
+        "mouse_push_value", "mouse_push_fx", "mouse_push_fy", "mouse_push_fz",
+        "mouse_push_x",     "mouse_push_y",  "mouse_push_z"};
+    return names;
+}
+
 Recording makeRecording(const model::Model& model, const std::vector<Sample>& samples) {
     Recording rec;
     rec.columns = recordingColumns(model);
+    const size_t base = rec.columns.size();
+    bool pushed = false;
+    for (const Sample& s : samples) pushed = pushed || s.pushForce.squaredNorm() > 0;
+    for (const std::string& c : pushColumns())  // a model's own name there: left out
+        pushed = pushed && rec.column(c) < 0;
+    if (pushed) rec.columns.insert(rec.columns.end(), pushColumns().begin(), pushColumns().end());
     for (const Sample& s : samples) {
         std::vector<double> row;
         row.reserve(rec.columns.size());
@@ -70,7 +84,12 @@ Recording makeRecording(const model::Model& model, const std::vector<Sample>& sa
         for (const Eigen::VectorXd* v :
              {&s.positions, &s.velocities, &s.forces, &s.activations, &s.outputs, &s.perturbations})
             for (Eigen::Index i = 0; i < v->size(); ++i) row.push_back((*v)[i]);
-        row.resize(rec.columns.size(), 0.0);
+        row.resize(base, 0.0);
+        if (pushed) {
+            row.push_back(s.pushForce.norm());
+            for (int k = 0; k < 3; ++k) row.push_back(s.pushForce[k]);
+            for (int k = 0; k < 3; ++k) row.push_back(s.pushPoint[k]);
+        }
         rec.rows.push_back(std::move(row));
     }
     return rec;
@@ -124,6 +143,16 @@ bool samplesFromRecording(const model::Model& model, const Recording& rec,
         at = std::move(kept);
         wanted = std::move(keptNames);
     }
+    // The mouse push's columns, when the run was pushed (all of them, or it is not read).
+    std::vector<int> pushAt;
+    for (const std::string& c : pushColumns()) pushAt.push_back(rec.column(c));
+    const std::vector<std::string> own = recordingColumns(model);
+    bool hasPush = true;
+    for (size_t k = 0; k < pushAt.size(); ++k)
+        hasPush = hasPush && pushAt[k] >= 0 &&
+                  std::none_of(own.begin(), own.end(), [&](const std::string& w) {
+                      return io::equalsIgnoreCase(w, pushColumns()[k]);
+                  });
     const auto order = model.dofOrder();
     const auto nd = static_cast<Eigen::Index>(order.size());
     const auto nm = static_cast<Eigen::Index>(model.muscles.size());
@@ -151,6 +180,14 @@ bool samplesFromRecording(const model::Model& model, const Recording& rec,
         for (Eigen::VectorXd* v :
              {&s.positions, &s.velocities, &s.forces, &s.activations, &s.outputs, &s.perturbations})
             for (Eigen::Index i = 0; i < v->size(); ++i) (*v)[i] = row[at[k++]];
+        if (hasPush) {
+            for (int c = 0; c < 3; ++c) {
+                s.pushForce[c] = row[pushAt[1 + c]];
+                s.pushPoint[c] = row[pushAt[4 + c]];
+            }
+            if (!s.pushForce.allFinite() || !s.pushPoint.allFinite())
+                return fail("sample " + std::to_string(r + 1) + ": the mouse push is not a number");
+        }
         samples.push_back(std::move(s));
     }
     out = std::move(samples);

@@ -11,6 +11,7 @@
 #include "ExceptionText.h"
 #include "MuscleForces.h"
 #include "Perturbations.h"
+#include "PushSpring.h"
 #include "sinew/io/Document.h"
 
 namespace sinew::dynamics {
@@ -109,6 +110,7 @@ struct Simulation::Impl {
     SimTK::Force::Gravity gravity;
     MuscleForces* muscles = nullptr;  // owned by its Force::Custom
     PerturbationForces* loads = nullptr;  // owned by its Force::Custom
+    PushSpring* push = nullptr;           // owned by its Force::Custom
     std::vector<double> jumps;            // of the loads' values, sorted
     Past past;                        // what delayed feedback reads during a run
     std::vector<std::vector<bool>> spans;  // per muscle, per DOF: see spannedDofs
@@ -299,6 +301,8 @@ Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
     jumps.erase(std::unique(jumps.begin(), jumps.end()), jumps.end());
     loads = new PerturbationForces(matter, std::move(applied));
     SimTK::Force::Custom(forces, loads);
+    push = new PushSpring(matter);
+    SimTK::Force::Custom(forces, push);
 
     state = system.realizeTopology();
     system.realizeModel(state);
@@ -336,7 +340,10 @@ void Simulation::rebuild(const Setup& s) {
     settleActivations();
 }
 
-void Simulation::forgetPast() { impl_->past.active = false; }
+void Simulation::forgetPast() {
+    impl_->past.active = false;
+    shownPush_.reset();  // the state shown is no longer the recorded sample's
+}
 
 Simulation::Simulation(model::Model model) : model_(std::move(model)) {
     Setup s;
@@ -605,7 +612,89 @@ Snapshot Simulation::snapshot() const {
         ms.force = impl_->muscles->muscle(m).law.force(k.length, k.velocity, ms.activation);
         snap.muscles.push_back(std::move(ms));
     }
+    for (const AppliedLoad& l : impl_->loads->loads()) {
+        const Eigen::Vector3d v = toEigen(impl_->loads->load(s, l));
+        if (!(v.squaredNorm() > 0)) continue;  // not acting now
+        LoadSnapshot ls;
+        ls.name = l.perturbation->name;
+        ls.moment = l.perturbation->type == model::PerturbationType::Moment;
+        const MobilizedBody& body = impl_->mobod(l.body);
+        if (ls.moment) {
+            ls.point = l.perturbation->body == model::kGround
+                           ? Eigen::Vector3d::Zero()
+                           : toEigen(body.getBodyTransform(s) *
+                                     toVec3(model_.bodies[l.perturbation->body].centerOfMass));
+        } else {
+            ls.point = toEigen(body.getBodyTransform(s) * toVec3(l.perturbation->point));
+        }
+        ls.vector = v;
+        snap.loads.push_back(std::move(ls));
+    }
+    Eigen::Vector3d force, point;
+    if (pushLoad(force, point) || shownPush_) {
+        if (!impl_->push->get()) force = shownPush_->first, point = shownPush_->second;
+        LoadSnapshot ls;
+        ls.name = "mouse push";
+        ls.interactive = true;
+        ls.point = point;
+        ls.vector = force;
+        snap.loads.push_back(std::move(ls));
+    }
+    for (const auto& d : impl_->dofs) {  // a moving platform: a prescribed slide
+        if (!d.motion || d.rotation) continue;
+        const MobilizedBody& slider = impl_->mobod(d.mobod);
+        // The Slider moves along its inboard frame's x axis (see Impl's constructor).
+        const Vec3 axis = slider.getParentMobilizedBody().getBodyRotation(s) *
+                          (slider.getInboardFrame(s).R() * Vec3(1, 0, 0));
+        snap.floorOffset += model::evaluate(*d.motion, s.getTime()).value * toEigen(axis);
+    }
     return snap;
+}
+
+void Simulation::requestPush(const std::optional<Push>& push) {
+    std::lock_guard lock(pushMutex_);
+    if (push && (push->body < 0 || push->body >= static_cast<int>(model_.bodies.size()) ||
+                 !push->station.allFinite() || !push->target.allFinite()))
+        return;
+    pushRequest_ = push;
+}
+
+bool Simulation::latchPush(bool on) {
+    std::optional<Push> request;
+    if (on) {
+        std::lock_guard lock(pushMutex_);
+        request = pushRequest_;
+    }
+    std::optional<ActivePush> next;
+    if (request) {
+        const double m = model_.bodies[request->body].mass;
+        const double w = 2 * 3.14159265358979323846 * kPushFrequency;
+        next = ActivePush{impl_->bodyMobod[request->body], toVec3(request->station),
+                          toVec3(request->target), m * w * w, 2 * m * w};
+    }
+    if (next == impl_->push->get()) return false;
+    impl_->push->set(next);
+    shownPush_.reset();
+    impl_->state.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+    return true;
+}
+
+bool Simulation::pushLoad(Eigen::Vector3d& force, Eigen::Vector3d& point) const {
+    force.setZero();
+    point.setZero();
+    if (!impl_->push->get()) return false;
+    impl_->realize(SimTK::Stage::Velocity);
+    Vec3 f, p;
+    impl_->push->load(impl_->state, f, p);
+    force = toEigen(f);
+    point = toEigen(p);
+    return true;
+}
+
+void Simulation::showRecordedPush(const Eigen::Vector3d& force, const Eigen::Vector3d& point) {
+    if (force.squaredNorm() > 0 && force.allFinite() && point.allFinite())
+        shownPush_.emplace(force, point);
+    else shownPush_.reset();
 }
 
 void Simulation::saveInitialState() { *initial_ = setup(); }

@@ -146,6 +146,7 @@ Sample Simulator::sample(const Simulation& sim) {
     sim.muscleForces(s.forces, s.activations);
     s.outputs = sim.neuronOutputs();
     s.perturbations = sim.perturbationValues();
+    sim.pushLoad(s.pushForce, s.pushPoint);
     return s;
 }
 
@@ -188,6 +189,11 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         }
     };
     sim.beginRun();  // the past delayed feedback reads: the initial state held constant
+    struct PushOff {  // no mouse push outside a run (F6, stability), however it ends
+        Simulation& sim;
+        ~PushOff() { sim.latchPush(false); }
+    } pushOff{sim};
+    sim.latchPush();
     try {
         sim.system().realize(sim.state(), SimTK::Stage::Acceleration);
     } catch (const std::exception& e) {
@@ -238,6 +244,13 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         }
         const double t = std::min(t0 + static_cast<double>(k) * set.outputInterval, tEnd);
         try {
+            if (sim.latchPush()) {  // the cursor moved: start afresh with the new force
+                SimTK::State s = integ->state();
+                s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+                const long before = integ->steps();
+                integ->initialize(s);
+                earlierSteps += before - integ->steps();
+            }
             while (integ->time() < t) {
                 const std::optional<double> jump = nextJump(integ->time(), t);
                 const double until = jump ? *jump : t;

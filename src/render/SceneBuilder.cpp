@@ -72,6 +72,36 @@ void resample(const std::vector<Eigen::Vector3d>& path, int samples,
 
 }  // namespace
 
+std::vector<Primitive> arrowPrimitives(const Eigen::Vector3d& tail, const Eigen::Vector3d& arrow,
+                                       double linkRadius, bool doubleHead, const Color& color) {
+    const double length = arrow.norm();
+    if (!(length > 0)) return {};
+    const Eigen::Vector3d u = arrow / length;
+    const double r = 0.45 * linkRadius;
+    // The head: a cone 3.5 shaft radii long (two of them for a moment), never more than
+    // half the arrow, so that a short arrow is still an arrow.
+    const int heads = doubleHead ? 2 : 1;
+    const double head = std::min(7.0 * r, 0.5 * length / heads);
+    auto tube = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, double ra, double rb) {
+        Primitive p;
+        p.kind = PrimitiveKind::Tube;
+        p.role = PrimitiveRole::Load;
+        p.points = {a, b};
+        p.radii = {ra, rb};
+        p.color = color;
+        return p;
+    };
+    const Eigen::Vector3d tip = tail + arrow;
+    const Eigen::Vector3d headBase = tip - heads * head * u;
+    std::vector<Primitive> out;
+    out.push_back(tube(tail, headBase, r, r));
+    for (int k = 0; k < heads; ++k) {
+        const Eigen::Vector3d a = headBase + k * head * u;
+        out.push_back(tube(a, a + head * u, 2.4 * r, 0.02 * r));
+    }
+    return out;
+}
+
 double fusiformRadius(double rMax, double s) {
     constexpr double tendon = 0.12;
     return rMax * (tendon + (1 - tendon) * std::sin(kPi * std::clamp(s, 0.0, 1.0)));
@@ -286,6 +316,23 @@ Scene buildScene(const dynamics::Snapshot& snapshot, const RenderPreferences& pr
     scene.modelMax = model.hi;
     Bounds all = model;
 
+    // Loads: arrows, outside the model's bounds so that the camera does not reframe as a
+    // push comes and goes.
+    for (const auto& load : snapshot.loads) {
+        if (!finite(load.point) || !finite(load.vector)) continue;
+        const double scaleNPerM = load.moment ? kMomentArrowScale : kForceArrowScale;
+        const Eigen::Vector3d arrow = load.vector / scaleNPerM;
+        const double length = arrow.norm();
+        if (!(length > eps)) continue;
+        const Color color = load.interactive ? kPushArrowColor
+                            : load.moment    ? kMomentArrowColor
+                                             : kForceArrowColor;
+        for (Primitive& p : arrowPrimitives(load.point, arrow, linkRadius, load.moment, color)) {
+            for (const auto& q : p.points) all.add(q, linkRadius);
+            scene.primitives.push_back(std::move(p));
+        }
+    }
+
     // Ground grid: on y = 0, or just below the model when it reaches under y = 0.
     if (prefs.showGrid) {
         const double size = std::max((model.hi - model.lo).maxCoeff(), 1e-3);
@@ -293,9 +340,18 @@ Scene buildScene(const dynamics::Snapshot& snapshot, const RenderPreferences& pr
         // Judged on the model's points (joints, centres of mass, muscle points), not on
         // the glyphs' radii, so a base sphere at the origin still stands on y = 0.
         const double lowest = raw.empty() ? model.lo.y() : raw.lo.y();
-        const double y = lowest >= -eps ? 0.0 : std::min(lowest - 0.05 * size, model.lo.y() - 0.02 * size);
+        const double lift = finite(snapshot.floorOffset) ? snapshot.floorOffset.y() : 0.0;
+        const double y =
+            lift + (lowest - lift >= -eps
+                        ? 0.0
+                        : std::min(lowest - lift - 0.05 * size, model.lo.y() - lift - 0.02 * size));
         const Eigen::Vector3d c = 0.5 * (model.lo + model.hi);
-        const double cx = std::round(c.x() / step) * step, cz = std::round(c.z() / step) * step;
+        // The lines lie where they would with the floor at rest, moved by the platform's
+        // offset, so they slide with it (and its vertical part raises or lowers the grid).
+        const Eigen::Vector3d off =
+            finite(snapshot.floorOffset) ? snapshot.floorOffset : Eigen::Vector3d::Zero();
+        const double cx = off.x() + std::round((c.x() - off.x()) / step) * step;
+        const double cz = off.z() + std::round((c.z() - off.z()) / step) * step;
         const int n = static_cast<int>(std::ceil(0.6 * size / step));
         const double half = n * step;
         Primitive g;

@@ -124,3 +124,26 @@ TEST(RenderCommand, AModeThatIsNotInTheTableIsAnErrorAndWritesNothing) {
     EXPECT_EQ(runSinew(base + " --mode 0 -o " + out.string()).exitCode, 2);
     EXPECT_FALSE(fs::exists(out));
 }
+
+// --time T: the picture at simulated time T, the push's arrow inside its pulse (0.5 s to
+// 0.6 s) and not outside it; the same bytes at two times outside it (nothing else moves).
+TEST(RenderCommand, TimeDrawsThePerturbationsActingThen) {
+    auto bytes = [](const fs::path& p) {
+        std::ifstream in(p, std::ios::binary);
+        return std::string((std::istreambuf_iterator<char>(in)), {});
+    };
+    const std::string args = "render " + modelPath("three_link_pendulum_push.nmcb") +
+                             " --view front --width 320 --height 240" + kPrefs;
+    std::string png[3];
+    const char* times[3] = {"0.45", "0.55", "0.7"};
+    for (int k = 0; k < 3; ++k) {
+        const fs::path out = tempDir() / (std::string("t") + times[k] + ".png");
+        const auto r = runSinew(args + " --time " + times[k] + " -o " + out.string());
+        ASSERT_EQ(r.exitCode, 0) << r.out;
+        png[k] = bytes(out);
+        ASSERT_FALSE(png[k].empty());
+    }
+    EXPECT_NE(png[1], png[0]);
+    EXPECT_EQ(png[2], png[0]);
+    EXPECT_EQ(runSinew(args + " --time -1 -o " + (tempDir() / "bad.png").string()).exitCode, 2);
+}

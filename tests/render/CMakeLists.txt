@@ -1,1 +1,2 @@
-sinew_test(render_tests sinew_render nlohmann_json::nlohmann_json)
+# The perturbation tests build real Simulations of the shipped models (dynamics).
+sinew_test(render_tests sinew_render sinew_dynamics nlohmann_json::nlohmann_json)

@@ -27,6 +27,7 @@ struct RenderCommandOptions {
     int mode = 0;  // 1-based; 0 = no mode
     std::string amplitude = "15deg";
     int ghosts = 4;
+    double time = 0;  // s: where the perturbations are (their arrows, a moving platform)
 };
 
 // Mode `o.mode` of the stability table at the current state: its ghost poses added to
@@ -77,6 +78,11 @@ std::function<int()> setup(CLI::App& app) {
     cmd->add_option("--height", o->height, "image height in pixels")->capture_default_str()
         ->check(CLI::Range(1, render::OffscreenRenderer::kMaxImageSize));
     cmd->add_option("--set", o->sets, "DOF=VALUE: set a DOF position first (radians, or 20deg)");
+    cmd->add_option("--time", o->time,
+                    "simulated time T (s) of the picture: the perturbations acting then are "
+                    "drawn as arrows, a moving platform where its motion puts it")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1e9));
     cmd->add_flag("--equilibrate", o->equilibrate,
                   "equilibrate first, so muscle colours show the equilibrium forces");
     cmd->add_option("--view", o->view, "camera: default, front, side or top")->capture_default_str()
@@ -125,6 +131,7 @@ std::function<int()> setup(CLI::App& app) {
             simulationForCommand(*loaded->compiled.model, std::cerr);
         if (!simulation) return 1;
         dynamics::Simulation& sim = *simulation;
+        sim.setTime(o->time);
         if (o->equilibrate) {
             const analysis::EquilibrationResult eq = analysis::equilibrate(sim);
             if (!eq.solved()) {

@@ -14,7 +14,10 @@
 // Columns, in order: time; every DOF position (column = DOF name, state order); every DOF
 // velocity (<dof>_velocity); every muscle force (<muscle>_force, N); every muscle
 // activation (<muscle>_activation); every neuron output (<neuron>_output); every
-// perturbation's shape value (<perturbation>_value: N, N m, m or rad).
+// perturbation's shape value (<perturbation>_value: N, N m, m or rad); and, only when the
+// GUI's mouse push acted in some sample (pushColumns), its magnitude (mouse_push_value, N),
+// force (mouse_push_fx, _fy, _fz: N, global) and point (mouse_push_x, _y, _z: m, global),
+// zeros where it did not act.
 #include <string>
 #include <vector>
 
@@ -33,11 +36,14 @@ struct Recording {
 };
 
 std::vector<std::string> recordingColumns(const model::Model& model);
+// The mouse push's columns, in order (left out when the model has a column of that name).
+const std::vector<std::string>& pushColumns();
 Recording makeRecording(const model::Model& model, const std::vector<Sample>& samples);
 // The samples a Recording holds, for `model` (the inverse of makeRecording). Columns are
 // matched by name, ignoring case, so their order does not matter and extra columns are
 // ignored; the neuron outputs or the perturbation values may be missing (older
-// recordings: then the samples have none of them). False with a message when a column the model
+// recordings: then the samples have none of them); the mouse push's columns are read when
+// all of them are there (else no sample has a push). False with a message when a column the model
 // needs is missing, a value is not a number or the times do not increase.
 bool samplesFromRecording(const model::Model& model, const Recording& rec,
                           std::vector<Sample>& out, std::string* error);

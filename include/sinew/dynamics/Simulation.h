@@ -14,6 +14,8 @@
 // for the seed's model) and keeps every position, velocity, synapse and the time.
 #include <Eigen/Core>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -161,6 +163,32 @@ public:
     // starts its integrator again after a change: cached accelerations are stale.
     void setPerturbationsFromLeft(bool on);
 
+    // --- The mouse push (the GUI's Ctrl+drag on a body during a run) ---
+    // A spring and damper from a point of a body to a target point in space, as MuJoCo's
+    // viewer pulls a body: F = k (target - p) - c v at the point p (velocity v), with
+    // k = m (2 pi f)^2 and c = 2 m (2 pi f) for the body's mass m and f = kPushFrequency,
+    // so a body of any mass follows the cursor alike (critically damped on its own).
+    struct Push {
+        int body = -1;                     // index into Model::bodies
+        Eigen::Vector3d station{0, 0, 0};  // the point, in the body's frame (m)
+        Eigen::Vector3d target{0, 0, 0};   // global (m)
+    };
+    static constexpr double kPushFrequency = 1.0;  // Hz
+    // Thread-safe: the GUI thread asks while a worker runs the Simulator, which takes the
+    // newest request at the start of every output interval (latchPush). nullopt ends it.
+    // A body that does not exist is ignored.
+    void requestPush(const std::optional<Push>& push);
+    // For the Simulator: the newest request becomes the push that acts (off: none acts,
+    // the request stays for the next run). True when that changed what acts; the caller
+    // starts its integrator again.
+    bool latchPush(bool on = true);
+    // The push acting at the current state: its force (global, N) and point (global, m);
+    // false (and zeros) when none acts.
+    bool pushLoad(Eigen::Vector3d& force, Eigen::Vector3d& point) const;
+    // For showing a recorded sample: the push it recorded, drawn by snapshot() while no push
+    // acts, until the state is set again (positions, velocities, time, reset, a run).
+    void showRecordedPush(const Eigen::Vector3d& force, const Eigen::Vector3d& point);
+
     Snapshot snapshot() const;
 
     // The initial state (positions, velocities, locks, synapses, time) for reset.
@@ -185,6 +213,9 @@ private:
     void rebuild(const Setup& s);
     model::Model model_;
     std::unique_ptr<Impl> impl_;
+    mutable std::mutex pushMutex_;  // guards pushRequest_
+    std::optional<Push> pushRequest_;
+    std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> shownPush_;  // force, point
     std::unique_ptr<Setup> initial_;
 };
 

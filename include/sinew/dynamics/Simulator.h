@@ -3,7 +3,9 @@
 // fixed output interval. Stoppable from another thread; a blow-up ends the run with a
 // message and keeps the last good sample. With delayed feedback every accepted step is
 // recorded for the delays to read (Simulation::recordStep), and no step is longer than the
-// shortest delay, so a delayed value is always read from steps already taken.
+// shortest delay, so a delayed value is always read from steps already taken. The mouse
+// push (Simulation::requestPush) is taken at the start of every output interval; no push
+// acts after the run.
 #include <atomic>
 #include <functional>
 #include <string>
@@ -23,6 +25,9 @@ struct Sample {
     Eigen::VectorXd activations;  // per muscle
     Eigen::VectorXd outputs;      // per neuron
     Eigen::VectorXd perturbations;  // per perturbation: its shape's value
+    // The mouse push acting (Simulation::pushLoad), global; zeros when none.
+    Eigen::Vector3d pushForce = Eigen::Vector3d::Zero();  // N
+    Eigen::Vector3d pushPoint = Eigen::Vector3d::Zero();  // m
 };
 
 struct SimulationSettings {

@@ -22,7 +22,17 @@ enum class PrimitiveKind {
     Lines,      // independent thick segments (points in pairs), lineWidth pixels, unlit
 };
 
-enum class PrimitiveRole { Body, Joint, BodyFrame, Muscle, Grid };
+// Load: the arrows of the forces and moments acting (perturbations, the mouse push).
+enum class PrimitiveRole { Body, Joint, BodyFrame, Muscle, Grid, Load };
+
+// The arrows' fixed scales: a force arrow is |F| / kForceArrowScale metres long, a moment
+// arrow |M| / kMomentArrowScale metres.
+constexpr double kForceArrowScale = 2.0;   // N per metre
+constexpr double kMomentArrowScale = 0.5;  // N m per metre
+// Their colours: a perturbation's force, a moment (with a double head), the mouse push.
+inline constexpr Color kForceArrowColor{0.95, 0.45, 0.05};
+inline constexpr Color kMomentArrowColor{0.60, 0.20, 0.85};
+inline constexpr Color kPushArrowColor{0.05, 0.55, 0.95};
 
 struct Primitive {
     PrimitiveKind kind = PrimitiveKind::Sphere;
@@ -82,8 +92,12 @@ struct Scene {
 // joint through its centre of mass to twice that distance); a body with no extent (e.g. a
 // base whose child is attached at its own joint) is drawn as its inertia-equivalent
 // ellipsoid. Joints are spheres. Muscles are polylines (MusclePathVisible) or fusiform
-// tubes with max radius sqrt(MaxForce / (pi * MuscleSpecificTension)). `highlight` names
-// one body or muscle (case-insensitive) to draw tinted and outlined.
+// tubes with max radius sqrt(MaxForce / (pi * MuscleSpecificTension)). Every load acting
+// (Snapshot::loads) is an arrow (Load role, unpickable, outside the model's bounds) from its
+// point along its vector, at the scales above: a shaft and a cone (two cones for a moment,
+// along its axis), each a Tube. The grid moves with Snapshot::floorOffset (a moving
+// platform). `highlight` names one body or muscle (case-insensitive) to draw tinted and
+// outlined.
 Scene buildScene(const dynamics::Snapshot& snapshot, const RenderPreferences& prefs,
                  const std::string& highlight = "");
 
@@ -91,6 +105,11 @@ Scene buildScene(const dynamics::Snapshot& snapshot, const RenderPreferences& pr
 // `opacity` (0..1), unpickable, e.g. the poses along a mode shape; the bounds grow to hold
 // them. Muscles, frames and the grid of `ghost` are left out.
 void addGhost(Scene& scene, const Scene& ghost, double opacity, const Color& color);
+
+// An arrow from `tail` to tail + arrow (m, global): a shaft 0.45 linkRadius thick and a
+// cone head (two for `doubleHead`), each a Load-role Tube of `color`; none for a zero arrow.
+std::vector<Primitive> arrowPrimitives(const Eigen::Vector3d& tail, const Eigen::Vector3d& arrow,
+                                       double linkRadius, bool doubleHead, const Color& color);
 
 // The fusiform radius at fraction s (0..1) of the path length for a maximum radius rMax:
 // rMax * (e + (1 - e) sin(pi s)) with e = 0.12, so the ends taper to tendon-thin.
