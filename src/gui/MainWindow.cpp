@@ -82,6 +82,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
       prompts_(options.prompts ? options.prompts : std::make_shared<MessageBoxPrompts>()) {
     setObjectName(QStringLiteral("MainWindow"));
     viewport_ = new ViewportWidget(session_, prefs_, this);
+    viewport_->setPushController(controller_);  // Ctrl+drag on a body during a run
     setCentralWidget(viewport_);
     createDocks();
     builder_ = new ModelBuilder(session_, tree_, viewport_, this);
@@ -569,6 +570,8 @@ void MainWindow::showSimulationStatus(bool stateChanged) {
             break;
         case SimulationController::State::Idle: break;
     }
+    if (const double f = controller_->shownPushForce(); f > 0 && !text.isEmpty())
+        text += tr("; mouse push %1 N").arg(f, 0, 'f', 2);
     if (text.isEmpty()) {
         if (ours) statusBar()->clearMessage();
         simulationStatus_.clear();

@@ -216,11 +216,30 @@ void SimulationController::showSample(int index) {
         sim->setVelocity(i, s.velocities[i]);
     }
     sim->setTime(s.time);
+    sim->showRecordedPush(s.pushForce, s.pushPoint);  // the replay draws the push it recorded
     shown_ = index;
     session_->simulationStateChanged();
     if (state_ == State::Idle) setState(State::Finished);
     emit sampleShown(index);
     emit timeChanged(time());
+}
+
+bool SimulationController::push(int body, const Eigen::Vector3d& station,
+                                const Eigen::Vector3d& target) {
+    if (!isRunning() || !running_) return false;
+    push_ = dynamics::Simulation::Push{body, station, target};
+    running_->requestPush(push_);  // thread-safe: the worker takes it at its next interval
+    return true;
+}
+
+void SimulationController::endPush() {
+    push_.reset();
+    if (running_) running_->requestPush(std::nullopt);
+}
+
+double SimulationController::shownPushForce() const {
+    if (shown_ < 0 || shown_ >= static_cast<int>(samples_.size())) return 0;
+    return samples_[shown_].pushForce.norm();
 }
 
 void SimulationController::replay() {
@@ -312,6 +331,7 @@ void SimulationController::start(double duration, bool paced) {
     if (samples_.empty()) recordNames();
     fromDocument_ = false;
     running_ = std::move(sim);
+    running_->requestPush(push_);  // a mouse still pushing when Run continues a paused run
     interruptedAt_ = -1;
     dynamics::SimulationSettings s = settings();
     s.duration = duration;
@@ -385,6 +405,7 @@ void SimulationController::finish() {
     thread_ = nullptr;
     deliver();
     lastStatus_ = result_.status;
+    running_->requestPush(std::nullopt);  // no push waits in the Simulation between runs
     session_->returnSimulation(std::move(running_));
     const dynamics::SimulationResult& r = result_;
     if (const dynamics::Simulation* sim = session_->simulation())

@@ -16,6 +16,7 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "sinew/dynamics/Recording.h"
@@ -77,6 +78,16 @@ public:
     // Puts the model back in the state the last run started from (stopping it): the
     // Document's state when it started there, else that sample. False when there is none.
     bool showRunStart();
+
+    // The mouse push (Ctrl+drag in the 3-D view): while a run goes on, a spring from
+    // `station` (body frame, m) of `body` (Model::bodies index) to `target` (global, m);
+    // see Simulation::requestPush. It acts from the next output interval and is recorded in
+    // the samples. False (and nothing happens) when no run goes on.
+    bool push(int body, const Eigen::Vector3d& station, const Eigen::Vector3d& target);
+    void endPush();
+    bool isPushing() const { return push_.has_value(); }
+    // |F| (N) of the mouse push in the sample shown, 0 when none acted there.
+    double shownPushForce() const;
 
 public slots:
     void run();
@@ -149,6 +160,8 @@ private:
     QTimer* replayTimer_ = nullptr;
     double replayFromTime_ = 0;      // simulated time where it started
     qint64 replayStartMs_ = 0;       // wall clock (ms since epoch) when it started
+
+    std::optional<dynamics::Simulation::Push> push_;  // while the mouse pushes
 
     // The run in progress.
     QThread* thread_ = nullptr;

@@ -12,6 +12,7 @@
 #include "ModelSession.h"
 #include "PreferencesStore.h"
 #include "ScenePicking.h"
+#include "SimulationController.h"
 
 namespace sinew::gui {
 
@@ -307,6 +308,26 @@ void ViewportWidget::mousePressEvent(QMouseEvent* event) {
     dragButton_ = event->button();
     dragged_ = false;
     handle_ = -1;
+    if (event->button() == Qt::LeftButton && (event->modifiers() & Qt::ControlModifier) &&
+        pushController_ && pushController_->isRunning() && !placing_) {
+        QString body;
+        Eigen::Vector3d point;
+        const int object =
+            bodyPointAt(pressPos_, &body, &point) ? scene_.findObject(body.toStdString()) : -1;
+        const auto& bodies = session_->snapshot().bodies;
+        if (object >= 0 && object < static_cast<int>(bodies.size())) {
+            const auto& b = bodies[object];  // scene objects: bodies first, in file order
+            pushBody_ = object;
+            pushStation_ = b.rotation.transpose() * (point - b.origin);
+            pushPlane_ = point;
+            pushing_ = pushController_->push(pushBody_, pushStation_, point);
+            if (pushing_) {
+                setCursor(Qt::ClosedHandCursor);
+                event->accept();
+                return;
+            }
+        }
+    }
     if (event->button() == Qt::LeftButton && !(event->modifiers() & Qt::ShiftModifier)) {
         // On a handle of the selected muscle: that path point is dragged.
         const auto points = handles();
@@ -324,6 +345,16 @@ void ViewportWidget::mousePressEvent(QMouseEvent* event) {
 void ViewportWidget::mouseMoveEvent(QMouseEvent* event) {
     if (dragButton_ == Qt::NoButton || !session_->hasModel()) return;
     const QPoint pos = event->position().toPoint();
+    if (pushing_) {  // the spring's end: the cursor, in the plane through the point pressed
+        const QSize s = frameSize();
+        const qreal dpr = devicePixelRatioF();
+        const Ray ray = rayThrough(camera_, (pos.x() + 0.5) * dpr, (pos.y() + 0.5) * dpr, s.width(),
+                                   s.height());
+        if (!pushController_->push(pushBody_, pushStation_,
+                                   onViewPlane(ray, pushPlane_, camera_.backward())))
+            endPush();  // the run ended under the mouse
+        return;
+    }
     if (!dragged_ && (pos - pressPos_).manhattanLength() <= kClickSlop) return;
     dragged_ = true;
     if (handle_ >= 0) {  // a path point, in the plane through it facing the camera
@@ -356,7 +387,20 @@ void ViewportWidget::mouseMoveEvent(QMouseEvent* event) {
     requestFrame();
 }
 
+void ViewportWidget::endPush() {
+    if (!pushing_) return;
+    pushing_ = false;
+    if (pushController_) pushController_->endPush();
+    unsetCursor();
+}
+
 void ViewportWidget::mouseReleaseEvent(QMouseEvent* event) {
+    if (pushing_) {
+        endPush();
+        dragButton_ = Qt::NoButton;
+        dragged_ = false;
+        return;
+    }
     if (placing_ && event->button() == Qt::LeftButton && !dragged_ &&
         dragButton_ == Qt::LeftButton) {
         QString body;

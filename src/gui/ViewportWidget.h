@@ -7,6 +7,10 @@
 // Building the model: while placing points (beginPlacement) a click on a body reports where
 // it hit instead of selecting; the selected muscle's path points are drawn as handles that
 // a drag moves (pathPointDragged, in the plane facing the camera).
+//
+// Pushing: during a run, Ctrl+left drag on a body pulls it with a spring from the point
+// pressed to the cursor, in the plane through that point facing the camera
+// (SimulationController::push), as MuJoCo's viewer does.
 #include <QImage>
 #include <QString>
 #include <QWidget>
@@ -22,6 +26,7 @@ namespace sinew::gui {
 class FrameRenderer;
 class ModelSession;
 class PreferencesStore;
+class SimulationController;
 
 class ViewportWidget : public QWidget {
     Q_OBJECT
@@ -30,6 +35,9 @@ public:
     ~ViewportWidget() override;
 
     FrameRenderer* renderer() const { return renderer_; }
+    // Where Ctrl+drag pushes go (none: Ctrl+drag orbits like a plain drag).
+    void setPushController(SimulationController* controller) { pushController_ = controller; }
+    bool isPushing() const { return pushing_; }
     const render::Camera& camera() const { return camera_; }
     void setCamera(const render::Camera& camera);
     // The named view the camera still shows ("default", "front", "side", "top"), or "" once
@@ -113,6 +121,7 @@ protected:
 
 private:
     void requestFrame();
+    void endPush();
     void addOverlays();  // markers and handles into scene_
     void onModelReplaced();
     double aspect() const;
@@ -138,6 +147,11 @@ private:
     QString prompt_;
     std::vector<Eigen::Vector3d> markers_;
     bool markersJoined_ = false;
+    SimulationController* pushController_ = nullptr;
+    bool pushing_ = false;  // a Ctrl+drag push is on
+    int pushBody_ = -1;
+    Eigen::Vector3d pushStation_ = Eigen::Vector3d::Zero();  // body frame
+    Eigen::Vector3d pushPlane_ = Eigen::Vector3d::Zero();    // the point pressed (global)
     int handle_ = -1;      // the handle being dragged
     int handleDrags_ = 0;  // drags so far
 };

@@ -71,6 +71,7 @@ add_test(NAME gui.EndToEnd.tutorialWithTheKeyboard
                  --xvfb ${SINEW_XVFB} --wm ${SINEW_OPENBOX} --xdotool ${SINEW_XDOTOOL}
                  --xprop ${SINEW_XPROP} --work ${CMAKE_CURRENT_BINARY_DIR}/EndToEnd)
 set_tests_properties(gui.EndToEnd.tutorialWithTheKeyboard PROPERTIES TIMEOUT 300)
+sinew_gui_test(PushTest ctrlDragPushesTheRunningModel)
 sinew_gui_test(LayoutTest smallWindowsGiveTheViewPriority resetLayoutPutsEveryDockBack)
 sinew_gui_test(FeedbackTest treeEditsGainDelayAndSource addMenuAddsASynapseAndDeleteRemovesIt
   feedbackTableEditsAddsAndRemoves plotsShowNeuronOutputsAgainstTime f6AndTheStabilityTableAsTheCliSays)
