@@ -15,8 +15,8 @@ void PushSpring::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialV
                            SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
     SimTK::Vec3 force, point;
     if (!load(s, force, point)) return;
-    matter_.getMobilizedBody(push_->body).applyForceToBodyPoint(s, push_->station, force,
-                                                                bodyForces);
+    matter_.getMobilizedBody(push_->body)
+        .applyForceToBodyPoint(s, push_->station, force, bodyForces);
 }
 
 }  // namespace sinew::dynamics

@@ -11,8 +11,8 @@ namespace sinew::dynamics {
 
 struct ActivePush {
     SimTK::MobilizedBodyIndex body;
-    SimTK::Vec3 station;  // in the body's frame
-    SimTK::Vec3 target;   // in Ground
+    SimTK::Vec3 station;                // in the body's frame
+    SimTK::Vec3 target;                 // in Ground
     double stiffness = 0, damping = 0;  // N/m, N s/m
     friend bool operator==(const ActivePush& a, const ActivePush& b) {
         return a.body == b.body && a.station == b.station && a.target == b.target &&

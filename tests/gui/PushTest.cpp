@@ -32,8 +32,8 @@ QString writeFreeBox(const QTemporaryDir& dir) {
     const QString path = dir.filePath(QStringLiteral("box.nmcb"));
     std::ofstream out(path.toStdString());
     auto dof = [](const char* name, const char* type, const char* axis, bool locked) {
-        return std::string("<DegreeOfFreedom Name=\"") + name + "\" Type=\"" + type +
-               "\"><Axis>" + axis + "</Axis><Locked>" + (locked ? "true" : "false") +
+        return std::string("<DegreeOfFreedom Name=\"") + name + "\" Type=\"" + type + "\"><Axis>" +
+               axis + "</Axis><Locked>" + (locked ? "true" : "false") +
                "</Locked></DegreeOfFreedom>";
     };
     out << "<NeuromechanicFile><Parameters><SimulationDuration>1.5</SimulationDuration>"
@@ -42,8 +42,7 @@ QString writeFreeBox(const QTemporaryDir& dir) {
            "<RigidBody Name=\"box\"><Mass>2</Mass><CenterOfMass>0 0.2 0</CenterOfMass>"
            "<Inertia>0.02 0.03 0.04 0 0 0</Inertia>"
         << dof("tx", "Translation", "1 0 0", false) << dof("ty", "Translation", "0 1 0", false)
-        << dof("rz", "Rotation", "0 0 1", true)
-        << "</RigidBody></Bodies></NeuromechanicFile>\n";
+        << dof("rz", "Rotation", "0 0 1", true) << "</RigidBody></Bodies></NeuromechanicFile>\n";
     return path;
 }
 
@@ -70,7 +69,8 @@ private slots:
         ViewportWidget* v = w->viewport();
         QVERIFY(w->viewport()->setNamedView(QStringLiteral("front")));
         QVERIFY(waitSettled(v));
-        const QPoint centre = v->widgetPosition(w->session()->snapshot().bodies[0].centerOfMass).toPoint();
+        const QPoint centre =
+            v->widgetPosition(w->session()->snapshot().bodies[0].centerOfMass).toPoint();
         QCOMPARE(v->objectAt(centre), QStringLiteral("box"));
 
         // Without a run Ctrl+drag is an orbit, not a push.
@@ -93,7 +93,8 @@ private slots:
         }
         // Drawn as an arrow and named in the status bar while it acts.
         QTRY_VERIFY_WITH_TIMEOUT(pushArrowPrimitives(v->scene()) == 2, 5000);
-        QTRY_VERIFY_WITH_TIMEOUT(w->statusBar()->currentMessage().contains(QStringLiteral("mouse push")), 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(
+            w->statusBar()->currentMessage().contains(QStringLiteral("mouse push")), 5000);
         QTest::qWait(250);
         QVERIFY(c->isRunning());
         const double releasedAt = c->time();
@@ -116,9 +117,10 @@ private slots:
             }
         QVERIFY(first > 0);
         QVERIFY(last < static_cast<int>(samples.size()) - 1);
-        qInfo("[measured] push recorded from t = %.3f to %.3f s; the view showed t = %.3f at "
-              "the press and %.3f at the release",
-              samples[first].time, samples[last].time, pressedAt, releasedAt);
+        qInfo(
+            "[measured] push recorded from t = %.3f to %.3f s; the view showed t = %.3f at "
+            "the press and %.3f at the release",
+            samples[first].time, samples[last].time, pressedAt, releasedAt);
         QVERIFY(samples[first].time >= pressedAt);
         QVERIFY(samples[last].time >= releasedAt - 1e-9);
         QVERIFY(samples[last].time <= releasedAt + 0.15);
@@ -128,13 +130,18 @@ private slots:
         int peak = first;
         for (int i = first; i <= last; ++i)
             if (samples[i].pushForce.norm() > samples[peak].pushForce.norm()) peak = i;
-        qInfo("[measured] peak push %.3f N at t = %.3f s", samples[peak].pushForce.norm(), samples[peak].time);
+        qInfo("[measured] peak push %.3f N at t = %.3f s", samples[peak].pushForce.norm(),
+              samples[peak].time);
         QVERIFY(samples[peak].pushForce.x() > 0);
         QVERIFY(samples[peak].pushForce.y() > 0);
         QVERIFY(samples[peak].pushForce.x() > 2 * samples[peak].pushForce.y());
         // Its point is on the box (it slides, so the point moves with its origin).
-        const Eigen::Vector3d offset0 = samples[first].pushPoint - Eigen::Vector3d(samples[first].positions[0], samples[first].positions[1], 0);
-        const Eigen::Vector3d offset1 = samples[last].pushPoint - Eigen::Vector3d(samples[last].positions[0], samples[last].positions[1], 0);
+        const Eigen::Vector3d offset0 =
+            samples[first].pushPoint -
+            Eigen::Vector3d(samples[first].positions[0], samples[first].positions[1], 0);
+        const Eigen::Vector3d offset1 =
+            samples[last].pushPoint -
+            Eigen::Vector3d(samples[last].positions[0], samples[last].positions[1], 0);
         QVERIFY((offset0 - offset1).norm() < 1e-9);
 
         // Impulse = change of momentum. A sample holds the force at its time under the cursor
@@ -159,7 +166,8 @@ private slots:
             const Eigen::Vector3d end = samples[i].pushForce;
             Eigen::Vector3d start = Eigen::Vector3d::Zero();
             if (end.squaredNorm() > 0) {
-                const Eigen::Vector3d target = samples[i].pushPoint + (end + damping * velocity(i)) / k;
+                const Eigen::Vector3d target =
+                    samples[i].pushPoint + (end + damping * velocity(i)) / k;
                 const Eigen::Vector3d before = samples[i].pushPoint - (origin(i) - origin(i - 1));
                 start = k * (target - before) - damping * velocity(i - 1);
             }
@@ -167,9 +175,10 @@ private slots:
             rectangle += end * dt;
         }
         const Eigen::Vector3d momentum = kBoxMass * (velocity(samples.size() - 1) - velocity(0));
-        qInfo("[measured] impulse (%.6f, %.6f) N s (the rectangle of the samples: %.6f, %.6f), "
-              "change of momentum (%.6f, %.6f) kg m/s",
-              impulse.x(), impulse.y(), rectangle.x(), rectangle.y(), momentum.x(), momentum.y());
+        qInfo(
+            "[measured] impulse (%.6f, %.6f) N s (the rectangle of the samples: %.6f, %.6f), "
+            "change of momentum (%.6f, %.6f) kg m/s",
+            impulse.x(), impulse.y(), rectangle.x(), rectangle.y(), momentum.x(), momentum.y());
         QVERIFY(momentum.norm() > 0.05);
         QVERIFY((impulse - momentum).norm() < 5e-4 * momentum.norm());
         const double pushedX = samples.back().positions[0];
