@@ -28,4 +28,19 @@ cmake --build "$BUILD_DIR" -j"${JOBS:-2}" ${SINEW_SANITIZE_TARGETS:+--target $SI
 if [ -n "${SINEW_SANITIZE_BUILD_ONLY:-}" ]; then exit 0; fi
 export QT_QPA_PLATFORM=offscreen
 # Sanitized programs run a few times slower: more time per test than the normal suite.
-ctest --test-dir "$BUILD_DIR" --output-on-failure -j"${JOBS:-2}" --timeout 1200 "$@"
+status=0
+ctest --test-dir "$BUILD_DIR" --output-on-failure -j"${JOBS:-2}" --timeout 1200 -E '^python\.' "$@" ||
+  status=$?
+# The Python tests: Debian's interpreter is not sanitized, so the sanitizers' runtime (the
+# compiler's shared ASan runtime, which carries UBSan's too) is preloaded into it for the
+# sanitized module. Its leak check is off there: CPython does not free its own objects at
+# exit. The tests run the sanitized `sinew` without the preload (tests/python/conftest.py).
+cxx=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$BUILD_DIR/CMakeCache.txt")
+case "$cxx" in
+  *clang*) runtime=$("$cxx" -print-file-name=libclang_rt.asan-x86_64.so) ;;
+  *) runtime=$("$cxx" -print-file-name=libasan.so) ;;
+esac
+LD_PRELOAD=$runtime ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 \
+  ctest --test-dir "$BUILD_DIR" --output-on-failure -j"${JOBS:-2}" --timeout 1200 -R '^python\.' "$@" ||
+  status=$?
+exit $status

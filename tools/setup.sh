@@ -26,7 +26,7 @@ $SUDO apt-get install -y --no-install-recommends \
   qt6-base-dev qt6-charts-dev libqt6opengl6-dev \
   libgtest-dev libbenchmark-dev \
   xvfb xauth openbox xdotool x11-utils \
-  clang-14 libclang-rt-14-dev clang-format \
+  clang-14 libclang-rt-14-dev llvm-14 lld-14 clang-format \
   pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed python3-matplotlib \
   libmujoco-dev libboost-dev
 if [ -z "${SINEW_SETUP_ONLY:-}" ]; then ./tools/build.sh; fi

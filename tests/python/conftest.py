@@ -19,7 +19,10 @@ if not (CLI and MODELS and SOURCE):
 
 def cli(*args, check=True):
     """Runs the `sinew` program; returns the CompletedProcess."""
-    done = subprocess.run([CLI, *args], capture_output=True, text=True)
+    # Under tools/sanitize.sh the interpreter runs with the ASan runtime preloaded; the
+    # sanitized `sinew` carries its own, and two runtimes in one process refuse to start.
+    env = {k: v for k, v in os.environ.items() if k != "LD_PRELOAD"}
+    done = subprocess.run([CLI, *args], capture_output=True, text=True, env=env)
     if check and done.returncode != 0:
         raise AssertionError(f"sinew {' '.join(args)} exited {done.returncode}: {done.stderr}")
     return done
