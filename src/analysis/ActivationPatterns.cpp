@@ -83,9 +83,10 @@ PatternStudy studyActivationPatterns(const model::Model& model,
     eq.apply = false;
     study.equilibrium = equilibrate(*first, eq);
     if (!study.equilibrium.solved()) {
-        study.error = "F6 found no pattern that holds this posture, so there is none to "
-                      "sample: " +
-                      study.equilibrium.message;
+        study.error =
+            "F6 found no pattern that holds this posture, so there is none to "
+            "sample: " +
+            study.equilibrium.message;
         return finish();
     }
     EquilibrationResult posed;
@@ -97,8 +98,8 @@ PatternStudy studyActivationPatterns(const model::Model& model,
         x0[i] = study.equilibrium.muscles[static_cast<std::size_t>(i)].x;
     study.f6 = evaluatePattern(*first, problem, posed, x0, options.stability);
 
-    PolytopeSamples samples = samplePolytope(problem.Aeq, problem.beq, problem.lb, problem.ub,
-                                             x0, options.samples, options.sampler);
+    PolytopeSamples samples = samplePolytope(problem.Aeq, problem.beq, problem.lb, problem.ub, x0,
+                                             options.samples, options.sampler);
     if (!samples.error.empty()) {
         study.error = "the patterns could not be sampled: " + samples.error;
         return finish();
@@ -129,9 +130,9 @@ PatternStudy studyActivationPatterns(const model::Model& model,
             if (options.stop && options.stop->load()) return;
             const std::size_t i = next.fetch_add(1);
             if (i >= total) return;
-            study.patterns[i] = evaluatePattern(sim, problem, posed,
-                                                samples.x.col(static_cast<Eigen::Index>(i)),
-                                                options.stability);
+            study.patterns[i] =
+                evaluatePattern(sim, problem, posed, samples.x.col(static_cast<Eigen::Index>(i)),
+                                options.stability);
             const std::lock_guard<std::mutex> lock(progressMutex);
             ++done;
             if (options.progress) options.progress(done, total);
@@ -156,8 +157,8 @@ PatternStudy studyActivationPatterns(const model::Model& model,
     if (options.refine && !study.stopped)
         study.refinement = refineMostStable(*sims[0], problem, posed,
                                             study.patterns[study.mostStable], options.stability);
-    const PatternResult& best = study.refinement.improved ? study.refinement.after
-                                                          : study.patterns[study.mostStable];
+    const PatternResult& best =
+        study.refinement.improved ? study.refinement.after : study.patterns[study.mostStable];
     sims[0]->resetToInitialState();
     study.best = applyMuscleForces(*sims[0], problem, posed, best.forces);
     return finish();

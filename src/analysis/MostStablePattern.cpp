@@ -33,7 +33,11 @@ public:
     MostStableTnlp(dynamics::Simulation& sim, const QuadraticProgram& problem,
                    const EquilibrationResult& posed, const StabilityOptions& stability,
                    Eigen::VectorXd x0, Eigen::MatrixXd N)
-        : sim_(sim), problem_(problem), posed_(posed), stability_(stability), x0_(std::move(x0)),
+        : sim_(sim),
+          problem_(problem),
+          posed_(posed),
+          stability_(stability),
+          x0_(std::move(x0)),
           N_(std::move(N)) {
         // Central differences: a step small against the forces, large against the
         // linearisation's own rounding (its eigenvalues carry ~1e-8 relative noise).
@@ -168,8 +172,9 @@ PatternRefinement refineMostStable(dynamics::Simulation& sim, const QuadraticPro
         Eigen::FullPivLU<Eigen::MatrixXd> lu(problem.Aeq);
         N = lu.kernel();
         if (N.cols() == 1 && N.norm() == 0) N.resize(problem.variables(), 0);
-        if (N.cols() > 0) N = Eigen::HouseholderQR<Eigen::MatrixXd>(N).householderQ() *
-                              Eigen::MatrixXd::Identity(N.rows(), N.cols());
+        if (N.cols() > 0)
+            N = Eigen::HouseholderQR<Eigen::MatrixXd>(N).householderQ() *
+                Eigen::MatrixXd::Identity(N.rows(), N.cols());
     }
     if (N.cols() == 0) {
         r.message = "The posture leaves the muscles no freedom: one pattern holds it.";
@@ -204,7 +209,8 @@ PatternRefinement refineMostStable(dynamics::Simulation& sim, const QuadraticPro
     }
     r.iterations = iterations;
     r.status = statusName(status);
-    const Eigen::VectorXd z = tnlp->z_.size() == N.cols() ? tnlp->z_ : Eigen::VectorXd::Zero(N.cols());
+    const Eigen::VectorXd z =
+        tnlp->z_.size() == N.cols() ? tnlp->z_ : Eigen::VectorXd::Zero(N.cols());
     PatternResult after = evaluatePattern(sim, problem, posed, tnlp->pattern(z), stability);
     r.smoothAfter = tnlp->measure(z);
     std::ostringstream m;

@@ -22,7 +22,8 @@ std::string formatPatternStudy(const PatternStudy& s, const std::string& file) {
     std::ostringstream o;
     o.precision(4);
     o << "Activation patterns of " << file << ": " << s.computed << " of " << s.patterns.size()
-      << " sampled in " << std::setprecision(3) << s.seconds << std::setprecision(4) << " s on " << s.threads << " threads\n";
+      << " sampled in " << std::setprecision(3) << s.seconds << std::setprecision(4) << " s on "
+      << s.threads << " threads\n";
     o << "  the patterns that hold the posture: " << s.muscles.size() << " muscles balance "
       << s.dofs.size() << " DOFs, a polytope of dimension " << s.dimension << "\n";
     o << "  F6's pattern (" << model::toString(s.equilibrium.type)
@@ -45,13 +46,11 @@ std::string formatPatternStudy(const PatternStudy& s, const std::string& file) {
     if (s.best.solved()) {
         o << "  the chosen pattern (force N, activation):";
         for (const auto& m : s.best.muscles)
-            o << "\n    " << m.name << " " << number(m.x) << " N, "
-              << number(m.activation);
+            o << "\n    " << m.name << " " << number(m.x) << " N, " << number(m.activation);
         o << "\n";
     }
     if (s.stopped) o << "  stopped before the end: the table holds the patterns finished\n";
     return o.str();
 }
-
 
 }  // namespace sinew::analysis

@@ -120,10 +120,12 @@ py::dict patterns(ModelObject& m, const PatternsArgs& args) {
     d["stable_count"] = s.stableCount();
     d["stable_fraction"] = s.computed ? static_cast<double>(s.stableCount()) / s.computed : 0.0;
     py::dict quantiles;
-    for (double q : {0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0}) quantiles[py::float_(q)] = s.quantile(q);
+    for (double q : {0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0})
+        quantiles[py::float_(q)] = s.quantile(q);
     d["quantiles"] = quantiles;
     d["f6"] = patternDict(s.f6);
-    d["most_stable"] = s.mostStable < n ? py::object(py::int_(s.mostStable)) : py::object(py::none());
+    d["most_stable"] =
+        s.mostStable < n ? py::object(py::int_(s.mostStable)) : py::object(py::none());
     const auto& r = s.refinement;
     py::dict refinement;
     refinement["attempted"] = r.attempted;
@@ -202,7 +204,8 @@ py::dict atlas(ModelObject& m, const std::vector<AtlasSweep>& sweeps,
         grid([](const analysis::AtlasPoint& p) { return p.solved() ? p.unstableModes : -1; });
     py::list status;
     for (const auto& p : a.points) status.append(p.computed ? analysis::toString(p.status) : "");
-    d["status"] = py::module_::import("numpy").attr("array")(status).attr("reshape")(py::tuple(py::cast(shape)));
+    d["status"] = py::module_::import("numpy").attr("array")(status).attr("reshape")(
+        py::tuple(py::cast(shape)));
     std::vector<py::ssize_t> withMuscles = shape;
     withMuscles.push_back(static_cast<py::ssize_t>(a.muscles.size()));
     py::array_t<double> act(withMuscles);

@@ -143,9 +143,10 @@ TEST(ActivationPatterns, EveryPatternOfTheAntagonistRodMatchesTheHandWrittenStab
     const double expected = (hi - fStar) / (hi - lo);
     const double fraction = static_cast<double>(stable) / 400;
     EXPECT_NEAR(fraction, expected, 4 * std::sqrt(expected * (1 - expected) / 400));
-    std::printf("[measured] antagonist rod: %d of 400 patterns stable (expected fraction %.3f), "
-                "max relative error of max Re(lambda) vs the hand answer %.2e\n",
-                stable, expected, worst);
+    std::printf(
+        "[measured] antagonist rod: %d of 400 patterns stable (expected fraction %.3f), "
+        "max relative error of max Re(lambda) vs the hand answer %.2e\n",
+        stable, expected, worst);
     EXPECT_GT(checked, 390);
 
     // F6 (minimum activation) takes the weakest co-contraction: unstable.

@@ -6,6 +6,15 @@
 #include <QTest>
 #include <malloc.h>
 
+// gcc says __SANITIZE_ADDRESS__, clang __has_feature(address_sanitizer).
+#if defined(__SANITIZE_ADDRESS__)
+#define SINEW_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SINEW_TEST_ASAN 1
+#endif
+#endif
+
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
 #include "SimulationController.h"
@@ -38,6 +47,12 @@ private slots:
     void initTestCase() { isolateEnvironment(); }
 
     void twentyRunsHoldTheMemoryOfTwo() {
+#ifdef SINEW_TEST_ASAN
+        // AddressSanitizer keeps freed memory resident in its quarantine (256 MB by default)
+        // and replaces malloc, so neither number means here what it means in a normal
+        // build; LeakSanitizer checks this build for leaks instead.
+        QSKIP("resident memory is not comparable under AddressSanitizer");
+#endif
         TestWindow w = openWindow();
         for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"})
             QVERIFY(w->applyDofSetting(s));

@@ -34,7 +34,6 @@ struct PatternsCommandOptions {
     bool apply = false, noRefine = false, json = false, progress = false, noProgress = false;
 };
 
-
 bool endsWith(const std::string& s, const std::string& tail) {
     return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
@@ -76,8 +75,8 @@ nlohmann::json patternJson(const analysis::PatternResult& p,
     return j;
 }
 
-nlohmann::json toJson(const analysis::PatternStudy& s, const std::string& file,
-                      std::uint64_t seed, bool withPatterns) {
+nlohmann::json toJson(const analysis::PatternStudy& s, const std::string& file, std::uint64_t seed,
+                      bool withPatterns) {
     nlohmann::json j;
     j["file"] = file;
     j["muscles"] = s.muscles;
@@ -103,10 +102,11 @@ nlohmann::json toJson(const analysis::PatternStudy& s, const std::string& file,
         j["most_stable"]["pattern"] = s.mostStable + 1;
     }
     const auto& r = s.refinement;
-    j["refinement"] = {{"attempted", r.attempted},      {"improved", r.improved},
-                       {"iterations", r.iterations},    {"status", r.status},
-                       {"message", r.message},          {"smooth_before", r.smoothBefore},
-                       {"smooth_after", r.smoothAfter}, {"smoothing_time", analysis::kSmoothingTime}};
+    j["refinement"] = {
+        {"attempted", r.attempted},      {"improved", r.improved},
+        {"iterations", r.iterations},    {"status", r.status},
+        {"message", r.message},          {"smooth_before", r.smoothBefore},
+        {"smooth_after", r.smoothAfter}, {"smoothing_time", analysis::kSmoothingTime}};
     if (r.improved) j["refinement"]["pattern"] = patternJson(r.after, s.muscles);
     if (withPatterns) {
         j["patterns"] = nlohmann::json::array();
@@ -136,14 +136,15 @@ int run(const PatternsCommandOptions& o) {
             return 2;
         }
         if (!slot.empty()) {
-            std::cerr << "error: -o " << out << ": only one " << (&slot == &saveAs ? ".nmcb" : "table")
-                      << " output\n";
+            std::cerr << "error: -o " << out << ": only one "
+                      << (&slot == &saveAs ? ".nmcb" : "table") << " output\n";
             return 2;
         }
         slot = out;
     }
     if (!saveAs.empty() && !o.apply) {
-        std::cerr << "error: -o " << saveAs << ": add --apply to save the model with the most "
+        std::cerr << "error: -o " << saveAs
+                  << ": add --apply to save the model with the most "
                      "stable pattern\n";
         return 2;
     }
@@ -227,8 +228,7 @@ std::function<int()> setup(CLI::App& app) {
     cmd->add_option("--samples", o->samples, "patterns to sample (default 1000)")
         ->check(CLI::Range(1, analysis::kMaxPatternSamples));
     cmd->add_option("--seed", o->seed, "the sampler's seed: the same seed, the same patterns");
-    cmd->add_option("--set", o->sets,
-                    "DOF=VALUE: set a DOF first (radians, or 20deg); repeatable");
+    cmd->add_option("--set", o->sets, "DOF=VALUE: set a DOF first (radians, or 20deg); repeatable");
     cmd->add_option("--type", o->type,
                     "the equilibration type of the F6 that starts the sampler (" +
                         model::equilibrationTypeList() + ")");

@@ -28,11 +28,11 @@ namespace sinew::analysis {
 // One pattern and its stability.
 struct PatternResult {
     bool computed = false;
-    Eigen::VectorXd forces;            // x (N), Model muscle order, as applied
-    std::vector<double> activations;   // the neuron outputs that make them
+    Eigen::VectorXd forces;           // x (N), Model muscle order, as applied
+    std::vector<double> activations;  // the neuron outputs that make them
     double maxRealPart = std::numeric_limits<double>::quiet_NaN();  // rightmost eigenvalue
-    int unstableModes = 0;             // UNM eigenvalues plus UOM pairs
-    double maxAcceleration = 0;        // max |udot| of the unlocked DOFs once applied
+    int unstableModes = 0;       // UNM eigenvalues plus UOM pairs
+    double maxAcceleration = 0;  // max |udot| of the unlocked DOFs once applied
     bool stable() const { return computed && unstableModes == 0; }
 };
 
@@ -62,11 +62,11 @@ struct PatternStudyOptions {
 inline constexpr int kMaxPatternSamples = 1'000'000;
 
 struct PatternStudy {
-    std::vector<std::string> muscles;  // Model order: the columns of forces
-    std::vector<std::string> dofs;     // the unlocked DOFs balanced: the rows of Aeq
-    EquilibrationResult equilibrium;   // F6 at the posture: the start of the chain
-    PatternResult f6;                  // F6's own pattern, with its stability
-    int dimension = 0;                 // of P: muscles free to vary while balancing
+    std::vector<std::string> muscles;     // Model order: the columns of forces
+    std::vector<std::string> dofs;        // the unlocked DOFs balanced: the rows of Aeq
+    EquilibrationResult equilibrium;      // F6 at the posture: the start of the chain
+    PatternResult f6;                     // F6's own pattern, with its stability
+    int dimension = 0;                    // of P: muscles free to vary while balancing
     std::vector<PatternResult> patterns;  // in sampling order
     std::size_t computed = 0;
     bool stopped = false;

@@ -13,7 +13,8 @@ struct ReportedQuantile {
     const char* name;
 };
 inline constexpr ReportedQuantile kReportedQuantiles[] = {
-    {0, "min"}, {0.05, "5%"}, {0.25, "25%"}, {0.5, "median"}, {0.75, "75%"}, {0.95, "95%"}, {1, "max"}};
+    {0, "min"},    {0.05, "5%"},  {0.25, "25%"}, {0.5, "median"},
+    {0.75, "75%"}, {0.95, "95%"}, {1, "max"}};
 
 // The summary: sizes, F6's pattern, the stable fraction, the quantiles, the most stable
 // pattern, the refinement and the chosen pattern's forces and activations.
