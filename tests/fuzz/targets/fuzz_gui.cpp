@@ -45,12 +45,18 @@ void collect(const QAbstractItemModel* m, const QModelIndex& parent,
 
 extern "C" int LLVMFuzzerInitialize(int* argc, char*** argv) {
     qputenv("QT_QPA_PLATFORM", "offscreen");
-    static Gui g;
-    g.app = std::make_unique<QApplication>(*argc, *argv);
+    gui = new Gui;
+    gui->app = std::make_unique<QApplication>(*argc, *argv);
     testing::isolateEnvironment();
-    g.dir = std::make_unique<QTemporaryDir>();
-    g.window = testing::openWindow(QString());
-    gui = &g;
+    gui->dir = std::make_unique<QTemporaryDir>();
+    gui->window = testing::openWindow(QString());
+    // The window closes, then the application ends, when libFuzzer calls exit(): before
+    // Qt's own global objects (the font database, made while the window opened) are
+    // destroyed, as in sinew-gui's main(). A static Gui would be destroyed after them.
+    std::atexit([] {
+        delete gui;
+        gui = nullptr;
+    });
     return 0;
 }
 
