@@ -383,6 +383,8 @@ def test_help_reads_well():
             assert getattr(sinew, name).__doc__, name
 
 
+@pytest.mark.skipif("asan" in os.environ.get("LD_PRELOAD", ""),
+                    reason="under tools/sanitize.sh ASan's quarantine keeps freed memory resident")
 def test_no_memory_growth_over_many_runs():
     import resource
 
