@@ -171,6 +171,8 @@ def test_local_cluster_gives_the_single_process_table(run_sweep, tmp_path):
     assert "12/12 points (100%)" in done.stderr and "2 workers" in done.stderr
 
 
+@pytest.mark.skipif("asan" in os.environ.get("LD_PRELOAD", ""),
+                    reason="under tools/sanitize.sh ASan's quarantine keeps freed memory resident")
 def test_a_worker_does_not_grow_over_many_chunks():
     # A worker evaluates chunk after chunk of one model for hours: its memory after twenty
     # chunks is its memory after two.
