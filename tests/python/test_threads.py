@@ -38,8 +38,9 @@ def ticks_during(call):
 def test_another_thread_runs_during_a_long_simulation():
     m = sinew.load(TUTORIAL)
     m.set("link1rz=20deg", "link2rz=20deg", "link3rz=20deg")
-    # Seconds of work: six seconds simulated at accuracy 1e-9.
-    n, seconds, run = ticks_during(lambda: m.simulate(6.0, accuracy=1e-9))
+    # Seconds of work: twenty seconds simulated at accuracy 1e-9 (six took 0.48 s on a
+    # quiet 2-core machine, under the 0.5 s this test needs to say anything).
+    n, seconds, run = ticks_during(lambda: m.simulate(20.0, accuracy=1e-9))
     assert run["status"] == "completed"
     assert seconds > 0.5, f"the simulation took only {seconds:.2f} s; lengthen it"
     # With the GIL held the ticker would not run at all (at most one tick, at a switch).
@@ -90,9 +91,9 @@ def test_one_model_in_two_threads_is_refused_not_raced():
     errors = []
     started = threading.Event()
 
-    def long_run():
+    def long_run():  # over a second of work, so that the call below comes during it
         started.set()
-        m.simulate(2.0, accuracy=1e-9)
+        m.simulate(20.0, accuracy=1e-9)
 
     t = threading.Thread(target=long_run)
     t.start()
@@ -104,4 +105,4 @@ def test_one_model_in_two_threads_is_refused_not_raced():
         errors.append(str(e))
     t.join()
     assert errors and "in use by another thread" in errors[0] and "copy()" in errors[0]
-    assert m.time == pytest.approx(2.0)  # the run itself was not disturbed
+    assert m.time == pytest.approx(20.0)  # the run itself was not disturbed
