@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <ostream>
 #include <sstream>
 
@@ -70,6 +71,19 @@ InterruptGuard::InterruptGuard() {
 }
 InterruptGuard::~InterruptGuard() { std::signal(SIGINT, previous_); }
 const std::atomic<bool>& InterruptGuard::flag() const { return interrupted; }
+
+ProgressLine::~ProgressLine() {
+    if (shown_) std::fprintf(stderr, "\n");
+}
+
+void ProgressLine::update(std::size_t done, std::size_t total) {
+    const auto now = std::chrono::steady_clock::now();
+    if (done < total && now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    shown_ = true;
+    std::fprintf(stderr, "\r%s: %zu of %zu%s%s (%3.0f%%)", job_, done, total, *unit_ ? " " : "",
+                 unit_, 100.0 * done / total);
+}
 
 std::string csvField(const std::string& s) {
     if (s.find_first_of(",\"\n") == std::string::npos) return s;

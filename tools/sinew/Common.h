@@ -2,6 +2,8 @@
 // Pieces every subcommand shares: loading a body file with its diagnostics shown and
 // `--set DOF=VALUE` applied (model/DofSetting.h).
 #include <atomic>
+#include <chrono>
+#include <cstddef>
 #include <iosfwd>
 #include <memory>
 #include <nlohmann/json_fwd.hpp>
@@ -39,6 +41,25 @@ public:
 
 private:
     void (*previous_)(int) = nullptr;
+};
+
+// The progress line of a long job on stderr ("\ratlas: 12 of 441 postures (3%)"), redrawn at
+// most five times a second and at the end; the destructor ends the line if one was drawn.
+// update() is the job's progress callback (called serialised from its workers).
+class ProgressLine {
+public:
+    ProgressLine(const char* job, const char* unit) : job_(job), unit_(unit) {}
+    ~ProgressLine();
+    ProgressLine(const ProgressLine&) = delete;
+    ProgressLine& operator=(const ProgressLine&) = delete;
+    void update(std::size_t done, std::size_t total);
+
+private:
+    const char* job_;
+    const char* unit_;
+    std::chrono::steady_clock::time_point last_ =
+        std::chrono::steady_clock::now() - std::chrono::seconds(1);
+    bool shown_ = false;
 };
 
 // A CSV field: quoted (with "" for ") when it holds a comma, a quote or a line break.

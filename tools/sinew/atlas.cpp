@@ -11,6 +11,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -233,25 +234,19 @@ int run(const AtlasCommandOptions& o) {
     const model::Model& model = *loaded->compiled.model;
 
     const bool progress = o.progress || (!o.noProgress && ::isatty(2) != 0);
-    auto lastShown = std::chrono::steady_clock::now() - std::chrono::seconds(1);
-    bool shown = false;
+    std::optional<ProgressLine> line;
     options.threads = o.threads;
-    if (progress)
-        options.progress = [&](std::size_t done, std::size_t total) {
-            const auto now = std::chrono::steady_clock::now();
-            if (done < total && now - lastShown < std::chrono::milliseconds(200)) return;
-            lastShown = now;
-            shown = true;
-            std::fprintf(stderr, "\ratlas: %zu of %zu postures (%3.0f%%)", done, total,
-                         100.0 * done / total);
-        };
+    if (progress) {
+        line.emplace("atlas", "postures");
+        options.progress = [&](std::size_t done, std::size_t total) { line->update(done, total); };
+    }
     analysis::StabilityAtlas atlas;
     {
         const InterruptGuard ctrlC;  // Ctrl+C stops the workers; what is done is written
         options.stop = &ctrlC.flag();
         atlas = analysis::computeStabilityAtlas(model, axes, options);
     }
-    if (shown) std::fprintf(stderr, "\n");
+    line.reset();  // ends the progress line
     if (!atlas.error.empty()) {
         std::cerr << o.file << ": error: " << atlas.error << "\n";
         return 1;

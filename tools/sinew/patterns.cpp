@@ -11,6 +11,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <unistd.h>
@@ -162,24 +163,18 @@ int run(const PatternsCommandOptions& o) {
     options.threads = o.threads;
     options.refine = !o.noRefine;
     const bool progress = o.progress || (!o.noProgress && ::isatty(2) != 0);
-    auto lastShown = std::chrono::steady_clock::now() - std::chrono::seconds(1);
-    bool shown = false;
-    if (progress)
-        options.progress = [&](std::size_t done, std::size_t total) {
-            const auto now = std::chrono::steady_clock::now();
-            if (done < total && now - lastShown < std::chrono::milliseconds(200)) return;
-            lastShown = now;
-            shown = true;
-            std::fprintf(stderr, "\rpatterns: %zu of %zu (%3.0f%%)", done, total,
-                         100.0 * done / total);
-        };
+    std::optional<ProgressLine> line;
+    if (progress) {
+        line.emplace("patterns", "");
+        options.progress = [&](std::size_t done, std::size_t total) { line->update(done, total); };
+    }
     analysis::PatternStudy study;
     {
         const InterruptGuard ctrlC;  // Ctrl+C stops the workers; what is done is written
         options.stop = &ctrlC.flag();
         study = analysis::studyActivationPatterns(*loaded->compiled.model, options);
     }
-    if (shown) std::fprintf(stderr, "\n");
+    line.reset();  // ends the progress line
     if (!study.error.empty()) {
         std::cerr << o.file << ": error: " << study.error << "\n";
         return 1;
