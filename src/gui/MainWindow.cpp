@@ -39,13 +39,16 @@
 #include "ModelTreeDock.h"
 #include "PreferencesDialog.h"
 #include "PreferencesStore.h"
+#include "ProgressRun.h"
 #include "ScreenshotDialog.h"
 #include "SimulationController.h"
 #include "UserPrompts.h"
 #include "ViewportWidget.h"
 #include "WindowShortcuts.h"
+#include "sinew/analysis/ActivationPatterns.h"
 #include "sinew/analysis/EquilibrationReport.h"
 #include "sinew/analysis/Equilibrator.h"
+#include "sinew/analysis/PatternReport.h"
 #include "sinew/analysis/Stability.h"
 #include "sinew/dynamics/Recording.h"
 #include "sinew/dynamics/Simulation.h"
@@ -447,7 +450,13 @@ void MainWindow::createMenus() {
     QAction* stability = addAction(tools, QStringLiteral("Stability"), tr("&Stability Analysis"),
                                    QKeySequence(Qt::SHIFT | Qt::Key_F6));
     connect(stability, &QAction::triggered, this, &MainWindow::analyzeStability);
-    modelActions_ << run << pause << step << reset << replay << equilibrate << stability;
+    QAction* mostStable =
+        addAction(tools, QStringLiteral("MostStable"), tr("&Most Stable Equilibrium…"));
+    mostStable->setToolTip(
+        tr("Sample the activation patterns that hold the posture and apply the most stable"));
+    connect(mostStable, &QAction::triggered, this, &MainWindow::findMostStableEquilibrium);
+    modelActions_ << run << pause << step << reset << replay << equilibrate << stability
+                  << mostStable;
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
     QAction* guide =
@@ -997,6 +1006,90 @@ bool MainWindow::analyzeStability() {
     statusBar()->showMessage(report.atEquilibrium ? tr("Stability analysis done")
                                                   : tr("Stability analysis done (not at an equilibrium)"),
                              5000);
+    return true;
+}
+
+bool MainWindow::findMostStableEquilibrium() {
+    if (!session_->hasModel()) return false;
+    controller_->stop();
+    dynamics::Simulation* sim = session_->simulation();
+    const model::Model* m = session_->model();
+    if (!sim || !m) return false;
+    if (!prompts_->askPatternStudy(this, patternStudy_)) return false;
+    // The posture shown, which a run may have moved from the Document's: studied, and
+    // written with the pattern (as F6 does).
+    model::Model shown = *m;
+    std::vector<model::DofValue> state;
+    if (!session_->atDocumentState())
+        for (int i = 0; i < sim->dofCount(); ++i) {
+            state.push_back({sim->dofName(i), sim->position(i), sim->velocity(i)});
+            if (const auto ref = shown.findDof(state.back().dof)) {
+                shown.dof(*ref).position = state.back().position;
+                shown.dof(*ref).velocity = state.back().velocity;
+            }
+        }
+    analysis::PatternStudyOptions options;
+    options.samples = patternStudy_.samples;
+    options.sampler.seed = patternStudy_.seed;
+    options.refine = patternStudy_.refine;
+    analysis::PatternStudy study;
+    const bool finished =
+        runWithProgress(this, tr("Most Stable Equilibrium"),
+                        tr("Sampling %1 activation patterns and analysing each one's stability…")
+                            .arg(options.samples),
+                        [&](WorkProgress& progress) {
+                            options.progress = [&progress](std::size_t done, std::size_t total) {
+                                progress.total = total;
+                                progress.done = done;
+                            };
+                            options.stop = &progress.stop;
+                            study = analysis::studyActivationPatterns(shown, options);
+                        });
+    if (!study.error.empty()) {
+        const QString message = QString::fromStdString(study.error);
+        log_->append(tr("error: Most Stable Equilibrium: %1").arg(message));
+        prompts_->showError(this, tr("Most Stable Equilibrium"), message);
+        return false;
+    }
+    log_->append(QString::fromStdString(
+        analysis::formatPatternStudy(study, session_->filePath().toStdString())));
+    if (!finished) {  // Cancel changes nothing; what was sampled stays in the log
+        log_->append(tr("Cancelled after %1 of %2 patterns: the model was not changed.")
+                         .arg(study.computed)
+                         .arg(study.patterns.size()));
+        statusBar()->showMessage(tr("Most Stable Equilibrium cancelled"), 10000);
+        return false;
+    }
+    if (!study.best.solved()) {
+        log_->append(tr("error: no pattern could be analysed; the model was not changed"));
+        return false;
+    }
+    QString error;
+    const analysis::EquilibrationResult& best = study.best;
+    if (!session_->applyEdit(
+            tr("Most Stable Equilibrium"),
+            [&](io::Document& doc) {
+                for (const auto& s : state) model::setDofState(doc, s.dof, s.position, s.velocity);
+                return analysis::writeEquilibrium(best, doc);
+            },
+            &error)) {
+        log_->append(tr("error: the pattern could not be stored: %1").arg(error));
+        return false;
+    }
+    const bool refined = study.refinement.improved;
+    const analysis::PatternResult& chosen = refined ? study.refinement.after
+                                            : study.mostStable < study.patterns.size()
+                                                ? study.patterns[study.mostStable]
+                                                : study.f6;
+    analyzeStability();  // the chosen pattern's table in the log and the eigenvalue plot
+    statusBar()->showMessage(
+        tr("Most stable of %1 patterns%2: max Re(λ) = %3 1/s, %4 unstable modes (F6's: %5 1/s)")
+            .arg(study.computed)
+            .arg(refined ? tr(", refined") : QString())
+            .arg(chosen.maxRealPart, 0, 'g', 4)
+            .arg(chosen.unstableModes)
+            .arg(study.f6.maxRealPart, 0, 'g', 4),
+        15000);
     return true;
 }
 

@@ -7,6 +7,8 @@
 #include <QStringList>
 #include <memory>
 
+#include "UserPrompts.h"
+
 class QAction;
 class QComboBox;
 class QDoubleSpinBox;
@@ -78,6 +80,10 @@ public:
     // the new synapses in the Document as one undoable edit.
     bool equilibrate();
     bool analyzeStability();
+    // Tools -> Most Stable Equilibrium: the activation-pattern study at the posture shown
+    // (the settings asked through the prompts), its distribution in the log, and the most
+    // stable pattern in the Document as one undoable edit. False when nothing was applied.
+    bool findMostStableEquilibrium();
     // "link1rz=20deg", "link1rz=0.35" (radians), "base1ty=0.1": sets a DOF's position.
     bool applyDofSetting(const QString& text, QString* error = nullptr);
     bool exportResults(const QString& path, QString* error = nullptr);
@@ -139,6 +145,7 @@ private:
     PreferencesStore* prefs_;
     SimulationController* controller_;
     std::shared_ptr<UserPrompts> prompts_;
+    PatternStudySettings patternStudy_;  // the last settings of Most Stable Equilibrium
     ViewportWidget* viewport_;
     ModelTreeDock* tree_;
     InspectorDock* inspector_;

@@ -1,9 +1,16 @@
 #include "UserPrompts.h"
 
+#include <QCheckBox>
 #include <QCoreApplication>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QFormLayout>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QSpinBox>
 #include <cstdio>
+
+#include "sinew/analysis/ActivationPatterns.h"
 
 namespace sinew::gui {
 
@@ -47,6 +54,37 @@ UserPrompts::RunningEquilibrateChoice MessageBoxPrompts::askEquilibrateDuringRun
     if (box.clickedButton() == start) return RunningEquilibrateChoice::StartPosture;
     if (box.clickedButton() == current) return RunningEquilibrateChoice::CurrentPosture;
     return RunningEquilibrateChoice::Cancel;
+}
+
+bool MessageBoxPrompts::askPatternStudy(QWidget* parent, PatternStudySettings& settings) {
+    auto tr = [](const char* text) { return QCoreApplication::translate("UserPrompts", text); };
+    QDialog dialog(parent);
+    dialog.setWindowTitle(tr("Most Stable Equilibrium"));
+    auto* form = new QFormLayout(&dialog);
+    auto* samples = new QSpinBox(&dialog);
+    samples->setRange(1, analysis::kMaxPatternSamples);
+    samples->setValue(settings.samples);
+    samples->setToolTip(
+        tr("Muscle-force patterns drawn uniformly from those that hold the "
+           "posture within the EqBounds; each one's stability is analysed"));
+    auto* seed = new QSpinBox(&dialog);
+    seed->setRange(0, 2147483647);
+    seed->setValue(static_cast<int>(std::min<std::uint64_t>(settings.seed, 2147483647)));
+    seed->setToolTip(tr("The same seed gives the same patterns"));
+    auto* refine = new QCheckBox(tr("Refine the most stable pattern (Ipopt)"), &dialog);
+    refine->setChecked(settings.refine);
+    form->addRow(tr("&Patterns:"), samples);
+    form->addRow(tr("&Seed:"), seed);
+    form->addRow(refine);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
+    QObject::connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+    QObject::connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+    form->addRow(buttons);
+    if (dialog.exec() != QDialog::Accepted) return false;
+    settings.samples = samples->value();
+    settings.seed = static_cast<std::uint64_t>(seed->value());
+    settings.refine = refine->isChecked();
+    return true;
 }
 
 void ConsolePrompts::showError(QWidget*, const QString& title, const QString& text) {

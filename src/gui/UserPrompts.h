@@ -2,10 +2,20 @@
 // The questions the main window asks the user, behind an interface so tests (and scripts)
 // can answer them without a modal dialog. The default implementation uses QMessageBox.
 #include <QString>
+#include <cstdint>
 
 class QWidget;
 
 namespace sinew::gui {
+
+// Tools > Most Stable Equilibrium: how many patterns to sample, from which seed, and
+// whether Ipopt refines the most stable one (as `sinew patterns` --samples, --seed,
+// --no-refine).
+struct PatternStudySettings {
+    int samples = 1000;
+    std::uint64_t seed = 1;
+    bool refine = true;
+};
 
 class UserPrompts {
 public:
@@ -21,6 +31,8 @@ public:
     // from (at simulated time `startTime`), or the current one (at `now`), or neither.
     virtual RunningEquilibrateChoice askEquilibrateDuringRun(QWidget* parent, double startTime,
                                                              double now) = 0;
+    // The settings of an activation-pattern study, starting from `settings`; false: cancel.
+    virtual bool askPatternStudy(QWidget* parent, PatternStudySettings& settings) = 0;
 };
 
 class MessageBoxPrompts : public UserPrompts {
@@ -29,6 +41,7 @@ public:
     void showError(QWidget* parent, const QString& title, const QString& text) override;
     RunningEquilibrateChoice askEquilibrateDuringRun(QWidget* parent, double startTime,
                                                      double now) override;
+    bool askPatternStudy(QWidget* parent, PatternStudySettings& settings) override;
 };
 
 // For runs without a user (sinew-gui --screenshot): errors go to stderr, questions get the
@@ -40,6 +53,7 @@ public:
     RunningEquilibrateChoice askEquilibrateDuringRun(QWidget*, double, double) override {
         return RunningEquilibrateChoice::Cancel;
     }
+    bool askPatternStudy(QWidget*, PatternStudySettings&) override { return false; }
 };
 
 }  // namespace sinew::gui

@@ -4,6 +4,7 @@
 #include <QString>
 #include <QStringList>
 #include <memory>
+#include <optional>
 
 #include "UserPrompts.h"
 
@@ -33,6 +34,13 @@ public:
     RunningEquilibrateChoice askEquilibrateDuringRun(QWidget*, double, double) override {
         ++equilibrateQuestions;
         return equilibrateAnswer;
+    }
+    // Tools > Most Stable Equilibrium: these settings, or cancel when null.
+    std::optional<PatternStudySettings> patternStudy;
+    bool askPatternStudy(QWidget*, PatternStudySettings& settings) override {
+        if (!patternStudy) return false;
+        settings = *patternStudy;
+        return true;
     }
 };
 
