@@ -9,10 +9,7 @@ function(sinew_layer name)
 endfunction()
 
 foreach(layer io model physiology dynamics analysis render gui)
-  file(GLOB _layer_sources ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt AND _layer_sources)
-    add_subdirectory(${layer})
-  endif()
+  add_subdirectory(${layer})
 endforeach()
 # The Python module (import sinew, from build/python).
 add_subdirectory(python)

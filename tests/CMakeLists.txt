@@ -1,5 +1,6 @@
 # Unit tests per layer, CLI end-to-end tests, rendering and GUI tests; benchmarks are
-# built here too (tests/bench) but not run by ctest.
+# built here too (tests/bench) but not run by ctest. The shared helpers (tests/support,
+# namespace sinew::testing) are on every test's include path.
 include(GoogleTest)
 set(SINEW_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(SINEW_MODELS ${PROJECT_SOURCE_DIR}/models)
@@ -18,11 +19,10 @@ function(sinew_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(area model dynamics analysis render cli gui bench chain fuzz)
-  file(GLOB _area_sources ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt AND _area_sources)
-    add_subdirectory(${area})
-  endif()
+# One folder per layer of src/ (io, model, physiology, dynamics, analysis, render, gui), the
+# command-line programs (cli), and the generated chains, benchmarks and fuzz targets.
+foreach(area io model physiology dynamics analysis render cli gui chain bench fuzz)
+  add_subdirectory(${area})
 endforeach()
 add_subdirectory(setup)
 # pytest suites of the Python module (tests/python/test_*.py).

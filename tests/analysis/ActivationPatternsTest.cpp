@@ -18,7 +18,7 @@
 
 using namespace sinew;
 using namespace sinew::analysis;
-using namespace sinew::analysis::testing;
+using namespace sinew::testing;
 
 namespace {
 

@@ -197,7 +197,7 @@ TEST(ActiveSetQp, KktCheckRejectsWrongAnswers) {
 TEST(ActiveSetQp, TutorialEquilibrationIsSolvedByTheActiveSetMethod) {
     // F6 of the tutorial at 20 degrees per joint: the active-set method answers, with the
     // same forces as Ipopt's solve.
-    dynamics::Simulation sim(analysis::testing::shippedAt(20));
+    dynamics::Simulation sim(sinew::testing::shippedAt(20));
     EquilibrationOptions fast, slow;
     fast.apply = slow.apply = false;
     slow.qp.method = QpMethod::Ipopt;

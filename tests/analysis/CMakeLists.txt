@@ -1,6 +1,4 @@
 sinew_test(analysis_tests sinew_analysis sinew_render)
-# CliTest.cpp runs the built `sinew` program.
-add_dependencies(analysis_tests sinew)
 
 # Timing harness (Google Benchmark), built with the tests, not run by ctest.
 add_executable(analysis_bench ${CMAKE_CURRENT_SOURCE_DIR}/bench/AnalysisBench.cpp)

@@ -20,7 +20,7 @@
 
 using namespace sinew;
 using namespace sinew::analysis;
-using namespace sinew::analysis::testing;
+using namespace sinew::testing;
 using Complex = std::complex<double>;
 
 namespace {

@@ -21,7 +21,7 @@ namespace {
 
 // The tutorial's model at 20 degrees per joint with these perturbations in <Environment>.
 model::Model tutorialWith(const std::string& perturbations) {
-    std::ifstream in(sinew::analysis::testing::shippedMuscleModel());
+    std::ifstream in(sinew::testing::shippedMuscleModel());
     std::stringstream text;
     text << in.rdbuf();
     std::string s = text.str();

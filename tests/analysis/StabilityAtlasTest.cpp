@@ -12,7 +12,7 @@
 
 using namespace sinew;
 using namespace sinew::analysis;
-using namespace sinew::analysis::testing;
+using namespace sinew::testing;
 
 namespace {
 constexpr double kDeg = M_PI / 180;

@@ -39,13 +39,11 @@
 #include "sinew/dynamics/Simulation.h"
 #include "sinew/dynamics/Simulator.h"
 #include "sinew/model/Compiler.h"
-#ifdef SINEW_BENCH_RENDER
 #include "sinew/render/Camera.h"
 #include "sinew/render/OffscreenRenderer.h"
 #include "sinew/render/Png.h"
 #include "sinew/render/RenderPreferences.h"
 #include "sinew/render/Scene.h"
-#endif
 
 namespace sinew::bench {
 namespace {
@@ -256,7 +254,6 @@ void simulate(benchmark::State& state, const BenchModel& m, double modelSeconds,
     state.counters["steps"] = average(static_cast<double>(steps));
 }
 
-#ifdef SINEW_BENCH_RENDER
 // The seed's colouring: muscles red at 0 N to cyan at 40 N, at the equilibrium forces.
 struct RenderSetup {
     std::unique_ptr<dynamics::Simulation> sim;
@@ -320,7 +317,6 @@ void renderFrame(benchmark::State& state, const BenchModel& m, int width, int he
         state.counters["png_bytes"] = bytes;
     }
 }
-#endif
 
 }  // namespace
 
@@ -403,7 +399,6 @@ void registerBenchmarks(bool fullChainSimulations) {
         ->Unit(kMillisecond)
         ->UseRealTime()
         ->Iterations(1);
-#ifdef SINEW_BENCH_RENDER
     const BenchModel& ten = all.front();
     benchmark::RegisterBenchmark("render_720p/ten_muscle",
                                  [&ten](benchmark::State& s) { renderFrame(s, ten, 1280, 720, false); })
@@ -413,10 +408,11 @@ void registerBenchmarks(bool fullChainSimulations) {
     benchmark::RegisterBenchmark("render_720p_moving/ten_muscle",
                                  [&ten](benchmark::State& s) { renderFrame(s, ten, 1280, 720, false, 1); })
         ->Unit(kMillisecond)->UseRealTime();
-    benchmark::RegisterBenchmark("render_1080p_png/ten_muscle",
-                                 [&ten](benchmark::State& s) { renderFrame(s, ten, 1920, 1080, true); })
-        ->Unit(kMillisecond)->UseRealTime();
-#endif
+    benchmark::RegisterBenchmark(
+        "render_1080p_png/ten_muscle",
+        [&ten](benchmark::State& s) { renderFrame(s, ten, 1920, 1080, true); })
+        ->Unit(kMillisecond)
+        ->UseRealTime();
 }
 
 }  // namespace sinew::bench

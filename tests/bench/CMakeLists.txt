@@ -3,11 +3,8 @@
 # Built by the normal build, not run by ctest: tools/bench.sh runs it and prints the table.
 file(GLOB _bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(sinew_bench ${_bench_sources})
-target_link_libraries(sinew_bench PRIVATE sinew_chain_model sinew_analysis benchmark::benchmark)
-if(TARGET sinew_render)
-  target_link_libraries(sinew_bench PRIVATE sinew_render)
-  target_compile_definitions(sinew_bench PRIVATE SINEW_BENCH_RENDER=1)
-endif()
+target_link_libraries(sinew_bench PRIVATE sinew_chain_model sinew_analysis sinew_render
+                      benchmark::benchmark)
 target_compile_options(sinew_bench PRIVATE ${SINEW_WARNINGS})
 target_compile_definitions(sinew_bench PRIVATE SINEW_MODELS="${SINEW_MODELS}")
 target_compile_definitions(sinew_bench PRIVATE SINEW_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

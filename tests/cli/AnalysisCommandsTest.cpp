@@ -17,7 +17,7 @@
 #include "sinew/render/Png.h"
 
 namespace fs = std::filesystem;
-using sinew::analysis::testing::shippedMuscleModel;
+using sinew::testing::shippedMuscleModel;
 
 namespace {
 

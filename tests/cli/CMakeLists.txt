@@ -1,4 +1,6 @@
-sinew_test(cli_tests nlohmann_json::nlohmann_json)
+# Every command of the built `sinew` program, run as a user runs it (CliRunner.h); the
+# expected numbers come from the layers themselves.
+sinew_test(cli_tests sinew_analysis sinew_render nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests sinew)
 
 # Both programs print the version project() gives (generated into sinew/Version.h).

@@ -73,7 +73,8 @@ private slots:
         TestWindow w = openWindow(modelPath("three_link_pendulum.nmcb"));
         ModelBuilder* b = w->builder();
         const int before = w->session()->undoStack()->count();
-        for (const model::MuscleSpec& m : testsupport::tutorialMuscles()) QVERIFY(b->addMuscle(m));
+        for (const model::MuscleSpec& m : sinew::testing::tutorialMuscles())
+            QVERIFY(b->addMuscle(m));
         QCOMPARE(w->session()->undoStack()->count(), before + 10);  // one step each
         QCOMPARE(QString(w->action("Undo")->text()).remove('&'),
                  QStringLiteral("Undo Add Muscle MuscleLink23B"));

@@ -35,7 +35,7 @@ Model compiled(const io::Document& doc) {
 
 TEST(DocumentEdits, TheTutorialsMusclesGiveTheShippedModel) {
     auto doc = load("three_link_pendulum.nmcb");
-    for (const MuscleSpec& m : testsupport::tutorialMuscles()) {
+    for (const MuscleSpec& m : sinew::testing::tutorialMuscles()) {
         std::string error;
         ASSERT_TRUE(addMuscle(*doc, m, &error)) << error;
     }

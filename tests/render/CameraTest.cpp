@@ -12,7 +12,7 @@ void expectVector(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }
 
 TEST(Camera, NamedViews) {
-    const Scene s = buildScene(test::threeLinkPendulum(), RenderPreferences{});
+    const Scene s = buildScene(sinew::testing::threeLinkPendulum(), RenderPreferences{});
     bool ok = false;
     const Camera front = namedView(s, "Front", 16.0 / 9.0, &ok);
     EXPECT_TRUE(ok);
@@ -45,7 +45,7 @@ TEST(Camera, ProjectionPutsTheTargetInTheMiddleAndPanMovesIt) {
 }
 
 TEST(Camera, DefaultAndNamedViewsFrameTheWholeModel) {
-    const Scene s = buildScene(test::threeLinkPendulum(), RenderPreferences{});
+    const Scene s = buildScene(sinew::testing::threeLinkPendulum(), RenderPreferences{});
     for (double aspect : {16.0 / 9.0, 1.0, 0.5})
         for (const char* view : {"default", "front", "side", "top"}) {
             const int h = 600, w = static_cast<int>(h * aspect);

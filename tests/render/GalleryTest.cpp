@@ -23,7 +23,7 @@ void save(const Image& image, const std::string& name) {
 TEST(Gallery, PendulumFigures) {
     OffscreenRenderer renderer;
     ASSERT_TRUE(renderer.valid()) << renderer.error();
-    const auto snapshot = test::threeLinkPendulum();
+    const auto snapshot = sinew::testing::threeLinkPendulum();
 
     RenderPreferences lines;
     std::string e;
@@ -79,7 +79,7 @@ TEST(Gallery, PrintsRenderTimings) {
     prefs.musclePathVisible = false;
     std::string e;
     ASSERT_TRUE(setPreference(prefs, "SaturatedForceColor", "0,1,1", &e));
-    const Scene scene = buildScene(test::threeLinkPendulum(), prefs);
+    const Scene scene = buildScene(sinew::testing::threeLinkPendulum(), prefs);
     const Camera camera = defaultCamera(scene);
     renderer.render(scene, camera, 64, 64);  // context and shader set-up
     const int frames = 5;

@@ -18,7 +18,7 @@ std::size_t heapInUse() {
 TEST(RendererMemory, AlternatingSizesDoNotGrowTheHeap) {
     OffscreenRenderer renderer;
     ASSERT_TRUE(renderer.valid()) << renderer.error();
-    const Scene scene = buildScene(test::threeLinkPendulum(), RenderPreferences{});
+    const Scene scene = buildScene(sinew::testing::threeLinkPendulum(), RenderPreferences{});
     const Camera camera = defaultCamera(scene, 4.0 / 3.0);
     RenderOptions fast, full;
     fast.supersampling = 1;

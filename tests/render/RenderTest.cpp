@@ -11,7 +11,7 @@
 namespace sinew::render {
 namespace {
 
-using test::near;
+using sinew::testing::near;
 
 OffscreenRenderer& renderer() {
     static OffscreenRenderer r;
@@ -42,7 +42,7 @@ bool isBackground(const std::uint8_t* p, const Color& bg, int tolerance = 0) {
 }
 
 TEST_F(Render, SizeAndFormat) {
-    const Scene s = buildScene(test::threeLinkPendulum(), RenderPreferences{});
+    const Scene s = buildScene(sinew::testing::threeLinkPendulum(), RenderPreferences{});
     const Image image = renderer().render(s, defaultCamera(s, 320.0 / 200), 320, 200);
     ASSERT_EQ(image.width, 320);
     ASSERT_EQ(image.height, 200);
@@ -67,7 +67,7 @@ TEST_F(Render, SameSceneGivesIdenticalBytes) {
     p.musclePathVisible = false;
     std::string e;
     ASSERT_TRUE(setPreference(p, "SaturatedForceColor", "0,1,1", &e));
-    const Scene s = buildScene(test::threeLinkPendulum(), p, "link2");
+    const Scene s = buildScene(sinew::testing::threeLinkPendulum(), p, "link2");
     const Camera c = defaultCamera(s);
     const Image a = renderer().render(s, c, 640, 360);
     const Image b = renderer().render(s, c, 640, 360);
@@ -81,7 +81,7 @@ TEST_F(Render, BackgroundFarFromTheModel) {
     for (const Color bg : {Color{0.96, 0.96, 0.96}, Color{0.2, 0.3, 0.4}}) {
         RenderPreferences p;
         p.backgroundColor = bg;
-        const Scene s = buildScene(test::threeLinkPendulum(), p);
+        const Scene s = buildScene(sinew::testing::threeLinkPendulum(), p);
         const Image image = renderer().render(s, namedView(s, "front"), 480, 270);
         for (int y = 0; y < 40; ++y)
             for (int x = 0; x < 40; ++x)
@@ -100,7 +100,7 @@ TEST_F(Render, BackgroundFarFromTheModel) {
 // Thick unlit lines: on their centre the pixel is exactly the rule's colour.
 void expectLineColours(const std::vector<double>& forces, const std::vector<double>& activations,
                        const RenderPreferences& prefs) {
-    auto snap = test::verticalMuscles(std::vector<double>(forces.size(), 80), forces);
+    auto snap = sinew::testing::verticalMuscles(std::vector<double>(forces.size(), 80), forces);
     for (std::size_t i = 0; i < activations.size(); ++i) snap.muscles[i].activation = activations[i];
     RenderPreferences p = prefs;
     p.muscleLineWidth = 24;
@@ -157,7 +157,7 @@ int runWidth(const Image& image, int x, int y, const Color& bg) {
 }
 
 TEST_F(Render, FusiformWidthGrowsAsTheSquareRootOfMaxForce) {
-    const auto snap = test::verticalMuscles({100, 400});
+    const auto snap = sinew::testing::verticalMuscles({100, 400});
     RenderPreferences p = plainPrefs();
     p.musclePathVisible = false;
     const Scene s = buildScene(snap, p);
@@ -182,7 +182,7 @@ TEST_F(Render, FusiformWidthGrowsAsTheSquareRootOfMaxForce) {
 
 TEST_F(Render, LegendWhenASaturationColourIsActive) {
     // Muscles in the middle only; the legend sits in the top-right corner.
-    const auto snap = test::verticalMuscles({80, 80}, {5, 70});
+    const auto snap = sinew::testing::verticalMuscles({80, 80}, {5, 70});
     const int w = 800, h = 450;
     auto countColour = [&](const Image& image, const Color& c) {
         int n = 0;
@@ -238,7 +238,7 @@ TEST_F(Render, LegendWhenASaturationColourIsActive) {
 }
 
 TEST_F(Render, PickReturnsTheNameUnderAPixel) {
-    const auto snap = test::threeLinkPendulum();
+    const auto snap = sinew::testing::threeLinkPendulum();
     RenderPreferences p;
     const Scene s = buildScene(snap, p);
     const int w = 800, h = 600;
@@ -253,7 +253,7 @@ TEST_F(Render, PickReturnsTheNameUnderAPixel) {
     EXPECT_EQ(renderer().pick(s, c, w, h, w, 5), "");
 
     // A muscle off to the side, thick.
-    const auto lone = test::verticalMuscles({80, 80});
+    const auto lone = sinew::testing::verticalMuscles({80, 80});
     RenderPreferences q = plainPrefs();
     q.muscleLineWidth = 10;
     const Scene t = buildScene(lone, q, "muscle1");
@@ -276,7 +276,7 @@ TEST_F(Render, PickReturnsTheNameUnderAPixel) {
 }
 
 TEST_F(Render, HighlightDrawsAnOutline) {
-    const auto snap = test::verticalMuscles({80, 80});
+    const auto snap = sinew::testing::verticalMuscles({80, 80});
     RenderPreferences p = plainPrefs();
     p.muscleLineWidth = 10;
     const int w = 400, h = 300;
@@ -299,8 +299,8 @@ TEST_F(Render, HighlightDrawsAnOutline) {
 
 TEST_F(Render, GhostsAreTranslucentAndUnpickable) {
     const RenderPreferences p = plainPrefs();
-    Scene s = buildScene(test::threeLinkPendulum(Eigen::Vector3d(0, 0, 0)), p);
-    const auto bent = test::threeLinkPendulum(Eigen::Vector3d(0.6, 0.3, 0.3));
+    Scene s = buildScene(sinew::testing::threeLinkPendulum(Eigen::Vector3d(0, 0, 0)), p);
+    const auto bent = sinew::testing::threeLinkPendulum(Eigen::Vector3d(0.6, 0.3, 0.3));
     addGhost(s, buildScene(bent, p), 0.3, {0, 0, 1});
     const int w = 400, h = 400;
     const Camera c = namedView(s, "front", 1.0);
@@ -317,13 +317,13 @@ TEST_F(Render, GhostsAreTranslucentAndUnpickable) {
     EXPECT_GT(px[2], px[0] + 5);
     EXPECT_EQ(renderer().pick(s, c, w, h, x, y), "");
     // Opaque, the same ghost hides the background.
-    Scene solid = buildScene(test::threeLinkPendulum(Eigen::Vector3d(0, 0, 0)), p);
+    Scene solid = buildScene(sinew::testing::threeLinkPendulum(Eigen::Vector3d(0, 0, 0)), p);
     addGhost(solid, buildScene(bent, p), 1.0, {0, 0, 1});
     EXPECT_LT(renderer().render(solid, c, w, h).at(x, y)[0], 60);
 }
 
 TEST_F(Render, CaptionIsDrawnTopLeft) {
-    const Scene s = buildScene(test::threeLinkPendulum(), plainPrefs());
+    const Scene s = buildScene(sinew::testing::threeLinkPendulum(), plainPrefs());
     const Camera c = namedView(s, "front", 1.0);
     RenderOptions o;
     const Image plain = renderer().render(s, c, 300, 300, o);
@@ -341,7 +341,7 @@ TEST_F(Render, CaptionIsDrawnTopLeft) {
 
 TEST_F(Render, UltraHdRendersInTilesWithoutSeams) {
     const int w = 3840, h = 2160;
-    auto snap = test::verticalMuscles({80}, {40});
+    auto snap = sinew::testing::verticalMuscles({80}, {40});
     snap.muscles[0].path = {Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0, 1, 0)};
     RenderPreferences p = plainPrefs();
     std::string e;
@@ -360,14 +360,15 @@ TEST_F(Render, UltraHdRendersInTilesWithoutSeams) {
         ASSERT_TRUE(near(image.at(x, y), toByte(want.r), toByte(want.g), toByte(want.b), 1)) << "row " << y;
     for (int y = 0; y < h; y += 3)
         ASSERT_TRUE(isBackground(image.at(x - 40, y), p.backgroundColor, 1)) << "row " << y;
-    const Image big = renderer().render(buildScene(test::threeLinkPendulum(), RenderPreferences{}),
-                                        defaultCamera(s), w, h);
+    const Image big =
+        renderer().render(buildScene(sinew::testing::threeLinkPendulum(), RenderPreferences{}),
+                          defaultCamera(s), w, h);
     EXPECT_EQ(big.width, w);
     (void)y0;
 }
 
 TEST_F(Render, PngRoundTripOfARender) {
-    const Scene s = buildScene(test::threeLinkPendulum(), RenderPreferences{});
+    const Scene s = buildScene(sinew::testing::threeLinkPendulum(), RenderPreferences{});
     const Image image = renderer().render(s, defaultCamera(s), 300, 200);
     const std::string path = ::testing::TempDir() + "sinew-render-roundtrip.png";
     std::string e;

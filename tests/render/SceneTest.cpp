@@ -21,7 +21,7 @@ std::vector<const Primitive*> ofObject(const Scene& s, const std::string& name, 
 }
 
 TEST(Scene, ObjectsAreBodiesThenMusclesInFileOrder) {
-    const auto snap = test::threeLinkPendulum();
+    const auto snap = sinew::testing::threeLinkPendulum();
     const Scene s = buildScene(snap, RenderPreferences{});
     ASSERT_EQ(s.objects.size(), 14u);
     EXPECT_EQ(s.objects[0].name, "base");
@@ -33,7 +33,7 @@ TEST(Scene, ObjectsAreBodiesThenMusclesInFileOrder) {
 }
 
 TEST(Scene, LinksAreCapsulesFromJointToChildJoint) {
-    const auto snap = test::threeLinkPendulum();
+    const auto snap = sinew::testing::threeLinkPendulum();
     const Scene s = buildScene(snap, RenderPreferences{});
     for (int i = 1; i <= 3; ++i) {
         const auto caps = ofObject(s, "link" + std::to_string(i), PrimitiveRole::Body);
@@ -54,7 +54,7 @@ TEST(Scene, LinksAreCapsulesFromJointToChildJoint) {
 }
 
 TEST(Scene, ABodyWithoutExtentIsItsInertiaEllipsoid) {
-    const auto snap = test::threeLinkPendulum();
+    const auto snap = sinew::testing::threeLinkPendulum();
     const Scene s = buildScene(snap, RenderPreferences{});
     const auto base = ofObject(s, "base", PrimitiveRole::Body);
     ASSERT_EQ(base.size(), 1u);
@@ -65,7 +65,7 @@ TEST(Scene, ABodyWithoutExtentIsItsInertiaEllipsoid) {
 }
 
 TEST(Scene, MusclesAreLinesOrFusiformSolidsSizedByMaxForce) {
-    auto snap = test::threeLinkPendulum();
+    auto snap = sinew::testing::threeLinkPendulum();
     RenderPreferences prefs;
     Scene s = buildScene(snap, prefs);
     auto m = ofObject(s, "MuscleLink12B", PrimitiveRole::Muscle);
@@ -117,7 +117,7 @@ TEST(Scene, ColourRuleIsLinearAndClamped) {
 }
 
 TEST(Scene, MusclePrimitivesCarryTheirColour) {
-    const auto snap = test::threeLinkPendulum();
+    const auto snap = sinew::testing::threeLinkPendulum();
     RenderPreferences p;
     std::string e;
     ASSERT_TRUE(setPreference(p, "SaturatedForceColor", "0,1,1", &e));
@@ -134,7 +134,7 @@ TEST(Scene, MusclePrimitivesCarryTheirColour) {
 }
 
 TEST(Scene, HighlightMarksOnlyTheNamedObject) {
-    const auto snap = test::threeLinkPendulum();
+    const auto snap = sinew::testing::threeLinkPendulum();
     const Scene plain = buildScene(snap, RenderPreferences{});
     const Scene s = buildScene(snap, RenderPreferences{}, "musclelink2a");
     const int id = s.findObject("MuscleLink2A");
@@ -158,13 +158,13 @@ TEST(Scene, HighlightMarksOnlyTheNamedObject) {
 
 TEST(Scene, GridOnTheGroundOrBelowTheModel) {
     RenderPreferences p;
-    Scene s = buildScene(test::threeLinkPendulum(), p);  // upright: stands on y = 0
+    Scene s = buildScene(sinew::testing::threeLinkPendulum(), p);  // upright: stands on y = 0
     auto grid = std::find_if(s.primitives.begin(), s.primitives.end(),
                              [](const Primitive& q) { return q.role == PrimitiveRole::Grid; });
     ASSERT_NE(grid, s.primitives.end());
     for (const auto& q : grid->points) EXPECT_NEAR(q.y(), 0, 1e-12);
 
-    auto hanging = test::threeLinkPendulum(Eigen::Vector3d(3.14159265358979, 0.2, -0.1));
+    auto hanging = sinew::testing::threeLinkPendulum(Eigen::Vector3d(3.14159265358979, 0.2, -0.1));
     s = buildScene(hanging, p);
     grid = std::find_if(s.primitives.begin(), s.primitives.end(),
                         [](const Primitive& q) { return q.role == PrimitiveRole::Grid; });
@@ -184,9 +184,9 @@ TEST(Scene, BodyFramesOnlyWhenAsked) {
         return std::count_if(s.primitives.begin(), s.primitives.end(),
                              [](const Primitive& q) { return q.role == PrimitiveRole::BodyFrame; });
     };
-    EXPECT_EQ(count(buildScene(test::threeLinkPendulum(), p)), 0);
+    EXPECT_EQ(count(buildScene(sinew::testing::threeLinkPendulum(), p)), 0);
     p.showBodyFrames = true;
-    const Scene s = buildScene(test::threeLinkPendulum(), p);
+    const Scene s = buildScene(sinew::testing::threeLinkPendulum(), p);
     EXPECT_EQ(count(s), 4);
 }
 

@@ -7,10 +7,9 @@
 #include "sinew/model/Compiler.h"
 #include "sinew/model/Model.h"
 #include "SeedModelParts.h"
+#include "TestModels.h"
 
-namespace sinew::analysis::testing {
-
-inline constexpr double kG = 9.80665;
+namespace sinew::testing {
 
 // A rod pivoting about z at the ground origin: mass m, centre of mass at distance d below
 // (hanging) or above (inverted) the pivot, I_com about z. Small oscillations / falls
@@ -58,9 +57,6 @@ inline model::Model freeSlider() {
     m.bodies.push_back(b);
     return m;
 }
-
-using testsupport::addStandardCurves;
-using testsupport::neuron;
 
 // The hanging rod with one muscle from the ground point (a, h) straight down to the rod
 // point (a, 0): moment arm a about the pivot. Its fibre is slack (L_F/L_F0 = 0.45: no
@@ -156,4 +152,4 @@ inline model::Model shippedAt(double degrees) {
     return m;
 }
 
-}  // namespace sinew::analysis::testing
+}  // namespace sinew::testing

@@ -7,7 +7,7 @@
 #include "sinew/model/DocumentEdits.h"
 #include "sinew/model/Model.h"
 
-namespace sinew::testsupport {
+namespace sinew::testing {
 
 // The seed's three standard curves (spline indices 0, 1, 2).
 inline void addStandardCurves(model::Model& m) {
@@ -82,4 +82,4 @@ inline std::vector<model::MuscleSpec> tutorialMuscles() {
     return out;
 }
 
-}  // namespace sinew::testsupport
+}  // namespace sinew::testing

@@ -69,9 +69,6 @@ inline model::Model pendulum(double angle, const PendulumSpec& p = {}) {
     return m;
 }
 
-using testsupport::addStandardCurves;
-using testsupport::neuron;
-
 // Three upright links (length L along +y) on a base with six locked DOFs, each link
 // turning about z at the top of the one below.
 struct ThreeLinkSpec {

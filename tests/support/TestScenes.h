@@ -7,7 +7,7 @@
 #include "sinew/dynamics/Snapshot.h"
 #include "sinew/render/Image.h"
 
-namespace sinew::render::test {
+namespace sinew::testing {
 
 // Three upright 0.3 m links on a base at the origin, bent by `angles` (rad, about +Z, each
 // relative to the previous link), with the seed's ten muscles (six mono-, four
@@ -98,4 +98,4 @@ inline bool near(const std::uint8_t* p, int r, int g, int b, int tolerance) {
     return std::abs(p[0] - r) <= tolerance && std::abs(p[1] - g) <= tolerance && std::abs(p[2] - b) <= tolerance;
 }
 
-}  // namespace sinew::render::test
+}  // namespace sinew::testing

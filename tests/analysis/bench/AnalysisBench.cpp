@@ -6,14 +6,14 @@
 
 #include <filesystem>
 
-#include "../AnalysisModels.h"
+#include "AnalysisModels.h"
 #include "sinew/analysis/Equilibrator.h"
 #include "sinew/analysis/Stability.h"
 #include "sinew/dynamics/Simulation.h"
 
 using namespace sinew;
 using namespace sinew::analysis;
-using namespace sinew::analysis::testing;
+using namespace sinew::testing;
 
 namespace {
 
