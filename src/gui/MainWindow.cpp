@@ -33,6 +33,7 @@
 #include "InspectorDock.h"
 #include "JointEditor.h"
 #include "LogDock.h"
+#include "ModeDock.h"
 #include "ModelBuilder.h"
 #include "PlotDock.h"
 #include "ModelSession.h"
@@ -70,6 +71,13 @@ auto busy(QStatusBar* bar, const QString& message, F&& work) {
         ~Restore() { QApplication::restoreOverrideCursor(); }
     } restore;
     return work();
+}
+
+// The analysis behind F6 and Shift+F6, with the mode shapes the Modes dock animates.
+analysis::StabilityOptions withModeShapes() {
+    analysis::StabilityOptions options;
+    options.modeShapes = true;
+    return options;
 }
 
 }  // namespace
@@ -198,6 +206,7 @@ void MainWindow::createDocks() {
     equilibration_ = new EquilibrationEditor(session_, this);
     log_ = new LogDock(this);
     plots_ = new PlotDock(session_, controller_, this);
+    modes_ = new ModeDock(session_, controller_, viewport_, this);
     history_ = new QDockWidget(tr("History"), this);
     history_->setObjectName(QStringLiteral("HistoryDock"));
     auto* undoView = new QUndoView(session_->undoStack(), history_);
@@ -217,12 +226,13 @@ void MainWindow::resetLayout() {
         {tree_, Qt::LeftDockWidgetArea},           {inspector_, Qt::LeftDockWidgetArea},
         {history_, Qt::LeftDockWidgetArea},        {joints_, Qt::RightDockWidgetArea},
         {equilibration_, Qt::RightDockWidgetArea}, {log_, Qt::BottomDockWidgetArea},
-        {plots_, Qt::BottomDockWidgetArea}};
+        {plots_, Qt::BottomDockWidgetArea},        {modes_, Qt::BottomDockWidgetArea}};
     for (const auto& [dock, area] : areas) addDockWidget(area, dock);
     splitDockWidget(tree_, inspector_, Qt::Vertical);
     tabifyDockWidget(tree_, history_);
     splitDockWidget(joints_, equilibration_, Qt::Vertical);
     tabifyDockWidget(log_, plots_);
+    tabifyDockWidget(plots_, modes_);
     for (QDockWidget* d : docks()) d->setVisible(d != history_);
     tree_->raise();
     log_->raise();
@@ -238,7 +248,7 @@ void MainWindow::resetLayout() {
 }
 
 QList<QDockWidget*> MainWindow::docks() const {
-    return {tree_, inspector_, history_, joints_, equilibration_, log_, plots_};
+    return {tree_, inspector_, history_, joints_, equilibration_, log_, plots_, modes_};
 }
 
 QDockWidget* MainWindow::dockIn(Qt::DockWidgetArea area) const {
@@ -943,7 +953,7 @@ bool MainWindow::equilibrate() {
     Outcome out = busy(statusBar(), tr("Equilibrating…"), [&] {
         Outcome o;
         o.result = analysis::equilibrate(*sim);
-        if (o.result.solved()) o.stability = analysis::analyzeStability(*sim);
+        if (o.result.solved()) o.stability = analysis::analyzeStability(*sim, withModeShapes());
         return o;
     });
     const analysis::EquilibrationResult& r = out.result;
@@ -977,6 +987,7 @@ bool MainWindow::equilibrate() {
         log_->append(tr("error: the equilibrium could not be stored: %1").arg(error));
         return false;
     }
+    modes_->setReport(*out.stability);  // after the edit: the modes of the state it stored
     statusBar()->showMessage(tr("Equilibrated (%1): f = %2, max |acceleration| = %3")
                                  .arg(QString::fromLatin1(model::toString(r.type)))
                                  .arg(r.f, 0, 'g', 7)
@@ -990,10 +1001,12 @@ bool MainWindow::analyzeStability() {
     controller_->stop();
     dynamics::Simulation* sim = session_->simulation();
     if (!sim) return false;
-    const analysis::StabilityReport report =
-        busy(statusBar(), tr("Analysing stability…"), [&] { return analysis::analyzeStability(*sim); });
+    const analysis::StabilityReport report = busy(statusBar(), tr("Analysing stability…"), [&] {
+        return analysis::analyzeStability(*sim, withModeShapes());
+    });
     log_->append(QString::fromStdString(analysis::formatStability(report)));
     plots_->setStability(report);
+    modes_->setReport(report);
     statusBar()->showMessage(report.atEquilibrium ? tr("Stability analysis done")
                                                   : tr("Stability analysis done (not at an equilibrium)"),
                              5000);

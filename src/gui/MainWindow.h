@@ -25,6 +25,7 @@ class InspectorDock;
 class JointEditor;
 class LogDock;
 class ModelBuilder;
+class ModeDock;
 class PlotDock;
 class ModelSession;
 class ModelTreeDock;
@@ -54,6 +55,7 @@ public:
     ViewportWidget* viewport() const { return viewport_; }
     LogDock* log() const { return log_; }
     PlotDock* plots() const { return plots_; }
+    ModeDock* modes() const { return modes_; }
     JointEditor* jointEditor() const { return joints_; }
     EquilibrationEditor* equilibrationEditor() const { return equilibration_; }
     // Menu and toolbar actions by object name ("Open", "Save", "Undo", "Equilibrate", "Run",
@@ -145,6 +147,7 @@ private:
     ModelBuilder* builder_ = nullptr;
     LogDock* log_;
     PlotDock* plots_;
+    ModeDock* modes_;
     JointEditor* joints_;
     EquilibrationEditor* equilibration_;
     QDockWidget* history_;

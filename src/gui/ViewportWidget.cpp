@@ -63,6 +63,7 @@ double ViewportWidget::aspect() const {
 }
 
 void ViewportWidget::onModelReplaced() {
+    pose_.reset();  // a pose of the model that was open
     cameraSet_ = false;
     highlight_.clear();
     viewName_ = QStringLiteral("default");
@@ -77,7 +78,7 @@ void ViewportWidget::onModelReplaced() {
 
 void ViewportWidget::redraw() {
     if (!session_->hasModel()) return;
-    scene_ = render::buildScene(session_->snapshot(), prefs_->preferences(), highlight_.toStdString());
+    scene_ = render::buildScene(shownSnapshot(), prefs_->preferences(), highlight_.toStdString());
     if (!cameraSet_) {
         camera_ = render::namedView(scene_, viewName_.toStdString(), aspect());
         cameraSet_ = true;
@@ -86,9 +87,25 @@ void ViewportWidget::redraw() {
     requestFrame();
 }
 
+const dynamics::Snapshot& ViewportWidget::shownSnapshot() const {
+    return pose_ ? *pose_ : session_->snapshot();
+}
+
+void ViewportWidget::showPose(const dynamics::Snapshot& pose, bool moving) {
+    pose_ = pose;
+    if (moving) interacting_ = true;  // fast frames while it moves; refine_ ends them
+    redraw();
+}
+
+void ViewportWidget::clearPose() {
+    if (!pose_) return;
+    pose_.reset();
+    redraw();
+}
+
 std::vector<Eigen::Vector3d> ViewportWidget::handles() const {
     if (highlight_.isEmpty() || placing_) return {};
-    for (const auto& m : session_->snapshot().muscles)
+    for (const auto& m : shownSnapshot().muscles)
         if (QString::fromStdString(m.name).compare(highlight_, Qt::CaseInsensitive) == 0)
             return m.path;
     return {};

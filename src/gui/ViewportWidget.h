@@ -11,10 +11,15 @@
 // Pushing: during a run, Ctrl+left drag on a body pulls it with a spring from the point
 // pressed to the cursor, in the plane through that point facing the camera
 // (SimulationController::push), as MuJoCo's viewer does.
+//
+// A pose for display only (the Modes dock's animation of a mode) can be drawn instead of the
+// session's state (showPose); the session, its Simulation and the Document are not touched.
 #include <QImage>
 #include <QString>
 #include <QWidget>
+#include <optional>
 
+#include "sinew/dynamics/Snapshot.h"
 #include "sinew/render/Camera.h"
 #include "sinew/render/Image.h"
 #include "sinew/render/Scene.h"
@@ -46,6 +51,14 @@ public:
     const QString& highlight() const { return highlight_; }
     // The scene of the state shown (what the next frame draws).
     const render::Scene& scene() const { return scene_; }
+    // Draws `pose` instead of the session's state until clearPose() (or another file):
+    // through the same scene path, so it looks as a state of the model does. `moving`: more
+    // poses follow at once (drawn fast, refined when they stop coming).
+    void showPose(const dynamics::Snapshot& pose, bool moving);
+    void clearPose();
+    bool showsPose() const { return pose_.has_value(); }
+    // What the view draws: the pose shown, else the session's state.
+    const dynamics::Snapshot& shownSnapshot() const;
     // The last frame drawn, and how many have been drawn so far.
     const QImage& frame() const { return frame_; }
     quint64 frameCount() const { return framesShown_; }
@@ -145,6 +158,7 @@ private:
     bool dragged_ = false;
     bool placing_ = false;
     QString prompt_;
+    std::optional<dynamics::Snapshot> pose_;  // showPose's, drawn instead of the session's
     std::vector<Eigen::Vector3d> markers_;
     bool markersJoined_ = false;
     SimulationController* pushController_ = nullptr;
