@@ -137,7 +137,11 @@ private slots:
             QString("Mode 1 of %1: UNM, lambda = 4.105 1/s, doubling time")
                 .arg(table->rowCount())));
         const quint64 frames = view->frameCount();
+        QElapsedTimer playing;
+        playing.start();
         QTest::qWait(300);
+        qInfo("%d frames drawn in %lld ms of animation", int(view->frameCount() - frames),
+              playing.elapsed());
         QVERIFY(view->frameCount() >= frames + 3);
         QVERIFY(dock->animationTime() > 0.25);
 
@@ -290,6 +294,29 @@ private slots:
         QVERIFY(w->openFile(modelPath("three_link_pendulum.nmcb")));
         QVERIFY(!view->showsPose());
         QCOMPARE(dock->table()->rowCount(), 0);
+    }
+
+    void delayedFeedbackModesMoveToo() {
+        // With delayed feedback the modes are the delay equation's roots; each has a shape
+        // (a null vector of its characteristic matrix) and moves the joints.
+        TestWindow w = openWindow(modelPath("three_link_pendulum_feedback.nmcb"));
+        equilibrateAt20(w);
+        ModeDock* dock = w->modes();
+        QVERIFY(!dock->report().method.empty());
+        QCOMPARE(dock->table()->rowCount(), static_cast<int>(dock->report().modes.size()));
+        QVERIFY(dock->table()->rowCount() > 0);
+        for (int row = 0; row < dock->table()->rowCount(); ++row) {
+            dock->table()->selectRow(row);
+            QVERIFY2(dock->shownMode() == row, qPrintable(dock->caption()->text()));
+            QVERIFY(w->viewport()->showsPose());
+            dock->setPlaying(false);
+            dock->seek(dock->motion().oscillatory
+                           ? 0.0
+                           : ModeDock::kRealSweepPeriod / 4);  // an extreme of a real mode
+            if (!dock->motion().oscillatory)
+                QVERIFY(std::abs(dock->shownOffsets().cwiseAbs().maxCoeff() - 15 * kDegree) <
+                        1e-12);
+        }
     }
 };
 
