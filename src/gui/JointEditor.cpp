@@ -113,6 +113,12 @@ JointEditor::JointEditor(ModelSession* session, QWidget* parent)
     postureRow->addWidget(store_);
     postureRow->addWidget(recall_);
     layout->addLayout(postureRow);
+    live_ = new QCheckBox(tr("Equilibrate while dragging"), box);
+    live_->setObjectName(QStringLiteral("EquilibrateWhileDragging"));
+    live_->setToolTip(tr("Equilibrate (F6) and analyse the stability at every posture set here, "
+                         "in the background; the status bar shows the result, and one drag "
+                         "stays one undo step"));
+    layout->addWidget(live_);
     setWidget(box);
 
     connect(zeroAll_, &QPushButton::clicked, this, &JointEditor::zeroAll);
@@ -281,12 +287,17 @@ void JointEditor::setPosition(int row, double displayValue, bool merge) {
     const double value = r.rotation ? displayValue * kDegree : displayValue;
     const double velocity = m->dof(*ref).velocity;
     const std::string name = r.name.toStdString();
-    session_->applyEdit(tr("Set %1").arg(r.name),
-                        [name, value, velocity](io::Document& doc) {
-                            return model::setDofState(doc, name, value, velocity);
-                        },
-                        nullptr, merge ? QStringLiteral("drag:%1:%2").arg(r.name).arg(drag_) : QString());
+    // Every posture edit has a merge key, so that live equilibration can merge its result
+    // into the edit's own undo step; only a drag's steps share theirs.
+    const QString key = merge ? QStringLiteral("drag:%1:%2").arg(r.name).arg(drag_)
+                              : QStringLiteral("set:%1:%2").arg(r.name).arg(++edit_);
+    const bool ok = session_->applyEdit(tr("Set %1").arg(r.name),
+                                        [name, value, velocity](io::Document& doc) {
+                                            return model::setDofState(doc, name, value, velocity);
+                                        },
+                                        nullptr, key);
     refresh();  // shows the Document's value (also when the edit was refused)
+    if (ok) emit postureEdited(key);
 }
 
 void JointEditor::setLocked(int row, bool locked) {
@@ -314,12 +325,14 @@ void JointEditor::zeroAll() {
     std::vector<std::string> names;
     for (const auto& ref : m->dofOrder())
         if (!m->dof(ref).locked) names.push_back(m->dof(ref).name);
-    session_->applyEdit(tr("Zero All Joint Angles"), [names](io::Document& doc) {
-        bool ok = true;
-        for (const auto& n : names) ok = model::setDofState(doc, n, 0, 0) && ok;
-        return ok;
-    });
+    const QString key = QStringLiteral("zero:%1").arg(++edit_);
+    const bool ok = session_->applyEdit(tr("Zero All Joint Angles"), [names](io::Document& doc) {
+        bool all = true;
+        for (const auto& n : names) all = model::setDofState(doc, n, 0, 0) && all;
+        return all;
+    }, nullptr, key);
     refresh();
+    if (ok) emit postureEdited(key);
 }
 
 bool JointEditor::storePosture(const QString& name) {
@@ -354,14 +367,16 @@ bool JointEditor::recallPosture(const QString& name) {
                     break;
                 }
     if (values.empty()) return false;
+    const QString key = QStringLiteral("recall:%1").arg(++edit_);
     const bool ok = session_->applyEdit(tr("Recall Posture %1").arg(name.trimmed()),
                                         [values](io::Document& doc) {
                                             bool all = true;
                                             for (const auto& v : values)
                                                 all = model::setDofState(doc, v.dof, v.position, v.velocity) && all;
                                             return all;
-                                        });
+                                        }, nullptr, key);
     refresh();
+    if (ok) emit postureEdited(key);
     return ok;
 }
 

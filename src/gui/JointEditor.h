@@ -3,7 +3,8 @@
 // units for translations) and a lock check box; zero all; store and recall named postures
 // (the body file's Posture elements). Locked DOFs are listed on request (Show locked). Every
 // change is an undoable edit of the DOF's State or
-// Locked element; while a simulation runs the sliders follow it.
+// Locked element; while a simulation runs the sliders follow it. With *Equilibrate while
+// dragging* ticked every posture edit is announced (postureEdited) for LiveEquilibrator.
 #include <QDockWidget>
 #include <QString>
 #include <vector>
@@ -35,12 +36,19 @@ public:
     QComboBox* postureBox() const { return postures_; }
     QPushButton* storeButton() const { return store_; }
     QPushButton* recallButton() const { return recall_; }
+    // "Equilibrate while dragging": the window connects it to its LiveEquilibrator.
+    QCheckBox* liveEquilibrationBox() const { return live_; }
 
     // Puts the keyboard focus in the first unlocked DOF's spin box, its text selected.
     void focusFirstDof();
     void zeroAll();
     bool storePosture(const QString& name);
     bool recallPosture(const QString& name);
+
+signals:
+    // A posture edit (slider, spin box, Zero All, Recall) was made and is the top undo step,
+    // which `mergeKey` names: a drag's steps share their key, other edits get one of their own.
+    void postureEdited(const QString& mergeKey);
 
 private:
     struct Row {
@@ -68,8 +76,10 @@ private:
     QComboBox* postures_;
     QPushButton* store_;
     QPushButton* recall_;
+    QCheckBox* live_;
     bool updating_ = false;
     int drag_ = 0;  // numbers slider drags: one drag is one undo step
+    int edit_ = 0;  // numbers the other posture edits (their own merge keys)
 };
 
 }  // namespace sinew::gui

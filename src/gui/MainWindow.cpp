@@ -3,6 +3,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDesktopServices>
 #include <QDir>
@@ -32,6 +33,7 @@
 #include "FrameRenderer.h"
 #include "InspectorDock.h"
 #include "JointEditor.h"
+#include "LiveEquilibrator.h"
 #include "LogDock.h"
 #include "ModelBuilder.h"
 #include "PlotDock.h"
@@ -143,6 +145,16 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
         tree_->selectPath(path);
     });
     connect(equilibration_, &EquilibrationEditor::equilibrateRequested, this, &MainWindow::equilibrate);
+    // Equilibrate while dragging (LiveEquilibrator.h): the joint editor's posture edits.
+    live_ = new LiveEquilibrator(session_, this);
+    connect(joints_, &JointEditor::postureEdited, live_, &LiveEquilibrator::request);
+    connect(joints_->liveEquilibrationBox(), &QCheckBox::toggled, this, [this](bool on) {
+        live_->setEnabled(on);
+        prefs_->setEquilibrateWhileDragging(on);
+    });
+    joints_->liveEquilibrationBox()->setChecked(prefs_->equilibrateWhileDragging());
+    connect(live_, &LiveEquilibrator::resultApplied, this, [this](const QString& line) { statusBar()->showMessage(line, 10000); });
+    connect(live_, &LiveEquilibrator::stabilityAnalysed, plots_, &PlotDock::setStability);
     // Zero All puts the model upright again: show all of it (after the edit, which redraws).
     connect(joints_->zeroAllButton(), &QPushButton::clicked, viewport_, &ViewportWidget::frameAll);
 
@@ -165,6 +177,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
 
 MainWindow::~MainWindow() {
     controller_->stop();
+    live_->setEnabled(false);  // joins its worker while the session is still there
     // The session and the controller are children, destroyed after this body: nothing they
     // send on their way out may reach this half-destroyed window.
     disconnect(session_, nullptr, this, nullptr);

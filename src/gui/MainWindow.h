@@ -23,6 +23,7 @@ namespace sinew::gui {
 class EquilibrationEditor;
 class InspectorDock;
 class JointEditor;
+class LiveEquilibrator;
 class LogDock;
 class ModelBuilder;
 class PlotDock;
@@ -56,6 +57,7 @@ public:
     PlotDock* plots() const { return plots_; }
     JointEditor* jointEditor() const { return joints_; }
     EquilibrationEditor* equilibrationEditor() const { return equilibration_; }
+    LiveEquilibrator* liveEquilibrator() const { return live_; }
     // Menu and toolbar actions by object name ("Open", "Save", "Undo", "Equilibrate", "Run",
     // "Pause", "Step", "Reset", ...); null for an unknown name.
     QAction* action(const QString& name) const;
@@ -147,6 +149,7 @@ private:
     PlotDock* plots_;
     JointEditor* joints_;
     EquilibrationEditor* equilibration_;
+    LiveEquilibrator* live_ = nullptr;
     QDockWidget* history_;
     QMenu* recentMenu_ = nullptr;
     QDoubleSpinBox* duration_ = nullptr;

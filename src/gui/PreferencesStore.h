@@ -2,7 +2,8 @@
 // The rendering preferences the application uses, read from and written to the preferences
 // file the CLI reads too (render::defaultPreferencesPath(): $SINEW_PREFERENCES, else
 // ~/.config/sinew/preferences.json). Changes apply live: everything drawn listens to
-// changed().
+// changed(). The window's own settings (Equilibrate while dragging) are kept in the same
+// file's "Gui" section, which `sinew render` ignores and savePreferences keeps.
 #include <QObject>
 #include <QString>
 
@@ -27,6 +28,11 @@ public:
     // Writes them to the file; false with a message on failure.
     bool save(QString* error = nullptr) const;
 
+    // Gui/EquilibrateWhileDragging (false by default). Setting it writes the file's "Gui"
+    // section at once (the other sections are kept); false with a message on failure.
+    bool equilibrateWhileDragging() const { return equilibrateWhileDragging_; }
+    bool setEquilibrateWhileDragging(bool on, QString* error = nullptr);
+
 signals:
     void changed();
 
@@ -34,6 +40,7 @@ private:
     QString path_;
     QString loadMessage_;
     render::RenderPreferences prefs_;
+    bool equilibrateWhileDragging_ = false;
 };
 
 }  // namespace sinew::gui

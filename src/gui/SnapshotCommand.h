@@ -23,6 +23,8 @@ public:
     void redo() override;
     int id() const override;
     bool mergeWith(const QUndoCommand* other) override;
+    // "" when the step merges with nothing.
+    const QString& mergeKey() const { return mergeKey_; }
 
 private:
     ModelSession* session_;

@@ -20,6 +20,7 @@
 //   render_720p_moving     the same at one sample per pixel, as the viewport draws while the
 //                          camera moves or a simulation plays
 //   render_1080p_png       snapshot + scene + one 1920x1080 frame + PNG encoding
+//   live_equilibrate, live_drag_720p   Equilibrate while dragging (LiveBenchmarks.cpp)
 // Times are wall-clock (UseRealTime): the renderer's llvmpipe works on several threads.
 #include "Benchmarks.h"
 
@@ -31,6 +32,7 @@
 #include <memory>
 
 #include "BenchModels.h"
+#include "LiveBenchmarks.h"
 #include "sinew/analysis/ActivationPatterns.h"
 #include "sinew/analysis/Equilibrator.h"
 #include "sinew/analysis/QuadraticProgram.h"
@@ -416,6 +418,9 @@ void registerBenchmarks(bool fullChainSimulations) {
     benchmark::RegisterBenchmark("render_1080p_png/ten_muscle",
                                  [&ten](benchmark::State& s) { renderFrame(s, ten, 1920, 1080, true); })
         ->Unit(kMillisecond)->UseRealTime();
+#endif
+#ifdef SINEW_BENCH_GUI
+    registerLiveBenchmarks();
 #endif
 }
 

@@ -28,6 +28,7 @@ const std::map<std::string, Target>& targets() {
         {"render_1080p_png/ten_muscle", {Target::MaxMs, 150}},
         {"render_720p/ten_muscle", {Target::MaxMs, 33}},
         {"render_720p_moving/ten_muscle", {Target::MaxMs, 33}},
+        {"live_drag_720p/ten_muscle", {Target::MaxMs, 50}},
     };
     return t;
 }
@@ -120,6 +121,7 @@ void TableReporter::ReportRuns(const std::vector<Run>& runs) {
         if (const auto slash = row.name.find("/iterations:"); slash != std::string::npos)
             row.name.erase(slash);
         if (const auto rt = row.name.find("/real_time"); rt != std::string::npos) row.name.erase(rt);
+        if (const auto mt = row.name.find("/manual_time"); mt != std::string::npos) row.name.erase(mt);
         row.iterations = static_cast<long>(run.iterations);
         if (run.error_occurred) {
             row.error = run.error_message;

@@ -1,0 +1,6 @@
+#pragma once
+// Registers the live-equilibration benchmarks (LiveBenchmarks.cpp): built only with the GUI
+// (SINEW_BENCH_GUI), since they drive sinew_gui's LiveEquilibrator and MainWindow.
+namespace sinew::bench {
+void registerLiveBenchmarks();
+}  // namespace sinew::bench
