@@ -81,6 +81,14 @@ JointEditor::JointEditor(ModelSession* session, QWidget* parent)
     rowsLayout->setContentsMargins(0, 0, 0, 0);
     grid_ = new QGridLayout;
     rowsLayout->addLayout(grid_);
+    // Under the sliders, in the scrolled part: the dock needs no more room than before.
+    live_ = new QCheckBox(tr("Equilibrate while dragging"), rowsBox_);
+    live_->setObjectName(QStringLiteral("EquilibrateWhileDragging"));
+    live_->setToolTip(
+        tr("Equilibrate (F6) and analyse the stability at every posture set here, "
+           "in the background; the status bar shows the result, and one drag "
+           "stays one undo step"));
+    rowsLayout->addWidget(live_);
     rowsLayout->addStretch(1);
     grid_->setColumnStretch(1, 1);
     scroll->setWidget(rowsBox_);
@@ -113,12 +121,6 @@ JointEditor::JointEditor(ModelSession* session, QWidget* parent)
     postureRow->addWidget(store_);
     postureRow->addWidget(recall_);
     layout->addLayout(postureRow);
-    live_ = new QCheckBox(tr("Equilibrate while dragging"), box);
-    live_->setObjectName(QStringLiteral("EquilibrateWhileDragging"));
-    live_->setToolTip(tr("Equilibrate (F6) and analyse the stability at every posture set here, "
-                         "in the background; the status bar shows the result, and one drag "
-                         "stays one undo step"));
-    layout->addWidget(live_);
     setWidget(box);
 
     connect(zeroAll_, &QPushButton::clicked, this, &JointEditor::zeroAll);
@@ -203,6 +205,7 @@ void JointEditor::rebuildRows() {
                 const double moved = (v - rr.sliderShown) / ticks;
                 rr.sliderShown = v;
                 if (updating_) return;
+                if (rr.slider->isSliderDown()) emit sliderDragged();
                 const std::vector<double>& q = session_->positions();
                 const double now = row < static_cast<int>(q.size())
                                        ? q[row] / (rr.rotation ? kDegree : 1.0)
@@ -291,11 +294,12 @@ void JointEditor::setPosition(int row, double displayValue, bool merge) {
     // into the edit's own undo step; only a drag's steps share theirs.
     const QString key = merge ? QStringLiteral("drag:%1:%2").arg(r.name).arg(drag_)
                               : QStringLiteral("set:%1:%2").arg(r.name).arg(++edit_);
-    const bool ok = session_->applyEdit(tr("Set %1").arg(r.name),
-                                        [name, value, velocity](io::Document& doc) {
-                                            return model::setDofState(doc, name, value, velocity);
-                                        },
-                                        nullptr, key);
+    const bool ok = session_->applyEdit(
+        tr("Set %1").arg(r.name),
+        [name, value, velocity](io::Document& doc) {
+            return model::setDofState(doc, name, value, velocity);
+        },
+        nullptr, key);
     refresh();  // shows the Document's value (also when the edit was refused)
     if (ok) emit postureEdited(key);
 }
@@ -326,11 +330,14 @@ void JointEditor::zeroAll() {
     for (const auto& ref : m->dofOrder())
         if (!m->dof(ref).locked) names.push_back(m->dof(ref).name);
     const QString key = QStringLiteral("zero:%1").arg(++edit_);
-    const bool ok = session_->applyEdit(tr("Zero All Joint Angles"), [names](io::Document& doc) {
-        bool all = true;
-        for (const auto& n : names) all = model::setDofState(doc, n, 0, 0) && all;
-        return all;
-    }, nullptr, key);
+    const bool ok = session_->applyEdit(
+        tr("Zero All Joint Angles"),
+        [names](io::Document& doc) {
+            bool all = true;
+            for (const auto& n : names) all = model::setDofState(doc, n, 0, 0) && all;
+            return all;
+        },
+        nullptr, key);
     refresh();
     if (ok) emit postureEdited(key);
 }
@@ -368,13 +375,15 @@ bool JointEditor::recallPosture(const QString& name) {
                 }
     if (values.empty()) return false;
     const QString key = QStringLiteral("recall:%1").arg(++edit_);
-    const bool ok = session_->applyEdit(tr("Recall Posture %1").arg(name.trimmed()),
-                                        [values](io::Document& doc) {
-                                            bool all = true;
-                                            for (const auto& v : values)
-                                                all = model::setDofState(doc, v.dof, v.position, v.velocity) && all;
-                                            return all;
-                                        }, nullptr, key);
+    const bool ok = session_->applyEdit(
+        tr("Recall Posture %1").arg(name.trimmed()),
+        [values](io::Document& doc) {
+            bool all = true;
+            for (const auto& v : values)
+                all = model::setDofState(doc, v.dof, v.position, v.velocity) && all;
+            return all;
+        },
+        nullptr, key);
     refresh();
     if (ok) emit postureEdited(key);
     return ok;

@@ -49,6 +49,9 @@ signals:
     // A posture edit (slider, spin box, Zero All, Recall) was made and is the top undo step,
     // which `mergeKey` names: a drag's steps share their key, other edits get one of their own.
     void postureEdited(const QString& mergeKey);
+    // A slider is being dragged (sent before each of the drag's edits): the 3-D view draws
+    // fast frames meanwhile.
+    void sliderDragged();
 
 private:
     struct Row {

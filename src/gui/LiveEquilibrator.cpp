@@ -125,8 +125,7 @@ void LiveEquilibrator::work() {
             result->error = formatDiagnostics(diagnostics, /*errorsOnly=*/true);
         } else {
             result->equilibrium = analysis::equilibrate(*sim);
-            if (result->equilibrium.solved())
-                result->stability = analysis::analyzeStability(*sim);
+            if (result->equilibrium.solved()) result->stability = analysis::analyzeStability(*sim);
         }
         result->seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -135,7 +134,8 @@ void LiveEquilibrator::work() {
         busy_ = false;
         if (stop_) return;  // the receiver may be going away: post nothing more
         ++inFlight_;
-        QMetaObject::invokeMethod(this, [this, result] { deliver(result); }, Qt::QueuedConnection);
+        QMetaObject::invokeMethod(
+            this, [this, result] { deliver(result); }, Qt::QueuedConnection);
     }
 }
 

@@ -40,7 +40,7 @@ struct LiveResult {
     std::vector<double> positions;  // the posture equilibrated (DOF state order)
     analysis::EquilibrationResult equilibrium;
     std::optional<analysis::StabilityReport> stability;  // when solved
-    QString error;   // non-empty: the model could not be simulated
+    QString error;       // non-empty: the model could not be simulated
     double seconds = 0;  // worker time: Simulation, F6 and stability
 };
 
@@ -99,8 +99,10 @@ private:
     void start();
     void stop();
     void invalidate();
-    void work();  // the worker thread's loop
-    void deliver(const std::shared_ptr<LiveResult>& result);  // on the GUI thread
+    // The worker thread's loop.
+    void work();
+    // On the GUI thread: applies a result, or drops it as stale.
+    void deliver(const std::shared_ptr<LiveResult>& result);
     const QUndoCommand* topCommand() const;
 
     ModelSession* session_;

@@ -285,8 +285,10 @@ void ViewportWidget::paintEvent(QPaintEvent*) {
     p.drawText(rect(), Qt::AlignCenter, text);
 }
 
-bool ViewportWidget::isSettled() const {
-    return session_->hasModel() && requested_ > 0 && shownId_ == requested_ && !lastRequestFast_;
+bool ViewportWidget::isSettled() const { return isUpToDate() && !lastRequestFast_; }
+
+bool ViewportWidget::isUpToDate() const {
+    return session_->hasModel() && requested_ > 0 && shownId_ == requested_;
 }
 
 void ViewportWidget::showEvent(QShowEvent* event) {

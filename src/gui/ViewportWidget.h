@@ -51,6 +51,11 @@ public:
     quint64 frameCount() const { return framesShown_; }
     // True when the newest frame asked for is shown and drawn at full quality.
     bool isSettled() const;
+    // True when the newest frame asked for is shown, at whatever quality.
+    bool isUpToDate() const;
+    // Something is being dragged outside the view (a joint's slider): frames are drawn fast,
+    // as while the camera moves, until a pause after the last call, then at full quality.
+    void noteInteraction() { interacting_ = true; }
     // The pixel size frames are drawn at (the widget size times the device pixel ratio).
     QSize frameSize() const;
 

@@ -5,11 +5,14 @@
 //                      (compile, Simulation), the request, the worker (its own Simulation, F6,
 //                      stability), the queued delivery and the equilibrium's edit merged into
 //                      the drag's undo step; counters edit_ms, worker_ms
-//   live_drag_720p     the real MainWindow on Qt's offscreen platform, its 3-D view 1280 x 720:
-//                      QSlider::setValue to the view showing the equilibrated posture at full
-//                      quality (the viewport's own renderer thread, OffscreenRenderer, 3 x 3
-//                      supersampling), every dock refreshing as it does for a user; counters
-//                      equilibrated_ms (slider to equilibrium written), view_width/height
+//   live_drag_720p     the real MainWindow on Qt's offscreen platform, its 3-D view 1280 x 720,
+//                      the slider held down: QSlider::setValue to the view showing the
+//                      equilibrated posture (the viewport's own renderer thread and
+//                      OffscreenRenderer, at one sample per pixel as during every drag; the
+//                      3 x 3 frame follows when the drag pauses), every dock refreshing as it
+//                      does for a user; counters slider_ms (setValue's own time: the edit
+//                      and every dock's refresh), equilibrated_ms (slider to equilibrium
+//                      written), frames (frames shown per step), view_width/height
 // Only built when the GUI is (SINEW_BENCH_GUI).
 #ifdef SINEW_BENCH_GUI
 #include "LiveBenchmarks.h"
@@ -18,6 +21,7 @@
 #include <QCheckBox>
 #include <QSlider>
 #include <QTemporaryDir>
+#include <QTimer>
 #include <QUndoStack>
 #include <benchmark/benchmark.h>
 
@@ -46,12 +50,15 @@ benchmark::Counter average(double v) {
     return benchmark::Counter(v, benchmark::Counter::kAvgIterations);
 }
 
+std::unique_ptr<QTemporaryDir> folder;
+std::unique_ptr<QApplication> app;
+
 // One QApplication for the process, on the offscreen platform, with its settings and
 // preferences in a temporary folder (ticking the box writes the preferences file).
 QApplication* application() {
-    static QTemporaryDir dir;
-    static std::unique_ptr<QApplication> app;
     if (!app) {
+        folder = std::make_unique<QTemporaryDir>();
+        const QTemporaryDir& dir = *folder;
         qputenv("QT_QPA_PLATFORM", "offscreen");
         qputenv("SINEW_PREFERENCES", (dir.path() + "/preferences.json").toUtf8());
         qputenv("XDG_CONFIG_HOME", (dir.path() + "/config").toUtf8());
@@ -65,13 +72,17 @@ QApplication* application() {
     return app.get();
 }
 
-// Runs the event loop until done() (false after 10 s).
+// Runs the event loop until done() (false after 10 s). It sleeps in the event loop until
+// something arrives (a queued result, a frame): polling would take a core from the worker and
+// the renderer. A timer wakes it now and then for the time-out.
 template <class F>
 bool spinUntil(F&& done) {
     const auto start = Clock::now();
+    QTimer wake;
+    wake.start(100);
     while (!done()) {
         if (ms(start, Clock::now()) > 10000) return false;
-        QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents, 5);
+        QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents);
     }
     return true;
 }
@@ -103,9 +114,10 @@ void liveEquilibrate(benchmark::State& state, const BenchModel& m) {
         const quint64 applied = live.appliedCount();
         const auto t0 = Clock::now();
         // What JointEditor::setPosition does for a slider step of a drag.
-        session.applyEdit(QStringLiteral("Set link1rz"),
-                          [q](io::Document& doc) { return model::setDofState(doc, "link1rz", q, 0); },
-                          nullptr, key);
+        session.applyEdit(
+            QStringLiteral("Set link1rz"),
+            [q](io::Document& doc) { return model::setDofState(doc, "link1rz", q, 0); }, nullptr,
+            key);
         const auto t1 = Clock::now();
         live.request(key);
         if (!spinUntil([&] { return live.appliedCount() > applied; })) {
@@ -141,7 +153,8 @@ void liveDrag720p(benchmark::State& state, const BenchModel& m) {
         window.resize(window.size() + lack);
         QCoreApplication::processEvents();
     }
-    if (!window.openFile(QString::fromStdString(m.path)) || !setTutorialPosture(*window.session())) {
+    if (!window.openFile(QString::fromStdString(m.path)) ||
+        !setTutorialPosture(*window.session())) {
         state.SkipWithError("the model does not open");
         return;
     }
@@ -155,19 +168,20 @@ void liveDrag720p(benchmark::State& state, const BenchModel& m) {
     }
     slider->setSliderDown(true);  // one drag: every step merges into one undo step
     const int start = slider->value();
-    double equilibratedMs = 0;
+    double equilibratedMs = 0, sliderMs = 0, frames = 0;
     bool up = false;
     for (auto _ : state) {
         up = !up;
-        const quint64 applied = live->appliedCount();
+        const quint64 applied = live->appliedCount(), shown = view->frameCount();
         const auto t0 = Clock::now();
         slider->setValue(start + (up ? 1 : 0));
+        const auto tSet = Clock::now();
         Clock::time_point t1{};
         // Done when the equilibrium is in the Document and the frame drawn after it is shown.
         if (!spinUntil([&] {
                 if (live->appliedCount() == applied) return false;
                 if (t1 == Clock::time_point{}) t1 = Clock::now();
-                return view->isSettled();
+                return view->isUpToDate();
             })) {
             state.SkipWithError("no equilibrated frame within 10 s");
             return;
@@ -175,6 +189,8 @@ void liveDrag720p(benchmark::State& state, const BenchModel& m) {
         const auto t2 = Clock::now();
         state.SetIterationTime(ms(t0, t2) / 1e3);
         equilibratedMs += ms(t0, t1);
+        sliderMs += ms(t0, tSet);
+        frames += static_cast<double>(view->frameCount() - shown);
     }
     slider->setSliderDown(false);
     if (!live->summary().startsWith(QStringLiteral("Equilibrated"))) {
@@ -182,6 +198,8 @@ void liveDrag720p(benchmark::State& state, const BenchModel& m) {
         return;
     }
     state.counters["equilibrated_ms"] = average(equilibratedMs);
+    state.counters["frames"] = average(frames);
+    state.counters["slider_ms"] = average(sliderMs);
     state.counters["view_width"] = view->frameSize().width();
     state.counters["view_height"] = view->frameSize().height();
     state.counters["undo_steps"] = window.session()->undoStack()->count();
@@ -189,6 +207,12 @@ void liveDrag720p(benchmark::State& state, const BenchModel& m) {
 }
 
 }  // namespace
+
+void finishLiveBenchmarks() {
+    // Before main returns: a QApplication destroyed among the static destructors crashes.
+    app.reset();
+    folder.reset();
+}
 
 void registerLiveBenchmarks() {
     const BenchModel& ten = models().front();

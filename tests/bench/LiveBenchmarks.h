@@ -3,4 +3,6 @@
 // (SINEW_BENCH_GUI), since they drive sinew_gui's LiveEquilibrator and MainWindow.
 namespace sinew::bench {
 void registerLiveBenchmarks();
+// Destroys the QApplication they made, if any (call before main returns).
+void finishLiveBenchmarks();
 }  // namespace sinew::bench

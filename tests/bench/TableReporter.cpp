@@ -121,7 +121,8 @@ void TableReporter::ReportRuns(const std::vector<Run>& runs) {
         if (const auto slash = row.name.find("/iterations:"); slash != std::string::npos)
             row.name.erase(slash);
         if (const auto rt = row.name.find("/real_time"); rt != std::string::npos) row.name.erase(rt);
-        if (const auto mt = row.name.find("/manual_time"); mt != std::string::npos) row.name.erase(mt);
+        if (const auto mt = row.name.find("/manual_time"); mt != std::string::npos)
+            row.name.erase(mt);
         row.iterations = static_cast<long>(run.iterations);
         if (run.error_occurred) {
             row.error = run.error_message;

@@ -15,6 +15,7 @@
 #include "BenchModels.h"
 #include "MujocoComparison.h"
 #include "Benchmarks.h"
+#include "LiveBenchmarks.h"
 #include "TableReporter.h"
 
 int main(int argc, char** argv) {
@@ -52,6 +53,9 @@ int main(int argc, char** argv) {
     } else {
         benchmark::RunSpecifiedBenchmarks();
     }
+#ifdef SINEW_BENCH_GUI
+    sinew::bench::finishLiveBenchmarks();
+#endif
     benchmark::Shutdown();
     sinew::bench::removeModels();
     return 0;

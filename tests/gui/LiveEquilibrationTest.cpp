@@ -204,6 +204,14 @@ private slots:
         QVERIFY(live->computedCount() - computed2 <= 12);
         QVERIFY(std::abs(dofDegrees(w.window.get(), "link3rz") - 21.2) < 1e-9);
         QVERIFY(near(synapses(*w->session()->model()), f6Synapses(w), 1e-9));
+
+        // Zero All is a posture edit of the dock too.
+        const int zeroStep = undo->index();
+        j->zeroAll();
+        QVERIFY(waitIdle(live));
+        QCOMPARE(dofDegrees(w.window.get(), "link1rz"), 0.0);
+        QCOMPARE(undo->index(), zeroStep + 1);
+        QVERIFY(near(synapses(*w->session()->model()), f6Synapses(w), 1e-9));
     }
 
     void uncheckedNothingIsEquilibrated() {
@@ -216,7 +224,8 @@ private slots:
         QSlider* slider = j->slider(j->findDof("link1rz"));
         const QPoint handle(slider->width() / 2, slider->height() / 2);
         QTest::mousePress(slider, Qt::LeftButton, Qt::ShiftModifier, handle);
-        for (int step = 1; step <= 4; ++step) QTest::mouseMove(slider, handle + QPoint(30 * step, 0));
+        for (int step = 1; step <= 4; ++step)
+            QTest::mouseMove(slider, handle + QPoint(30 * step, 0));
         QTest::mouseRelease(slider, Qt::LeftButton, Qt::ShiftModifier, handle + QPoint(120, 0));
         j->spinBox(j->findDof("link2rz"))->setValue(30);
         QTest::qWait(100);
