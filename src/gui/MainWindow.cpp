@@ -153,10 +153,15 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
         prefs_->setEquilibrateWhileDragging(on);
     });
     joints_->liveEquilibrationBox()->setChecked(prefs_->equilibrateWhileDragging());
-    connect(live_, &LiveEquilibrator::resultApplied, this,
-            [this](const QString& line) { statusBar()->showMessage(line, 10000); });
+    connect(live_, &LiveEquilibrator::resultApplied, this, [this](const QString& line) {
+        statusBar()->showMessage(line, 10000);
+        viewport_->releaseFrames();  // the equilibrium's frame, not the posture's before it
+    });
     connect(live_, &LiveEquilibrator::stabilityAnalysed, plots_, &PlotDock::setStability);
-    connect(joints_, &JointEditor::sliderDragged, viewport_, &ViewportWidget::noteInteraction);
+    connect(joints_, &JointEditor::sliderDragged, viewport_, [this] {
+        viewport_->noteInteraction();
+        if (live_->isEnabled()) viewport_->holdFrames(50);
+    });
     // Zero All puts the model upright again: show all of it (after the edit, which redraws).
     connect(joints_->zeroAllButton(), &QPushButton::clicked, viewport_, &ViewportWidget::frameAll);
 

@@ -27,6 +27,9 @@ ViewportWidget::ViewportWidget(ModelSession* session, PreferencesStore* prefs, Q
     setMinimumSize(200, 150);
     setFocusPolicy(Qt::StrongFocus);
     setAttribute(Qt::WA_OpaquePaintEvent);
+    hold_ = new QTimer(this);
+    hold_->setSingleShot(true);
+    connect(hold_, &QTimer::timeout, this, &ViewportWidget::releaseFrames);
     refine_ = new QTimer(this);
     refine_->setSingleShot(true);
     refine_->setInterval(250);
@@ -176,8 +179,23 @@ bool ViewportWidget::bodyPointAt(const QPoint& position, QString* body,
     return true;
 }
 
+void ViewportWidget::holdFrames(int ms) {
+    if (!hold_->isActive()) hold_->start(ms);
+}
+
+void ViewportWidget::releaseFrames() {
+    hold_->stop();
+    if (!heldFrame_) return;
+    heldFrame_ = false;
+    requestFrame();
+}
+
 void ViewportWidget::requestFrame() {
     if (!session_->hasModel() || !isVisible()) return;
+    if (hold_->isActive()) {
+        heldFrame_ = true;
+        return;
+    }
     FrameRequest r;
     r.scene = scene_;
     r.camera = camera_;
@@ -288,7 +306,7 @@ void ViewportWidget::paintEvent(QPaintEvent*) {
 bool ViewportWidget::isSettled() const { return isUpToDate() && !lastRequestFast_; }
 
 bool ViewportWidget::isUpToDate() const {
-    return session_->hasModel() && requested_ > 0 && shownId_ == requested_;
+    return session_->hasModel() && requested_ > 0 && shownId_ == requested_ && !heldFrame_;
 }
 
 void ViewportWidget::showEvent(QShowEvent* event) {

@@ -56,6 +56,11 @@ public:
     // Something is being dragged outside the view (a joint's slider): frames are drawn fast,
     // as while the camera moves, until a pause after the last call, then at full quality.
     void noteInteraction() { interacting_ = true; }
+    // Live equilibration: the posture about to be drawn is followed by its equilibrium within
+    // milliseconds, so frames wait for releaseFrames(), for at most `ms` from the first call
+    // (a hold is not extended: a drag whose results never come still shows its postures).
+    void holdFrames(int ms);
+    void releaseFrames();
     // The pixel size frames are drawn at (the widget size times the device pixel ratio).
     QSize frameSize() const;
 
@@ -144,6 +149,8 @@ private:
     bool lastRequestFast_ = false;
     bool cameraSet_ = false;  // false until the first scene of a model frames it
     QTimer* refine_;          // full-quality frame once interaction pauses
+    QTimer* hold_;            // frames held for live equilibration
+    bool heldFrame_ = false;  // a frame was asked for while held
     bool interacting_ = false;
     QPoint pressPos_, lastPos_;
     Qt::MouseButton dragButton_ = Qt::NoButton;

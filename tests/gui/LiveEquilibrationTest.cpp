@@ -22,6 +22,7 @@
 #include "MainWindow.h"
 #include "ModelSession.h"
 #include "PreferencesStore.h"
+#include "ViewportWidget.h"
 #include "sinew/dynamics/Simulation.h"
 #include "sinew/io/Document.h"
 #include "sinew/render/RenderPreferences.h"
@@ -98,6 +99,8 @@ private slots:
         box->setChecked(true);
         QVERIFY(live->isEnabled());
 
+        QVERIFY(waitSettled(w->viewport()));
+        const quint64 framesBefore = w->viewport()->frameCount();
         const std::string before = documentText(w.window.get());
         const std::vector<double> synapsesBefore = synapses(*w->session()->model());
         QUndoStack* undo = w->session()->undoStack();
@@ -143,6 +146,10 @@ private slots:
             QVERIFY(std::abs(muscle.activation - m->neurons[mi->neuron].synapse) < 1e-12);
         }
 
+        // The view drew the drag (frames held for an equilibrium are let go) and settles
+        // at full quality on the equilibrated posture.
+        QVERIFY(waitSettled(w->viewport()));
+        QVERIFY(w->viewport()->frameCount() > framesBefore);
         // The same activations as F6 at that posture, run directly.
         const std::vector<double> direct = f6Synapses(w);
         QVERIFY2(near(liveSynapses, direct, 1e-9),
