@@ -3,6 +3,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDesktopServices>
 #include <QDir>
@@ -32,6 +33,7 @@
 #include "FrameRenderer.h"
 #include "InspectorDock.h"
 #include "JointEditor.h"
+#include "LiveEquilibrator.h"
 #include "LogDock.h"
 #include "ModeDock.h"
 #include "ModelBuilder.h"
@@ -154,6 +156,23 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
         tree_->selectPath(path);
     });
     connect(equilibration_, &EquilibrationEditor::equilibrateRequested, this, &MainWindow::equilibrate);
+    // Equilibrate while dragging (LiveEquilibrator.h): the joint editor's posture edits.
+    live_ = new LiveEquilibrator(session_, this);
+    connect(joints_, &JointEditor::postureEdited, live_, &LiveEquilibrator::request);
+    connect(joints_->liveEquilibrationBox(), &QCheckBox::toggled, this, [this](bool on) {
+        live_->setEnabled(on);
+        prefs_->setEquilibrateWhileDragging(on);
+    });
+    joints_->liveEquilibrationBox()->setChecked(prefs_->equilibrateWhileDragging());
+    connect(live_, &LiveEquilibrator::resultApplied, this, [this](const QString& line) {
+        statusBar()->showMessage(line, 10000);
+        viewport_->releaseFrames();  // the equilibrium's frame, not the posture's before it
+    });
+    connect(live_, &LiveEquilibrator::stabilityAnalysed, plots_, &PlotDock::setStability);
+    connect(joints_, &JointEditor::sliderDragged, viewport_, [this] {
+        viewport_->noteInteraction();
+        if (live_->isEnabled()) viewport_->holdFrames(50);
+    });
     // Zero All puts the model upright again: show all of it (after the edit, which redraws).
     connect(joints_->zeroAllButton(), &QPushButton::clicked, viewport_, &ViewportWidget::frameAll);
 
@@ -176,6 +195,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
 
 MainWindow::~MainWindow() {
     controller_->stop();
+    live_->setEnabled(false);  // joins its worker while the session is still there
     // The session and the controller are children, destroyed after this body: nothing they
     // send on their way out may reach this half-destroyed window.
     disconnect(session_, nullptr, this, nullptr);

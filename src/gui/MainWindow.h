@@ -25,6 +25,7 @@ namespace sinew::gui {
 class EquilibrationEditor;
 class InspectorDock;
 class JointEditor;
+class LiveEquilibrator;
 class LogDock;
 class ModelBuilder;
 class ModeDock;
@@ -60,6 +61,7 @@ public:
     ModeDock* modes() const { return modes_; }
     JointEditor* jointEditor() const { return joints_; }
     EquilibrationEditor* equilibrationEditor() const { return equilibration_; }
+    LiveEquilibrator* liveEquilibrator() const { return live_; }
     // Menu and toolbar actions by object name ("Open", "Save", "Undo", "Equilibrate", "Run",
     // "Pause", "Step", "Reset", ...); null for an unknown name.
     QAction* action(const QString& name) const;
@@ -157,6 +159,7 @@ private:
     ModeDock* modes_;
     JointEditor* joints_;
     EquilibrationEditor* equilibration_;
+    LiveEquilibrator* live_ = nullptr;
     QDockWidget* history_;
     QMenu* recentMenu_ = nullptr;
     QDoubleSpinBox* duration_ = nullptr;
