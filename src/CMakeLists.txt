@@ -1,5 +1,6 @@
 # One library per layer, linked in one direction only:
-#   io <- model <- physiology <- dynamics <- analysis ; render (scene from dynamics) ; gui, CLI on top.
+#   io <- model <- physiology <- dynamics <- analysis <- render (scene from dynamics, the atlas's
+#   heat map from analysis) ; gui, CLI on top.
 function(sinew_layer name)
   file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   add_library(${name} STATIC ${_sources})

@@ -174,6 +174,7 @@ StabilityAtlas computeStabilityAtlas(const model::Model& model, const std::vecto
             atlas.points[i] = computePoint(sim, dofs, postureOf(axes, i), options);
             const std::lock_guard<std::mutex> lock(progressMutex);
             ++done;
+            if (options.pointDone) options.pointDone(i, atlas.points[i]);
             if (options.progress) options.progress(done, total);
         }
     };

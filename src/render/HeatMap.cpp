@@ -54,19 +54,12 @@ void extent(const std::vector<double>& c, double& lo, double& hi) {
     hi = c.back() + half;
 }
 
-}  // namespace
+// The scale's two ends: -low (blue) to +high (red).
+struct Scale {
+    double low = 1, high = 1;
+};
 
-Image drawHeatMap(const HeatMap& map, int width, int height) {
-    const std::size_t nx = map.x.size(), ny = map.y.size();
-    if (nx == 0 || ny == 0 || map.values.size() != nx * ny || map.cells.size() != nx * ny)
-        return {};
-    width = std::max(width, 200);
-    height = std::max(height, 150);
-    Image image(width, height);
-    const Color paper{1, 1, 1}, ink{0.15, 0.15, 0.17}, grid{0.55, 0.55, 0.58};
-    const Color infeasible{0.45, 0.45, 0.47}, cross{0.25, 0.25, 0.27};
-    fillRect(image, 0, 0, width, height, paper);
-
+Scale scaleOf(const HeatMap& map) {
     // Two slopes meeting at 0 (white): the negative side spans to the most negative value,
     // the positive side to the largest, each up to a round number, so that a stable region
     // of small negative values still shows blue beside fast unstable ones.
@@ -77,46 +70,131 @@ Image drawHeatMap(const HeatMap& map, int width, int height) {
             if (m * p >= v * (1 - 1e-12)) return m * p;
         return 10 * p;
     };
-    double low = 0, high = 0;
+    Scale s;
     if (map.limit > 0) {
-        low = high = map.limit;
-    } else {
-        for (std::size_t i = 0; i < map.values.size(); ++i)
-            if (map.cells[i] == HeatCell::Value && std::isfinite(map.values[i])) {
-                low = std::max(low, -map.values[i]);
-                high = std::max(high, map.values[i]);
-            }
-        if (!(low > 0)) low = high;  // one-sided data: a symmetric scale
-        if (!(high > 0)) high = low;
-        low = roundUp(low);
-        high = roundUp(high);
+        s.low = s.high = map.limit;
+        return s;
     }
-    auto colorOf = [&](double v) { return divergingColor(v, v < 0 ? low : high); };
+    double low = 0, high = 0;
+    const std::size_t n = std::min(map.values.size(), map.cells.size());
+    for (std::size_t i = 0; i < n; ++i)
+        if (map.cells[i] == HeatCell::Value && std::isfinite(map.values[i])) {
+            low = std::max(low, -map.values[i]);
+            high = std::max(high, map.values[i]);
+        }
+    if (!(low > 0)) low = high;  // one-sided data: a symmetric scale
+    if (!(high > 0)) high = low;
+    s.low = roundUp(low);
+    s.high = roundUp(high);
+    return s;
+}
 
-    const double u = std::max(1.5, height / 300.0);  // pixels per font unit
-    const double line = kFontLineUnits * u, ascent = kFontAscentUnits * u, pad = 6 * u;
+// Everything drawHeatMap places, in pixels: one computation for the picture and for
+// layoutHeatMap, so a view's hit test never drifts from what is drawn.
+struct Frame {
+    bool sizesAgree = false, room = false;
+    int width = 0, height = 0;
+    Scale scale;
+    double u = 0, line = 0, ascent = 0, pad = 0, tick = 0, barW = 0;
+    double x0 = 0, x1 = 0, y0 = 0, y1 = 0;  // the axes' extents (data units)
+    std::vector<double> xt, yt;             // tick values
+    double left = 0, right = 0, top = 0, bottom = 0;
+};
+
+Frame frameOf(const HeatMap& map, int width, int height) {
+    Frame f;
+    const std::size_t nx = map.x.size(), ny = map.y.size();
+    if (nx == 0 || ny == 0 || map.values.size() != nx * ny || map.cells.size() != nx * ny) return f;
+    f.sizesAgree = true;
+    f.width = width = std::max(width, 200);
+    f.height = height = std::max(height, 150);
+    f.scale = scaleOf(map);
+    const double u = f.u = std::max(1.5, height / 300.0);  // pixels per font unit
+    f.line = kFontLineUnits * u;
+    f.ascent = kFontAscentUnits * u;
+    f.pad = 6 * u;
     const bool oneRow = ny == 1;
-    double x0, x1, y0, y1;
-    extent(map.x, x0, x1);
-    extent(map.y, y0, y1);
-    const std::vector<double> xt = ticks(x0, x1),
-                              yt = oneRow ? std::vector<double>{} : ticks(y0, y1);
+    extent(map.x, f.x0, f.x1);
+    extent(map.y, f.y0, f.y1);
+    f.xt = ticks(f.x0, f.x1);
+    if (!oneRow) f.yt = ticks(f.y0, f.y1);
     int yTickUnits = 0;
-    for (double v : yt) yTickUnits = std::max(yTickUnits, textWidthUnits(number(v)));
+    for (double v : f.yt) yTickUnits = std::max(yTickUnits, textWidthUnits(number(v)));
 
     // Colour bar on the right: +high at the top, 0 in the middle, -low at the bottom.
+    const double low = f.scale.low, high = f.scale.high;
     const double barTicks[5] = {-low, -low / 2, 0, high / 2, high};
     int barUnits = 0;
     for (double v : barTicks) barUnits = std::max(barUnits, textWidthUnits(number(v)));
-    const double barW = 5 * u, tick = 2 * u;
+    f.barW = 5 * u;
+    f.tick = 2 * u;
     const double barLabelW =
-        std::max(barW + tick + 2 * u + barUnits * u,
+        std::max(f.barW + f.tick + 2 * u + barUnits * u,
                  static_cast<double>(textWidthUnits("infeasible")) * u + 8 * u);
-    const double right = width - pad - barLabelW - 4 * u;  // plot area's right edge
-    const double left = pad + yTickUnits * u + tick + 2 * u;
-    const double top = pad + 2 * line + 2 * u;
-    const double bottom = height - pad - 2 * line - tick;
-    if (right - left < 20 || bottom - top < 20) return image;
+    f.right = width - f.pad - barLabelW - 4 * u;  // plot area's right edge
+    f.left = f.pad + yTickUnits * u + f.tick + 2 * u;
+    f.top = f.pad + 2 * f.line + 2 * u;
+    f.bottom = height - f.pad - 2 * f.line - f.tick;
+    f.room = f.right - f.left >= 20 && f.bottom - f.top >= 20;
+    return f;
+}
+
+}  // namespace
+
+Color heatMapColor(const HeatMap& map, double v) {
+    const Scale s = scaleOf(map);
+    return divergingColor(v, v < 0 ? s.low : s.high);
+}
+
+HeatMapLayout layoutHeatMap(const HeatMap& map, int width, int height) {
+    const Frame f = frameOf(map, width, height);
+    HeatMapLayout l;
+    if (!f.sizesAgree || !f.room) return l;
+    l.valid = true;
+    l.left = f.left;
+    l.right = f.right;
+    l.top = f.top;
+    l.bottom = f.bottom;
+    l.columns = map.x.size();
+    l.rows = map.y.size();
+    return l;
+}
+
+long HeatMapLayout::cellAt(double px, double py) const {
+    if (!valid || px < left || px >= right || py <= top || py > bottom) return -1;
+    const double cw = (right - left) / columns, ch = (bottom - top) / rows;
+    const auto i = std::min(columns - 1, static_cast<std::size_t>((px - left) / cw));
+    const auto j = std::min(rows - 1, static_cast<std::size_t>((bottom - py) / ch));
+    return static_cast<long>(j * columns + i);
+}
+
+double HeatMapLayout::centreX(std::size_t k) const {
+    return left + (k % columns + 0.5) * (right - left) / columns;
+}
+
+double HeatMapLayout::centreY(std::size_t k) const {
+    return bottom - (k / columns + 0.5) * (bottom - top) / rows;
+}
+
+Image drawHeatMap(const HeatMap& map, int width, int height) {
+    const Frame fr = frameOf(map, width, height);
+    if (!fr.sizesAgree) return {};
+    width = fr.width;
+    height = fr.height;
+    const std::size_t nx = map.x.size(), ny = map.y.size();
+    Image image(width, height);
+    const Color paper{1, 1, 1}, ink{0.15, 0.15, 0.17}, grid{0.55, 0.55, 0.58};
+    const Color infeasible{0.45, 0.45, 0.47}, cross{0.25, 0.25, 0.27};
+    fillRect(image, 0, 0, width, height, paper);
+    const double low = fr.scale.low, high = fr.scale.high;
+    auto colorOf = [&](double v) { return divergingColor(v, v < 0 ? low : high); };
+    const double u = fr.u, line = fr.line, ascent = fr.ascent, pad = fr.pad, tick = fr.tick,
+                 barW = fr.barW;
+    const double x0 = fr.x0, x1 = fr.x1, y0 = fr.y0, y1 = fr.y1;
+    const double left = fr.left, right = fr.right, top = fr.top, bottom = fr.bottom;
+    const bool oneRow = ny == 1;
+    const double barTicks[5] = {-low, -low / 2, 0, high / 2, high};
+    if (!fr.room) return image;
 
     drawText(image, pad, pad, map.title, u, ink);
     if (!oneRow) drawText(image, pad, pad + line, map.yLabel, u, ink);
@@ -156,13 +234,13 @@ Image drawHeatMap(const HeatMap& map, int width, int height) {
     fillRect(image, left - 1, bottom, right + 1, bottom + 1, grid);
     fillRect(image, left - 1, top - 1, left, bottom + 1, grid);
     fillRect(image, right, top - 1, right + 1, bottom + 1, grid);
-    for (double v : xt) {
+    for (double v : fr.xt) {
         const double x = px(v);
         fillRect(image, x - 0.5, bottom, x + 0.5, bottom + tick, ink);
         const std::string s = number(v);
         drawText(image, x - 0.5 * textWidthUnits(s) * u, bottom + tick + u, s, u, ink);
     }
-    for (double v : yt) {
+    for (double v : fr.yt) {
         const double y = py(v);
         fillRect(image, left - tick, y - 0.5, left, y + 0.5, ink);
         const std::string s = number(v);

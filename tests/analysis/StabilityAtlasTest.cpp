@@ -138,6 +138,41 @@ TEST(StabilityAtlas, AStopFlagEndsItWithWhatIsDone) {
     for (const AtlasPoint& p : a.points) EXPECT_EQ(p.posture.size(), 1u);
 }
 
+TEST(StabilityAtlas, EachPointIsReportedAsItFinishesAsTheTableHoldsIt) {
+    const model::Model m = shippedAt(20);
+    AtlasOptions o;
+    o.threads = 2;
+    std::vector<AtlasPoint> seen(6);
+    std::vector<int> times(6, 0);
+    size_t progressCalls = 0, pointsBeforeProgress = 0;
+    o.pointDone = [&](size_t i, const AtlasPoint& p) {
+        ASSERT_LT(i, seen.size());
+        seen[i] = p;
+        ++times[i];
+        ++pointsBeforeProgress;
+    };
+    o.progress = [&](size_t done, size_t) {
+        ++progressCalls;
+        EXPECT_EQ(pointsBeforeProgress, done);  // each point is reported before its progress
+    };
+    const StabilityAtlas a = computeStabilityAtlas(
+        m, {{"link1rz", -10 * kDeg, 10 * kDeg, 3}, {"link2rz", 0, 0.2, 2}}, o);
+    ASSERT_TRUE(a.error.empty()) << a.error;
+    EXPECT_EQ(progressCalls, 6u);
+    for (size_t i = 0; i < seen.size(); ++i) {
+        EXPECT_EQ(times[i], 1) << i;
+        const AtlasPoint& p = a.points[i];
+        EXPECT_TRUE(seen[i].computed);
+        EXPECT_EQ(seen[i].posture, p.posture);
+        EXPECT_EQ(seen[i].status, p.status);
+        // Bit for bit (NaN for a posture that was not solved).
+        EXPECT_TRUE(seen[i].maxRealPart == p.maxRealPart ||
+                    (std::isnan(seen[i].maxRealPart) && std::isnan(p.maxRealPart)));
+        EXPECT_EQ(seen[i].f, p.f);
+        EXPECT_EQ(seen[i].activations, p.activations);
+    }
+}
+
 TEST(StabilityAtlas, BadRequestsAreRefusedWithTheirReason) {
     const model::Model m = shippedAt(20);
     EXPECT_NE(computeStabilityAtlas(m, {}).error.find("no DOF to sweep"), std::string::npos);

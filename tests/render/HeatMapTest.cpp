@@ -116,3 +116,33 @@ TEST(HeatMap, TwoSlopesShowSmallNegativeValuesBesideLargePositiveOnes) {
     EXPECT_GT(count(blue), 10000);  // the -1 cell (and the bar's end)
     EXPECT_GT(count(red), 10000);   // the +10 cell
 }
+
+TEST(HeatMap, LayoutFindsEachCellWhereItIsDrawnInTheScalesColour) {
+    // -1 and +10 on two slopes: each Value cell's centre pixel is heatMapColor of its value,
+    // and cellAt names the cell back; outside the plot is -1.
+    HeatMap m = sample();
+    m.values = {-1, 0.5, 10, 0, 0, -0.25};
+    const Image im = drawHeatMap(m, 640, 420);
+    const HeatMapLayout l = layoutHeatMap(m, 640, 420);
+    ASSERT_TRUE(l.valid);
+    EXPECT_EQ(l.columns, 3u);
+    EXPECT_EQ(l.rows, 2u);
+    for (std::size_t k = 0; k < m.values.size(); ++k) {
+        const double x = l.centreX(k), y = l.centreY(k);
+        EXPECT_EQ(l.cellAt(x, y), static_cast<long>(k));
+        if (m.cells[k] != HeatCell::Value) continue;
+        const Color want = heatMapColor(m, m.values[k]);
+        const std::uint8_t* p = im.at(static_cast<int>(x), static_cast<int>(y));
+        EXPECT_EQ(p[0], toByte(want.r)) << k;
+        EXPECT_EQ(p[1], toByte(want.g)) << k;
+        EXPECT_EQ(p[2], toByte(want.b)) << k;
+    }
+    EXPECT_EQ(heatMapColor(m, -1), divergingColor(-1, 1));  // the blue end at the most negative
+    EXPECT_EQ(heatMapColor(m, 10), divergingColor(1, 1));   // the red end at the largest
+    EXPECT_EQ(l.cellAt(1, 1), -1);
+    EXPECT_EQ(l.cellAt(l.right + 5, l.centreY(0)), -1);
+    // The first row is at the bottom.
+    EXPECT_GT(l.centreY(0), l.centreY(3));
+    m.values.pop_back();
+    EXPECT_FALSE(layoutHeatMap(m, 640, 420).valid);
+}

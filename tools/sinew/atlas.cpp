@@ -13,7 +13,6 @@
 #include <memory>
 #include <optional>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <sstream>
 #include <unistd.h>
 
@@ -21,7 +20,7 @@
 #include "Common.h"
 #include "sinew/analysis/StabilityAtlas.h"
 #include "sinew/io/AtomicFile.h"
-#include "sinew/render/HeatMap.h"
+#include "sinew/render/AtlasHeatMap.h"
 #include "sinew/render/Png.h"
 
 namespace sinew::cli {
@@ -34,16 +33,8 @@ struct AtlasCommandOptions {
     bool json = false, progress = false, noProgress = false;
 };
 
-// Rotations are shown in degrees, translations in the model's unit (m).
-struct AxisUnit {
-    double scale = 1;
-    const char* name = "m";
-};
-AxisUnit unitOf(const model::Model& m, const std::string& dof) {
-    const auto ref = m.findDof(dof);
-    if (ref && m.dof(*ref).type == model::DofType::Rotation) return {180 / std::numbers::pi, "deg"};
-    return {};
-}
+// Rotations in degrees, translations in the model's unit (m): as the heat map shows them.
+using render::AxisUnit;
 
 std::string joined(const std::vector<std::string>& names) {
     std::string s;
@@ -116,55 +107,6 @@ nlohmann::json toJson(const analysis::StabilityAtlas& a, const std::vector<AxisU
         j["points"].push_back(std::move(q));
     }
     return j;
-}
-
-render::HeatMap heatMapOf(const analysis::StabilityAtlas& a, const std::vector<AxisUnit>& units) {
-    render::HeatMap map;
-    map.title = "Stability atlas: the rightmost eigenvalue at each equilibrated posture";
-    map.valueLabel = "max Re(lambda) (1/s)";
-    const int xi = a.axes.size() == 2 ? 1 : 0;  // x: the last (fastest) axis
-    const auto& ax = a.axes[xi];
-    for (int k = 0; k < ax.count; ++k) map.x.push_back(ax.value(k) * units[xi].scale);
-    map.xLabel = ax.dof + " (" + units[xi].name + ")";
-    if (a.axes.size() == 2) {
-        for (int k = 0; k < a.axes[0].count; ++k)
-            map.y.push_back(a.axes[0].value(k) * units[0].scale);
-        map.yLabel = a.axes[0].dof + " (" + units[0].name + ")";
-    } else {
-        map.y = {0};
-    }
-    // Rows from the smallest y: the first axis's index k0 is the row, the point is k0*nx+i.
-    const std::size_t nx = map.x.size(), ny = map.y.size();
-    map.values.assign(nx * ny, 0);
-    map.cells.assign(nx * ny, render::HeatCell::Missing);
-    for (std::size_t r = 0; r < ny; ++r)
-        for (std::size_t i = 0; i < nx; ++i) {
-            const auto& p = a.points[r * nx + i];
-            const std::size_t k = r * nx + i;
-            if (p.solved() && std::isfinite(p.maxRealPart)) {
-                map.cells[k] = render::HeatCell::Value;
-                map.values[k] = p.maxRealPart;
-            } else if (p.computed) {
-                map.cells[k] = render::HeatCell::Infeasible;
-            }
-        }
-    // Bounds that go from high to low make the picture's axis decrease: keep it increasing.
-    if (nx > 1 && map.x.back() < map.x.front()) {
-        std::reverse(map.x.begin(), map.x.end());
-        for (std::size_t r = 0; r < ny; ++r) {
-            std::reverse(map.values.begin() + r * nx, map.values.begin() + (r + 1) * nx);
-            std::reverse(map.cells.begin() + r * nx, map.cells.begin() + (r + 1) * nx);
-        }
-    }
-    if (ny > 1 && map.y.back() < map.y.front()) {
-        std::reverse(map.y.begin(), map.y.end());
-        for (std::size_t r = 0; r < ny / 2; ++r)
-            for (std::size_t i = 0; i < nx; ++i) {
-                std::swap(map.values[r * nx + i], map.values[(ny - 1 - r) * nx + i]);
-                std::swap(map.cells[r * nx + i], map.cells[(ny - 1 - r) * nx + i]);
-            }
-    }
-    return map;
 }
 
 std::string summary(const analysis::StabilityAtlas& a, const std::vector<AxisUnit>& units) {
@@ -253,7 +195,7 @@ int run(const AtlasCommandOptions& o) {
     }
 
     std::vector<AxisUnit> units;
-    for (const auto& a : atlas.axes) units.push_back(unitOf(model, a.dof));
+    for (const auto& a : atlas.axes) units.push_back(render::axisUnit(model, a.dof));
     std::string error;
     if (!o.out.empty()) {
         const std::string bytes =
@@ -264,7 +206,8 @@ int run(const AtlasCommandOptions& o) {
         }
     }
     if (!o.png.empty()) {
-        const render::Image image = render::drawHeatMap(heatMapOf(atlas, units), 900, 640);
+        const render::Image image =
+            render::drawHeatMap(render::atlasHeatMap(atlas, model).map, 900, 640);
         if (!render::writePng(image, o.png, &error)) {
             std::cerr << "error: " << error << "\n";
             return 1;

@@ -49,6 +49,10 @@ struct AtlasOptions {
     int threads = 0;  // 0: one per core
     // Called from the worker threads (serialised) after each posture: done of total.
     std::function<void(std::size_t done, std::size_t total)> progress;
+    // Called likewise (serialised, before progress) with each posture as it finishes: its
+    // index in StabilityAtlas::points and the point as the table will hold it, so a view can
+    // fill in while the rest is computed.
+    std::function<void(std::size_t index, const AtlasPoint& point)> pointDone;
     // Set by another thread (Ctrl+C) to stop; the points not begun stay !computed.
     const std::atomic<bool>* stop = nullptr;
 };

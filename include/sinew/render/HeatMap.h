@@ -3,6 +3,7 @@
 // diverging scale centred on 0 (blue below, white at 0, red above), cells without a value
 // marked apart (infeasible: grey, crossed; not computed: blank), axes with tick labels, a
 // colour bar with its unit, and a title.
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -30,6 +31,25 @@ struct HeatMap {
 // The picture, width x height pixels (each at least 200 x 150). An empty image when the
 // sizes of x, y, values and cells do not agree.
 Image drawHeatMap(const HeatMap& map, int width, int height);
+
+// Where drawHeatMap(map, width, height) puts the cells, for a view that finds the cell under
+// the mouse: the plot area in pixels (x to the right, y down), x.size() columns of y.size()
+// rows, the first row at the bottom.
+struct HeatMapLayout {
+    bool valid = false;  // false: the sizes disagree or the picture has no room for a plot
+    double left = 0, right = 0, top = 0, bottom = 0;
+    std::size_t columns = 0, rows = 0;
+    // The cell (its index in values: row * columns + column) under pixel (px, py), -1 outside.
+    long cellAt(double px, double py) const;
+    // The centre of cell k, in pixels.
+    double centreX(std::size_t k) const;
+    double centreY(std::size_t k) const;
+};
+HeatMapLayout layoutHeatMap(const HeatMap& map, int width, int height);
+
+// The colour drawHeatMap gives value v in this map: its limit, or the two slopes its values
+// set.
+Color heatMapColor(const HeatMap& map, double v);
 
 // The colour of value v on the scale [-limit, limit] (clamped): blue, white at 0, red.
 Color divergingColor(double v, double limit);
