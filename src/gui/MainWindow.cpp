@@ -28,6 +28,7 @@
 #include <cmath>
 #include <optional>
 
+#include "AtlasDock.h"
 #include "EquilibrationEditor.h"
 #include "FrameRenderer.h"
 #include "InspectorDock.h"
@@ -143,6 +144,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
         tree_->selectPath(path);
     });
     connect(equilibration_, &EquilibrationEditor::equilibrateRequested, this, &MainWindow::equilibrate);
+    connect(atlas_, &AtlasDock::postureChosen, this, &MainWindow::equilibrateAtPosture);
     // Zero All puts the model upright again: show all of it (after the edit, which redraws).
     connect(joints_->zeroAllButton(), &QPushButton::clicked, viewport_, &ViewportWidget::frameAll);
 
@@ -198,6 +200,7 @@ void MainWindow::createDocks() {
     equilibration_ = new EquilibrationEditor(session_, this);
     log_ = new LogDock(this);
     plots_ = new PlotDock(session_, controller_, this);
+    atlas_ = new AtlasDock(session_, this);
     history_ = new QDockWidget(tr("History"), this);
     history_->setObjectName(QStringLiteral("HistoryDock"));
     auto* undoView = new QUndoView(session_->undoStack(), history_);
@@ -217,13 +220,14 @@ void MainWindow::resetLayout() {
         {tree_, Qt::LeftDockWidgetArea},           {inspector_, Qt::LeftDockWidgetArea},
         {history_, Qt::LeftDockWidgetArea},        {joints_, Qt::RightDockWidgetArea},
         {equilibration_, Qt::RightDockWidgetArea}, {log_, Qt::BottomDockWidgetArea},
-        {plots_, Qt::BottomDockWidgetArea}};
+        {plots_, Qt::BottomDockWidgetArea},        {atlas_, Qt::BottomDockWidgetArea}};
     for (const auto& [dock, area] : areas) addDockWidget(area, dock);
     splitDockWidget(tree_, inspector_, Qt::Vertical);
     tabifyDockWidget(tree_, history_);
     splitDockWidget(joints_, equilibration_, Qt::Vertical);
     tabifyDockWidget(log_, plots_);
-    for (QDockWidget* d : docks()) d->setVisible(d != history_);
+    tabifyDockWidget(plots_, atlas_);
+    for (QDockWidget* d : docks()) d->setVisible(d != history_ && d != atlas_);
     tree_->raise();
     log_->raise();
     for (QToolBar* bar : {simulationBar_, timelineBar_}) removeToolBar(bar);
@@ -238,7 +242,7 @@ void MainWindow::resetLayout() {
 }
 
 QList<QDockWidget*> MainWindow::docks() const {
-    return {tree_, inspector_, history_, joints_, equilibration_, log_, plots_};
+    return {tree_, inspector_, history_, joints_, equilibration_, log_, plots_, atlas_};
 }
 
 QDockWidget* MainWindow::dockIn(Qt::DockWidgetArea area) const {
@@ -447,6 +451,12 @@ void MainWindow::createMenus() {
     QAction* stability = addAction(tools, QStringLiteral("Stability"), tr("&Stability Analysis"),
                                    QKeySequence(Qt::SHIFT | Qt::Key_F6));
     connect(stability, &QAction::triggered, this, &MainWindow::analyzeStability);
+    QAction* atlas = addAction(tools, QStringLiteral("StabilityAtlas"), tr("Stability &Atlas…"));
+    atlas->setToolTip(tr("F6 and the stability analysis over a grid of postures, as a heat map"));
+    connect(atlas, &QAction::triggered, this, [this] {
+        atlas_->show();
+        atlas_->raise();
+    });
     modelActions_ << run << pause << step << reset << replay << equilibrate << stability;
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
@@ -983,6 +993,27 @@ bool MainWindow::equilibrate() {
                                  .arg(r.maxAccelerationAfter, 0, 'g', 3),
                              10000);
     return true;
+}
+
+bool MainWindow::equilibrateAtPosture(const QStringList& settings, const QString& label) {
+    if (!session_->hasModel()) return false;
+    QUndoStack* undo = session_->undoStack();
+    const std::string before = session_->document()->toString();
+    undo->beginMacro(label);
+    QString error;
+    bool ok = true;
+    for (const QString& s : settings)
+        if (!(ok = applyDofSetting(s, &error))) break;
+    if (ok) ok = equilibrate();
+    else log_->append(tr("error: %1: %2").arg(label, error));
+    undo->endMacro();
+    // Nothing changed (the posture and its equilibrium were there already): no empty step.
+    if (session_->document()->toString() == before && undo->index() > 0 &&
+        undo->command(undo->index() - 1)->childCount() == 0) {
+        const_cast<QUndoCommand*>(undo->command(undo->index() - 1))->setObsolete(true);
+        undo->undo();
+    }
+    return ok;
 }
 
 bool MainWindow::analyzeStability() {

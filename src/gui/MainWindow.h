@@ -20,6 +20,7 @@ class QDockWidget;
 
 namespace sinew::gui {
 
+class AtlasDock;
 class EquilibrationEditor;
 class InspectorDock;
 class JointEditor;
@@ -56,6 +57,7 @@ public:
     PlotDock* plots() const { return plots_; }
     JointEditor* jointEditor() const { return joints_; }
     EquilibrationEditor* equilibrationEditor() const { return equilibration_; }
+    AtlasDock* atlas() const { return atlas_; }
     // Menu and toolbar actions by object name ("Open", "Save", "Undo", "Equilibrate", "Run",
     // "Pause", "Step", "Reset", ...); null for an unknown name.
     QAction* action(const QString& name) const;
@@ -80,6 +82,9 @@ public:
     bool analyzeStability();
     // "link1rz=20deg", "link1rz=0.35" (radians), "base1ty=0.1": sets a DOF's position.
     bool applyDofSetting(const QString& text, QString* error = nullptr);
+    // Sets DOFs (applyDofSetting's texts) and equilibrates there (F6), as one undo step
+    // named `label` (the atlas dock's click on a cell). False when a setting or F6 failed.
+    bool equilibrateAtPosture(const QStringList& settings, const QString& label);
     bool exportResults(const QString& path, QString* error = nullptr);
     QStringList recentFiles() const;
     // Help: a page of the docs folder ("gui.md"), as a file URL (empty when not installed),
@@ -147,6 +152,7 @@ private:
     PlotDock* plots_;
     JointEditor* joints_;
     EquilibrationEditor* equilibration_;
+    AtlasDock* atlas_;
     QDockWidget* history_;
     QMenu* recentMenu_ = nullptr;
     QDoubleSpinBox* duration_ = nullptr;

@@ -259,7 +259,10 @@ Image drawHeatMap(const HeatMap& map, int width, int height) {
             const double f = 1 - 2 * (y - by0) / (by1 - by0);  // 1 at the top, -1 at the bottom
             fillRect(image, bx, y, bx + barW, y + 1, colorOf(f > 0 ? f * high : f * low));
         }
+        // A short bar (a low picture, as in a docked window) has room for its ends and 0 only.
+        const bool tickRoom = by1 - by0 >= 6 * line;
         for (double v : barTicks) {
+            if (!tickRoom && v != 0 && v != -low && v != high) continue;
             const double f = v > 0 ? v / high : v / low;
             const double y = by0 + (1 - f) / 2 * (by1 - by0);
             fillRect(image, bx + barW, y - 0.5, bx + barW + tick, y + 0.5, ink);
