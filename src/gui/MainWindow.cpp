@@ -457,7 +457,7 @@ void MainWindow::createMenus() {
         atlas_->show();
         atlas_->raise();
     });
-    modelActions_ << run << pause << step << reset << replay << equilibrate << stability;
+    modelActions_ << run << pause << step << reset << replay << equilibrate << stability << atlas;
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
     QAction* guide =

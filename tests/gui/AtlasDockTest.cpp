@@ -86,9 +86,10 @@ private slots:
         QCOMPARE(d->dofBox(1)->count(), 4);
         QCOMPARE(d->dofBox(1)->currentData().toString(), QString());
         QCOMPARE(d->fromBox(0)->suffix(), QStringLiteral("°"));
-        // A 3 x 3 grid: link1rz (y) from -40° to 40°, link2rz (x) from 0° to 60°.
-        setAxis(d, 0, "link1rz", -40, 40, 3);
-        setAxis(d, 1, "link2rz", 0, 60, 3);
+        // A 3 x 3 grid: link1rz (y) from -80° to 80°, link2rz (x) from 0° to 90°; the muscles
+        // hold the middle row only.
+        setAxis(d, 0, "link1rz", -80, 80, 3);
+        setAxis(d, 1, "link2rz", 0, 90, 3);
         QSignalSpy points(d, &AtlasDock::pointFinished), done(d, &AtlasDock::finished);
         bool firstWhileComputing = false;
         std::size_t computedAtFirst = 0;
@@ -112,8 +113,8 @@ private slots:
         QCOMPARE(d->progressBar()->maximum(), 9);
 
         // The library on the same Model, called directly.
-        const std::vector<analysis::AtlasAxis> axes{{"link1rz", -40 * kDegree, 40 * kDegree, 3},
-                                                    {"link2rz", 0 * kDegree, 60 * kDegree, 3}};
+        const std::vector<analysis::AtlasAxis> axes{{"link1rz", -80 * kDegree, 80 * kDegree, 3},
+                                                    {"link2rz", 0 * kDegree, 90 * kDegree, 3}};
         const analysis::StabilityAtlas direct =
             analysis::computeStabilityAtlas(*w->session()->model(), axes);
         QVERIFY(direct.error.empty());
@@ -126,7 +127,8 @@ private slots:
             solved += a.points[i].solved();
             infeasible += !a.points[i].solved();
         }
-        QVERIFY(solved >= 3);
+        QCOMPARE(solved, std::size_t{3});
+        QCOMPARE(infeasible, std::size_t{6});
 
         // The heat map: link2rz across, link1rz up, in degrees; each cell's centre pixel is
         // the colour the heat map gives its value (infeasible cells grey with their cross).
@@ -164,7 +166,7 @@ private slots:
                 QVERIFY(text.contains(QString::fromStdString(a.points[i].message)));
             }
         }
-        QVERIFY(d->describe(4).startsWith(QStringLiteral("link1rz = 0°, link2rz = 30°: ")));
+        QVERIFY(d->describe(4).startsWith(QStringLiteral("link1rz = 0°, link2rz = 45°: ")));
         qInfo("3 x 3 atlas: %zu solved, %zu not, %.2f s on %d threads", solved, infeasible,
               a.seconds, a.threads);
     }
@@ -281,13 +283,22 @@ private slots:
         QCOMPARE(s->document()->toString(), before);
         w->action("Redo")->trigger();
         QCOMPARE(dofPosition(*s->model(), "link2rz"), point.posture[0]);
-        // The same cell again: nothing to change, no empty step.
+        // A posture that cannot be set changes nothing and leaves no empty step behind.
         const std::string there = s->document()->toString();
         const int stepsThere = s->undoStack()->count();
-        QTest::mouseClick(d->heatMapView(), Qt::LeftButton, {}, d->cellCentre(cell).toPoint());
-        if (s->document()->toString() == there) QCOMPARE(s->undoStack()->count(), stepsThere);
+        QVERIFY(!w->equilibrateAtPosture({QStringLiteral("link9rz=0.1")}, QStringLiteral("x")));
+        QCOMPARE(s->document()->toString(), there);
+        QCOMPARE(s->undoStack()->count(), stepsThere);
+        QCOMPARE(s->undoStack()->index(), stepsThere);
         // The atlas stays for the next click.
         QCOMPARE(d->atlas().computed, std::size_t{5});
+        // Without a model there is nothing to sweep.
+        QVERIFY(w->closeModel());
+        QVERIFY(!w->action("StabilityAtlas")->isEnabled());
+        QVERIFY(d->atlas().points.empty());
+        QCOMPARE(d->dofBox(0)->count(), 0);
+        QVERIFY(!d->computeButton()->isEnabled());
+        QVERIFY(!d->compute());
     }
 };
 
