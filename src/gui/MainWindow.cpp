@@ -1001,17 +1001,24 @@ bool MainWindow::equilibrateAtPosture(const QStringList& settings, const QString
     const std::string before = session_->document()->toString();
     undo->beginMacro(label);
     QString error;
-    bool ok = true;
+    bool posed = true;
     for (const QString& s : settings)
-        if (!(ok = applyDofSetting(s, &error))) break;
-    if (ok) ok = equilibrate();
-    else log_->append(tr("error: %1: %2").arg(label, error));
+        if (!(posed = applyDofSetting(s, &error))) break;
+    // F6 that fails (a posture the muscles cannot hold) keeps the posture: its dialog says why.
+    const bool ok = posed && equilibrate();
+    if (!posed) log_->append(tr("error: %1: %2").arg(label, error));
     undo->endMacro();
-    // Nothing changed (the posture and its equilibrium were there already): no empty step.
-    if (session_->document()->toString() == before && undo->index() > 0 &&
-        undo->command(undo->index() - 1)->childCount() == 0) {
-        const_cast<QUndoCommand*>(undo->command(undo->index() - 1))->setObsolete(true);
-        undo->undo();
+    // A setting refused (the DOFs set before it are put back), or nothing changed: no step.
+    const bool unchanged = session_->document()->toString() == before;
+    if ((!posed || unchanged) && undo->index() > 0) {
+        const QUndoCommand* macro = undo->command(undo->index() - 1);
+        if (macro && macro->text() == label && (!posed || macro->childCount() == 0)) {
+            // Undone, then dropped: QUndoStack deletes an obsolete command instead of
+            // redoing it.
+            undo->undo();
+            const_cast<QUndoCommand*>(undo->command(undo->index()))->setObsolete(true);
+            undo->redo();
+        }
     }
     return ok;
 }

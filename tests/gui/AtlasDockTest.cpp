@@ -286,10 +286,14 @@ private slots:
         // A posture that cannot be set changes nothing and leaves no empty step behind.
         const std::string there = s->document()->toString();
         const int stepsThere = s->undoStack()->count();
-        QVERIFY(!w->equilibrateAtPosture({QStringLiteral("link9rz=0.1")}, QStringLiteral("x")));
-        QCOMPARE(s->document()->toString(), there);
-        QCOMPARE(s->undoStack()->count(), stepsThere);
-        QCOMPARE(s->undoStack()->index(), stepsThere);
+        for (const QStringList& bad :
+             {QStringList{"link9rz=0.1"}, QStringList{"link1rz=0.1", "link9rz=0.1"}}) {
+            QVERIFY(!w->equilibrateAtPosture(bad, QStringLiteral("Atlas Posture x")));
+            QCOMPARE(s->document()->toString(), there);  // link1rz put back too
+            QCOMPARE(s->undoStack()->count(), stepsThere);
+            QCOMPARE(s->undoStack()->index(), stepsThere);
+            QVERIFY(!s->undoStack()->canRedo());
+        }
         // The atlas stays for the next click.
         QCOMPARE(d->atlas().computed, std::size_t{5});
         // Without a model there is nothing to sweep.
