@@ -29,6 +29,7 @@
 #include <cmath>
 #include <optional>
 
+#include "AtlasDock.h"
 #include "EquilibrationEditor.h"
 #include "FrameRenderer.h"
 #include "InspectorDock.h"
@@ -173,6 +174,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
         viewport_->noteInteraction();
         if (live_->isEnabled()) viewport_->holdFrames(50);
     });
+    connect(atlas_, &AtlasDock::postureChosen, this, &MainWindow::equilibrateAtPosture);
     // Zero All puts the model upright again: show all of it (after the edit, which redraws).
     connect(joints_->zeroAllButton(), &QPushButton::clicked, viewport_, &ViewportWidget::frameAll);
 
@@ -230,6 +232,7 @@ void MainWindow::createDocks() {
     log_ = new LogDock(this);
     plots_ = new PlotDock(session_, controller_, this);
     modes_ = new ModeDock(session_, controller_, viewport_, this);
+    atlas_ = new AtlasDock(session_, this);
     history_ = new QDockWidget(tr("History"), this);
     history_->setObjectName(QStringLiteral("HistoryDock"));
     auto* undoView = new QUndoView(session_->undoStack(), history_);
@@ -249,14 +252,16 @@ void MainWindow::resetLayout() {
         {tree_, Qt::LeftDockWidgetArea},           {inspector_, Qt::LeftDockWidgetArea},
         {history_, Qt::LeftDockWidgetArea},        {joints_, Qt::RightDockWidgetArea},
         {equilibration_, Qt::RightDockWidgetArea}, {log_, Qt::BottomDockWidgetArea},
-        {plots_, Qt::BottomDockWidgetArea},        {modes_, Qt::BottomDockWidgetArea}};
+        {plots_, Qt::BottomDockWidgetArea},        {modes_, Qt::BottomDockWidgetArea},
+        {atlas_, Qt::BottomDockWidgetArea}};
     for (const auto& [dock, area] : areas) addDockWidget(area, dock);
     splitDockWidget(tree_, inspector_, Qt::Vertical);
     tabifyDockWidget(tree_, history_);
     splitDockWidget(joints_, equilibration_, Qt::Vertical);
     tabifyDockWidget(log_, plots_);
     tabifyDockWidget(plots_, modes_);
-    for (QDockWidget* d : docks()) d->setVisible(d != history_);
+    tabifyDockWidget(plots_, atlas_);
+    for (QDockWidget* d : docks()) d->setVisible(d != history_ && d != atlas_);
     tree_->raise();
     log_->raise();
     for (QToolBar* bar : {simulationBar_, timelineBar_}) removeToolBar(bar);
@@ -271,7 +276,7 @@ void MainWindow::resetLayout() {
 }
 
 QList<QDockWidget*> MainWindow::docks() const {
-    return {tree_, inspector_, history_, joints_, equilibration_, log_, plots_, modes_};
+    return {tree_, inspector_, history_, joints_, equilibration_, log_, plots_, modes_, atlas_};
 }
 
 QDockWidget* MainWindow::dockIn(Qt::DockWidgetArea area) const {
@@ -485,8 +490,14 @@ void MainWindow::createMenus() {
     mostStable->setToolTip(
         tr("Sample the activation patterns that hold the posture and apply the most stable"));
     connect(mostStable, &QAction::triggered, this, &MainWindow::findMostStableEquilibrium);
+    QAction* atlas = addAction(tools, QStringLiteral("StabilityAtlas"), tr("Stability &Atlas…"));
+    atlas->setToolTip(tr("F6 and the stability analysis over a grid of postures, as a heat map"));
+    connect(atlas, &QAction::triggered, this, [this] {
+        atlas_->show();
+        atlas_->raise();
+    });
     modelActions_ << run << pause << step << reset << replay << equilibrate << stability
-                  << mostStable;
+                  << mostStable << atlas;
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
     QAction* guide =
@@ -1023,6 +1034,34 @@ bool MainWindow::equilibrate() {
                                  .arg(r.maxAccelerationAfter, 0, 'g', 3),
                              10000);
     return true;
+}
+
+bool MainWindow::equilibrateAtPosture(const QStringList& settings, const QString& label) {
+    if (!session_->hasModel()) return false;
+    QUndoStack* undo = session_->undoStack();
+    const std::string before = session_->document()->toString();
+    undo->beginMacro(label);
+    QString error;
+    bool posed = true;
+    for (const QString& s : settings)
+        if (!(posed = applyDofSetting(s, &error))) break;
+    // F6 that fails (a posture the muscles cannot hold) keeps the posture: its dialog says why.
+    const bool ok = posed && equilibrate();
+    if (!posed) log_->append(tr("error: %1: %2").arg(label, error));
+    undo->endMacro();
+    // A setting refused (the DOFs set before it are put back), or nothing changed: no step.
+    const bool unchanged = session_->document()->toString() == before;
+    if ((!posed || unchanged) && undo->index() > 0) {
+        const QUndoCommand* macro = undo->command(undo->index() - 1);
+        if (macro && macro->text() == label && (!posed || macro->childCount() == 0)) {
+            // Undone, then dropped: QUndoStack deletes an obsolete command instead of
+            // redoing it.
+            undo->undo();
+            const_cast<QUndoCommand*>(undo->command(undo->index()))->setObsolete(true);
+            undo->redo();
+        }
+    }
+    return ok;
 }
 
 bool MainWindow::analyzeStability() {
