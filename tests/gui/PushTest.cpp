@@ -26,7 +26,7 @@ namespace {
 constexpr double kBoxMass = 2;
 
 // A 2 kg box that slides freely in x and y (rotations locked), in zero gravity, sampled
-// every millisecond for 5 s (long enough for the drag to happen during the run even under the sanitizers, where the 8 mouse moves took over 1.4 s). Its centre of mass 0.2 m above its origin makes it a 0.4 m
+// every millisecond for 1.5 s. Its centre of mass 0.2 m above its origin makes it a 0.4 m
 // rod in the view.
 QString writeFreeBox(const QTemporaryDir& dir) {
     const QString path = dir.filePath(QStringLiteral("box.nmcb"));
@@ -36,7 +36,7 @@ QString writeFreeBox(const QTemporaryDir& dir) {
                axis + "</Axis><Locked>" + (locked ? "true" : "false") +
                "</Locked></DegreeOfFreedom>";
     };
-    out << "<NeuromechanicFile><Parameters><SimulationDuration>5</SimulationDuration>"
+    out << "<NeuromechanicFile><Parameters><SimulationDuration>1.5</SimulationDuration>"
            "<OutputInterval>0.001</OutputInterval></Parameters>"
            "<Environment><Gravity>0 0 0</Gravity></Environment><Bodies>"
            "<RigidBody Name=\"box\"><Mass>2</Mass><CenterOfMass>0 0.2 0</CenterOfMass>"
@@ -105,7 +105,7 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(pushArrowPrimitives(v->scene()) == 0, 5000);
 
         const std::vector<dynamics::Sample> samples = c->samples();
-        QCOMPARE(samples.size(), std::size_t(5001));
+        QCOMPARE(samples.size(), std::size_t(1501));
         // Nonzero in one block, from after the press to about the release (the worker takes
         // the mouse at its next output interval; the view shows a sample or two behind it).
         int first = -1, last = -1;
@@ -209,7 +209,7 @@ private slots:
         w->action("RealTime")->setChecked(false);
         w->action("Run")->trigger();
         QTRY_COMPARE_WITH_TIMEOUT(c->state(), SimulationController::State::Finished, 60000);
-        QCOMPARE(c->samples().size(), std::size_t(5001));
+        QCOMPARE(c->samples().size(), std::size_t(1501));
         QCOMPARE(c->samples().back().positions[0], 0.0);
         QCOMPARE(c->samples().back().pushForce.norm(), 0.0);
         QCOMPARE(c->recording().column("mouse_push_value"), -1);  // no push, no columns
