@@ -61,8 +61,9 @@ private slots:
         QCOMPARE(w->session()->undoStack()->count(), steps + 1);
         QCOMPARE(w->session()->undoStack()->undoText(), QStringLiteral("Most Stable Equilibrium"));
         const QString log = w->log()->text();
-        for (const char* part : {"Activation patterns of", "60 of 60 sampled", "stable (no UNM or UOM)",
-                                 "most stable sampled", "the chosen pattern", "MuscleLink23B"})
+        for (const char* part :
+             {"Activation patterns of", "60 of 60 sampled", "stable (no UNM or UOM)",
+              "most stable sampled", "the chosen pattern", "MuscleLink23B"})
             QVERIFY2(log.contains(QString::fromLatin1(part)), part);
         QVERIFY(w->statusBar()->currentMessage().startsWith("Most stable of 60 patterns"));
         w->session()->undoStack()->undo();
@@ -88,7 +89,8 @@ private slots:
         QTimer cancel;  // presses Cancel once the progress dialog shows some progress
         QObject::connect(&cancel, &QTimer::timeout, [&] {
             for (QWidget* top : QApplication::topLevelWidgets())
-                if (auto* d = qobject_cast<QProgressDialog*>(top); d && d->isVisible() && d->value() > 0) {
+                if (auto* d = qobject_cast<QProgressDialog*>(top);
+                    d && d->isVisible() && d->value() > 0) {
                     auto* button = d->findChild<QPushButton*>();
                     QVERIFY(button && button->text().contains("Cancel"));
                     sawDialog = true;
