@@ -47,10 +47,8 @@ PatternResult evaluatePattern(dynamics::Simulation& sim, const QuadraticProgram&
     p.activations.assign(activations.data(), activations.data() + activations.size());
     p.maxAcceleration = r.maxAccelerationAfter;
     const StabilityReport s = analyzeStability(sim, stability);
-    double rightmost = -std::numeric_limits<double>::infinity();
-    for (const Mode& m : s.modes) rightmost = std::max(rightmost, m.re);
-    p.maxRealPart = s.modes.empty() ? 0.0 : rightmost;
-    p.unstableModes = s.count(ModeType::UNM) + s.count(ModeType::UOM);
+    p.maxRealPart = s.rightmostRealPart();
+    p.unstableModes = s.unstableModeCount();
     return p;
 }
 

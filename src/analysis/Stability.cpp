@@ -86,6 +86,13 @@ double StabilityReport::maxGrowthRate() const {
     return g;
 }
 
+double StabilityReport::rightmostRealPart() const {
+    if (modes.empty()) return 0;
+    double r = -std::numeric_limits<double>::infinity();
+    for (const auto& m : modes) r = std::max(r, m.re);
+    return r;
+}
+
 StabilityReport classifyEigenvalues(const Eigen::VectorXcd& eigenvalues,
                                     const StabilityOptions& options) {
     StabilityReport r;

@@ -97,10 +97,8 @@ AtlasPoint computePoint(dynamics::Simulation& sim, const std::vector<int>& dofs,
     sim.muscleForces(forces, activations);
     p.activations.assign(activations.data(), activations.data() + activations.size());
     const StabilityReport s = analyzeStability(sim, options.stability);
-    double rightmost = -std::numeric_limits<double>::infinity();
-    for (const Mode& m : s.modes) rightmost = std::max(rightmost, m.re);
-    p.maxRealPart = s.modes.empty() ? 0.0 : rightmost;
-    p.unstableModes = s.count(ModeType::UNM) + s.count(ModeType::UOM);
+    p.maxRealPart = s.rightmostRealPart();
+    p.unstableModes = s.unstableModeCount();
     return p;
 }
 

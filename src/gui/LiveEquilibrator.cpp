@@ -1,8 +1,6 @@
 #include "LiveEquilibrator.h"
 
 #include <QUndoStack>
-#include <algorithm>
-#include <cmath>
 #include <limits>
 
 #include "ModelSession.h"
@@ -190,13 +188,11 @@ QString LiveEquilibrator::formatSummary(const analysis::EquilibrationResult& e,
                                         const analysis::StabilityReport* s) {
     QString line = tr("Equilibrated: f = %1").arg(e.f, 0, 'g', 4);
     if (!s) return line;
-    const int unstable = s->count(analysis::ModeType::UNM) + s->count(analysis::ModeType::UOM);
-    double rightmost = -std::numeric_limits<double>::infinity();
-    for (const analysis::Mode& m : s->modes) rightmost = std::max(rightmost, m.re);
+    const int unstable = s->unstableModeCount();
     line += unstable == 0   ? tr(", stable")
             : unstable == 1 ? tr(", 1 unstable mode")
                             : tr(", %1 unstable modes").arg(unstable);
-    if (!s->modes.empty()) line += tr(", max Re λ = %1 1/s").arg(rightmost, 0, 'f', 3);
+    if (!s->modes.empty()) line += tr(", max Re λ = %1 1/s").arg(s->rightmostRealPart(), 0, 'f', 3);
     return line;
 }
 

@@ -83,6 +83,11 @@ struct StabilityReport {
     std::vector<std::string> warnings;
     // The fastest growth rate (max Re lambda of the unstable modes), 0 when none.
     double maxGrowthRate() const;
+    // The rightmost real part of all modes (1/s; 0 when there are none): the atlas's and
+    // the pattern study's measure of stability.
+    double rightmostRealPart() const;
+    // The unstable modes as the log's header counts them: UNM eigenvalues plus UOM pairs.
+    int unstableModeCount() const { return count(ModeType::UNM) + count(ModeType::UOM); }
 };
 
 // Classifies eigenvalues (a real matrix's: complex ones in conjugate pairs) and sorts them:
