@@ -967,6 +967,24 @@ bool MainWindow::applyDofSetting(const QString& text, QString* error) {
                                error);
 }
 
+std::vector<model::DofValue> MainWindow::dofStates(const dynamics::Simulation& sim) {
+    std::vector<model::DofValue> state;
+    for (int i = 0; i < sim.dofCount(); ++i)
+        state.push_back({sim.dofName(i), sim.position(i), sim.velocity(i)});
+    return state;
+}
+
+bool MainWindow::storeEquilibrium(const QString& label, const std::vector<model::DofValue>& state,
+                                  const analysis::EquilibrationResult& result, QString* error) {
+    return session_->applyEdit(
+        label,
+        [&](io::Document& doc) {
+            for (const auto& s : state) model::setDofState(doc, s.dof, s.position, s.velocity);
+            return analysis::writeEquilibrium(result, doc);
+        },
+        error);
+}
+
 bool MainWindow::equilibrate() {
     if (!session_->hasModel()) return false;
     if (controller_->isRunning()) {  // which posture: ask
@@ -1014,16 +1032,10 @@ bool MainWindow::equilibrate() {
         return false;
     }
     // The positions the equilibrium holds go into the Document too when a run moved them.
-    std::vector<model::DofValue> state;
-    if (writeState)
-        for (int i = 0; i < sim->dofCount(); ++i)
-            state.push_back({sim->dofName(i), sim->position(i), sim->velocity(i)});
+    const std::vector<model::DofValue> state =
+        writeState ? dofStates(*sim) : std::vector<model::DofValue>{};
     QString error;
-    const bool ok = session_->applyEdit(tr("Equilibrate"), [&](io::Document& doc) {
-        for (const auto& s : state) model::setDofState(doc, s.dof, s.position, s.velocity);
-        return analysis::writeEquilibrium(r, doc);
-    }, &error);
-    if (!ok) {
+    if (!storeEquilibrium(tr("Equilibrate"), state, r, &error)) {
         log_->append(tr("error: the equilibrium could not be stored: %1").arg(error));
         return false;
     }
@@ -1091,14 +1103,12 @@ bool MainWindow::findMostStableEquilibrium() {
     // The posture shown, which a run may have moved from the Document's: studied, and
     // written with the pattern (as F6 does).
     model::Model shown = *m;
-    std::vector<model::DofValue> state;
-    if (!session_->atDocumentState())
-        for (int i = 0; i < sim->dofCount(); ++i) {
-            state.push_back({sim->dofName(i), sim->position(i), sim->velocity(i)});
-            if (const auto ref = shown.findDof(state.back().dof)) {
-                shown.dof(*ref).position = state.back().position;
-                shown.dof(*ref).velocity = state.back().velocity;
-            }
+    const std::vector<model::DofValue> state =
+        session_->atDocumentState() ? std::vector<model::DofValue>{} : dofStates(*sim);
+    for (const model::DofValue& s : state)
+        if (const auto ref = shown.findDof(s.dof)) {
+            shown.dof(*ref).position = s.position;
+            shown.dof(*ref).velocity = s.velocity;
         }
     analysis::PatternStudyOptions options;
     options.samples = patternStudy_.samples;
@@ -1137,14 +1147,7 @@ bool MainWindow::findMostStableEquilibrium() {
         return false;
     }
     QString error;
-    const analysis::EquilibrationResult& best = study.best;
-    if (!session_->applyEdit(
-            tr("Most Stable Equilibrium"),
-            [&](io::Document& doc) {
-                for (const auto& s : state) model::setDofState(doc, s.dof, s.position, s.velocity);
-                return analysis::writeEquilibrium(best, doc);
-            },
-            &error)) {
+    if (!storeEquilibrium(tr("Most Stable Equilibrium"), state, study.best, &error)) {
         log_->append(tr("error: the pattern could not be stored: %1").arg(error));
         return false;
     }

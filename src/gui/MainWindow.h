@@ -6,6 +6,7 @@
 #include <QMainWindow>
 #include <QStringList>
 #include <memory>
+#include <vector>
 
 #include "UserPrompts.h"
 
@@ -19,6 +20,16 @@ class QSlider;
 class QToolBar;
 class QUrl;
 class QDockWidget;
+
+namespace sinew::analysis {
+struct EquilibrationResult;
+}
+namespace sinew::dynamics {
+class Simulation;
+}
+namespace sinew::model {
+struct DofValue;
+}
 
 namespace sinew::gui {
 
@@ -149,6 +160,12 @@ private:
     QAction* addAction(QMenu* menu, const QString& name, const QString& text,
                        const QKeySequence& shortcut = {});
     QString dialogFolder() const;
+    // Every DOF's position and velocity in sim: what F6 and the pattern study write into the
+    // Document with their result when a run moved the state from the Document's.
+    static std::vector<model::DofValue> dofStates(const dynamics::Simulation& sim);
+    // The equilibrium and those states in the Document, one undo step named `label`.
+    bool storeEquilibrium(const QString& label, const std::vector<model::DofValue>& state,
+                          const analysis::EquilibrationResult& result, QString* error);
 
     ModelSession* session_;
     PreferencesStore* prefs_;
