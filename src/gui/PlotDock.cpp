@@ -20,6 +20,7 @@
 #include <QPixmap>
 #include <QPushButton>
 #include <QSaveFile>
+#include <QTimer>
 #include <QScatterSeries>
 #include <QVBoxLayout>
 #include <QValueAxis>
@@ -206,9 +207,23 @@ PlotDock::PlotDock(ModelSession* session, SimulationController* controller, QWid
     connect(abscissaBox_, &QComboBox::activated, this,
             [this](int i) { setAbscissa(i <= 0 ? QString() : abscissaBox_->itemText(i)); });
     connect(overlayBox_, &QCheckBox::toggled, this, &PlotDock::rebuild);
+    // While a run reports its samples the curves grow at most kRunRefreshMs apart: each
+    // refresh redraws whole curves, so refreshing with every batch would cost more the longer
+    // the run. Anything else (the run's end, a reset, another file) shows at once.
+    refreshTimer_ = new QTimer(this);
+    refreshTimer_->setSingleShot(true);
+    connect(refreshTimer_, &QTimer::timeout, this, &PlotDock::update);
     connect(controller_, &SimulationController::samplesChanged, this, [this] {
         trackRecordNames();
-        update();
+        if (!controller_->isRunning()) {
+            update();
+            return;
+        }
+        if (!refreshTimer_->isActive())
+            refreshTimer_->start(std::max<qint64>(0, kRunRefreshMs - sinceUpdate_.elapsed()));
+    });
+    connect(controller_, &SimulationController::stateChanged, this, [this] {
+        if (!controller_->isRunning() && refreshTimer_->isActive()) update();
     });
     connect(controller_, &SimulationController::sampleShown, this, &PlotDock::moveCursor);
     connect(controller_, &SimulationController::pastRunsChanged, this, [this] {
@@ -538,6 +553,8 @@ void PlotDock::showEigenvalues() {
 }
 
 void PlotDock::update() {
+    refreshTimer_->stop();
+    sinceUpdate_.start();
     if (quantity_ == Quantity::Eigenvalues) return;  // not a function of the samples
     const auto& samples = controller_->samples();
     const int n = static_cast<int>(samples.size());
@@ -551,8 +568,11 @@ void PlotDock::update() {
         const Abscissa a = abscissaSource();
         for (int k = 0; k < static_cast<int>(curves_.size()); ++k) {
             const Curve& c = sources_[k];
-            QList<QPointF> points;
-            points.reserve(n - plotted_);
+            // One replace, not append: QXYSeries::append(QList) redraws the whole curve
+            // (its path and its stroke) once per point, which made each batch of a run cost
+            // its size times the samples so far.
+            QList<QPointF> points = curves_[k]->points();
+            points.reserve(points.size() + n - plotted_);
             for (int i = plotted_; i < n; ++i) {
                 const dynamics::Sample& s = samples[i];
                 const double y = valueOf(s, quantity_, c.index, c.scale);
@@ -562,7 +582,7 @@ void PlotDock::update() {
                 curveExtents_[k].add(x, y);
                 points << QPointF(x, y);
             }
-            curves_[k]->append(points);
+            curves_[k]->replace(points);
         }
         plotted_ = n;
         lastTime_ = samples[n - 1].time;

@@ -11,6 +11,7 @@
 // reports its samples. And the eigenvalues of the last stability analysis in the complex
 // plane, stable and unstable apart.
 #include <QDockWidget>
+#include <QElapsedTimer>
 #include <QList>
 #include <QSet>
 #include <QString>
@@ -28,6 +29,7 @@ class QLabel;
 class QLineSeries;
 class QListWidget;
 class QScatterSeries;
+class QTimer;
 class QValueAxis;
 
 namespace sinew::gui {
@@ -144,6 +146,9 @@ private:
     std::size_t recordedSamples_ = 0;
     QLineSeries* cursor_;
     double cursorTime_;
+    static constexpr int kRunRefreshMs = 50;  // 20 refreshes a second while a run goes
+    QTimer* refreshTimer_ = nullptr;          // a refresh due while a run goes
+    QElapsedTimer sinceUpdate_;               // since the curves last grew
     int plotted_ = 0;        // samples in the curves
     double lastTime_ = 0;    // time of the last one plotted
     // The extent of each curve's and overlay's points (axes fit the shown ones).

@@ -12,6 +12,7 @@
 #include <QScatterSeries>
 #include <QSlider>
 #include <QDir>
+#include <QElapsedTimer>
 #include <QImage>
 #include <QTemporaryDir>
 #include <QTest>
@@ -101,6 +102,35 @@ private slots:
         w->action("Reset")->trigger();
         QCOMPARE(plots->curves()[0]->count(), 0);
         QVERIFY(std::isnan(plots->cursorTime()));
+    }
+
+    // A run's curves grow a bounded number of times a second, each time in one piece: the
+    // cost of a refresh grows with the samples so far, so refreshing per batch (or per point,
+    // as QXYSeries::append(QList) does) made a long run slow the window down more and more.
+    void curvesRedrawAFewTimesASecondWhileARunGoes() {
+        TestWindow w = openWindow();
+        for (const char* s : {"link1rz=20deg", "link2rz=20deg", "link3rz=20deg"})
+            QVERIFY(w->applyDofSetting(s));
+        PlotDock* plots = w->plots();
+        SimulationController* c = w->simulation();
+        w->durationBox()->setValue(1.0);
+        w->action("RealTime")->setChecked(true);  // about 100 batches of one sample
+        QLineSeries* curve = plots->curves()[0];
+        int added = 0, replaced = 0;
+        connect(curve, &QXYSeries::pointAdded, curve, [&] { ++added; });
+        connect(curve, &QXYSeries::pointsReplaced, curve, [&] { ++replaced; });
+        QElapsedTimer wall;
+        wall.start();
+        w->action("Run")->trigger();
+        QTRY_COMPARE_WITH_TIMEOUT(c->state(), SimulationController::State::Finished, 60000);
+        const qint64 ms = wall.elapsed();
+        QCOMPARE(plots->curves()[0], curve);  // the same series all along
+        QCOMPARE(curve->count(), 101);        // every sample, once the run has ended
+        QCOMPARE(added, 0);
+        qInfo("[measured] %d refreshes of a curve in %lld ms for %d samples", replaced, ms,
+              curve->count());
+        QVERIFY(replaced >= 2);
+        QVERIFY2(replaced <= ms / 50 + 3, "at most one refresh per 50 ms, and the run's end");
     }
 
     void eigenvaluesOfTheLastStabilityAnalysis() {
