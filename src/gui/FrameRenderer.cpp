@@ -4,14 +4,28 @@
 
 namespace sinew::gui {
 
-FrameRenderer::FrameRenderer(QObject* parent)
-    : QObject(parent), renderer_(std::make_unique<render::OffscreenRenderer>()) {
+FrameRenderer::FrameRenderer(QObject* parent) : QObject(parent) {
     thread_ = new QThread(this);
     thread_->setObjectName(QStringLiteral("sinew-render"));
     worker_ = new QObject;
     worker_->moveToThread(thread_);
     connect(thread_, &QThread::finished, worker_, &QObject::deleteLater);
     thread_->start();
+    // Loading OSMesa, making its contexts and compiling the first frame's shaders take a good
+    // part of the window's start-up: the render thread does it while the window is built.
+    QMetaObject::invokeMethod(
+        worker_,
+        [this] {
+            std::lock_guard lock(rendererMutex_);
+            if (renderer_) return;  // someone needed it first
+            renderer().render(render::Scene{}, render::Camera{}, 16, 16);
+        },
+        Qt::QueuedConnection);
+}
+
+render::OffscreenRenderer& FrameRenderer::renderer() const {
+    if (!renderer_) renderer_ = std::make_unique<render::OffscreenRenderer>();
+    return *renderer_;
 }
 
 FrameRenderer::~FrameRenderer() {
@@ -21,12 +35,12 @@ FrameRenderer::~FrameRenderer() {
 
 bool FrameRenderer::valid() const {
     std::lock_guard lock(rendererMutex_);
-    return renderer_->valid();
+    return renderer().valid();
 }
 
 QString FrameRenderer::error() const {
     std::lock_guard lock(rendererMutex_);
-    return QString::fromStdString(renderer_->error());
+    return QString::fromStdString(renderer().error());
 }
 
 void FrameRenderer::request(FrameRequest request) {
@@ -51,7 +65,7 @@ void FrameRenderer::drawPending() {
     render::Image image;
     {
         std::lock_guard lock(rendererMutex_);
-        image = renderer_->render(r->scene, r->camera, r->width, r->height, r->options);
+        image = renderer().render(r->scene, r->camera, r->width, r->height, r->options);
     }
     const QImage frame = toQImage(image);
     const quint64 id = r->id;
@@ -62,19 +76,19 @@ void FrameRenderer::drawPending() {
 render::Image FrameRenderer::render(const render::Scene& scene, const render::Camera& camera,
                                     int width, int height, const render::RenderOptions& options) {
     std::lock_guard lock(rendererMutex_);
-    return renderer_->render(scene, camera, width, height, options);
+    return renderer().render(scene, camera, width, height, options);
 }
 
 std::string FrameRenderer::pick(const render::Scene& scene, const render::Camera& camera,
                                 int width, int height, int x, int y) {
     std::lock_guard lock(rendererMutex_);
-    return renderer_->pick(scene, camera, width, height, x, y);
+    return renderer().pick(scene, camera, width, height, x, y);
 }
 
 std::vector<int> FrameRenderer::objectIds(const render::Scene& scene,
                                           const render::Camera& camera, int width, int height) {
     std::lock_guard lock(rendererMutex_);
-    return renderer_->objectIds(scene, camera, width, height);
+    return renderer().objectIds(scene, camera, width, height);
 }
 
 QImage FrameRenderer::toQImage(const render::Image& image) {

@@ -54,8 +54,10 @@ signals:
 
 private:
     void drawPending();  // on the render thread
+    // Made when first needed, with rendererMutex_ held.
+    render::OffscreenRenderer& renderer() const;
 
-    std::unique_ptr<render::OffscreenRenderer> renderer_;
+    mutable std::unique_ptr<render::OffscreenRenderer> renderer_;
     mutable std::mutex rendererMutex_;  // one renderer, one thread at a time
     std::mutex pendingMutex_;
     std::optional<FrameRequest> pending_;

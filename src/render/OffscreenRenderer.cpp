@@ -1,10 +1,5 @@
 // OSMesa (llvmpipe) renderer: supersampled tiles, box-downsampled into the output Image.
-#define GL_GLEXT_PROTOTYPES 1
 #include "sinew/render/OffscreenRenderer.h"
-
-#include <GL/osmesa.h>
-#include <GL/gl.h>
-#include <GL/glext.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +7,7 @@
 
 #include "Legend.h"
 #include "Mesh.h"
+#include "OsMesa.h"
 
 namespace sinew::render {
 namespace {
@@ -57,16 +53,16 @@ void main() {
 )";
 
 GLuint compile(GLenum type, const char* source, std::string& log) {
-    GLuint s = glCreateShader(type);
-    glShaderSource(s, 1, &source, nullptr);
-    glCompileShader(s);
+    GLuint s = gl().CreateShader(type);
+    gl().ShaderSource(s, 1, &source, nullptr);
+    gl().CompileShader(s);
     GLint ok = 0;
-    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    gl().GetShaderiv(s, GL_COMPILE_STATUS, &ok);
     if (!ok) {
         char buf[2048];
-        glGetShaderInfoLog(s, sizeof buf, nullptr, buf);
+        gl().GetShaderInfoLog(s, sizeof buf, nullptr, buf);
         log += buf;
-        glDeleteShader(s);
+        gl().DeleteShader(s);
         return 0;
     }
     return s;
@@ -97,11 +93,12 @@ struct Surface {
     int maxViewport = kTileLimit;
 
     ~Surface() {
-        if (context) OSMesaDestroyContext(context);
+        if (context) osmesa().DestroyContext(context);
     }
 
     bool create(std::string& error) {
-        context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+        if (!loadOsMesa(&error)) return false;
+        context = osmesa().CreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
         if (!context) error = "OSMesaCreateContextExt failed (no OSMesa/llvmpipe?)";
         return context != nullptr;
     }
@@ -120,7 +117,7 @@ struct Surface {
         const int bw = grown(bufferWidth, w), bh = grown(bufferHeight, h);
         const std::size_t need = static_cast<std::size_t>(bw) * bh * 4;
         if (buffer.size() < need) buffer.resize(need);
-        if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, bw, bh)) {
+        if (!osmesa().MakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, bw, bh)) {
             error = "OSMesaMakeCurrent failed for a " + std::to_string(bw) + "x" +
                     std::to_string(bh) + " buffer";
             return false;
@@ -133,10 +130,10 @@ struct Surface {
     void initialise() {
         initialised = true;
         GLint dims[2] = {0, 0};
-        glGetIntegerv(GL_MAX_VIEWPORT_DIMS, dims);
+        gl().GetIntegerv(GL_MAX_VIEWPORT_DIMS, dims);
         int mw = 0, mh = 0;
-        OSMesaGetIntegerv(OSMESA_MAX_WIDTH, &mw);
-        OSMesaGetIntegerv(OSMESA_MAX_HEIGHT, &mh);
+        osmesa().GetIntegerv(OSMESA_MAX_WIDTH, &mw);
+        osmesa().GetIntegerv(OSMESA_MAX_HEIGHT, &mh);
         int m = kTileLimit;
         for (int d : {dims[0], dims[1], mw, mh})
             if (d > 0) m = std::min(m, d);
@@ -146,65 +143,66 @@ struct Surface {
         GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader, log);
         GLuint fs = compile(GL_FRAGMENT_SHADER, kFragmentShader, log);
         if (vs && fs) {
-            program = glCreateProgram();
-            glAttachShader(program, vs);
-            glAttachShader(program, fs);
-            glLinkProgram(program);
+            program = gl().CreateProgram();
+            gl().AttachShader(program, vs);
+            gl().AttachShader(program, fs);
+            gl().LinkProgram(program);
             GLint ok = 0;
-            glGetProgramiv(program, GL_LINK_STATUS, &ok);
+            gl().GetProgramiv(program, GL_LINK_STATUS, &ok);
             if (!ok) {
-                glDeleteProgram(program);
+                gl().DeleteProgram(program);
                 program = 0;
             } else {
-                litLocation = glGetUniformLocation(program, "uLit");
+                litLocation = gl().GetUniformLocation(program, "uLit");
             }
         }
-        if (vs) glDeleteShader(vs);
-        if (fs) glDeleteShader(fs);
+        if (vs) gl().DeleteShader(vs);
+        if (fs) gl().DeleteShader(fs);
         // Without shaders the fixed-function pipeline below still draws (Gouraud lit).
     }
 
     void setLighting(bool lit) {
         if (program) {
-            glUseProgram(program);
-            glUniform1i(litLocation, lit ? 1 : 0);
+            gl().UseProgram(program);
+            gl().Uniform1i(litLocation, lit ? 1 : 0);
             return;
         }
         if (!lit) {
-            glDisable(GL_LIGHTING);
+            gl().Disable(GL_LIGHTING);
             return;
         }
-        glEnable(GL_LIGHTING);
-        glEnable(GL_LIGHT0);
-        glEnable(GL_NORMALIZE);
-        glEnable(GL_COLOR_MATERIAL);
-        glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
-        glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
-        glMatrixMode(GL_MODELVIEW);
-        glPushMatrix();
-        glLoadIdentity();
+        gl().Enable(GL_LIGHTING);
+        gl().Enable(GL_LIGHT0);
+        gl().Enable(GL_NORMALIZE);
+        gl().Enable(GL_COLOR_MATERIAL);
+        gl().ColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+        gl().LightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+        gl().MatrixMode(GL_MODELVIEW);
+        gl().PushMatrix();
+        gl().LoadIdentity();
         const GLfloat position[4] = {-0.35f, 0.65f, 0.7f, 0.0f};
         const GLfloat diffuse[4] = {0.8f, 0.8f, 0.8f, 1.0f};
         const GLfloat ambient[4] = {0.3f, 0.3f, 0.3f, 1.0f};
-        glLightfv(GL_LIGHT0, GL_POSITION, position);
-        glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
-        glLightfv(GL_LIGHT0, GL_AMBIENT, ambient);
-        glPopMatrix();
+        gl().Lightfv(GL_LIGHT0, GL_POSITION, position);
+        gl().Lightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+        gl().Lightfv(GL_LIGHT0, GL_AMBIENT, ambient);
+        gl().PopMatrix();
     }
 
     static void draw(const detail::Batch& b) {
         if (b.indices.empty()) return;
         const GLsizei stride = sizeof(detail::Vertex);
-        glEnableClientState(GL_VERTEX_ARRAY);
-        glEnableClientState(GL_NORMAL_ARRAY);
-        glEnableClientState(GL_COLOR_ARRAY);
-        glVertexPointer(3, GL_FLOAT, stride, b.vertices[0].p);
-        glNormalPointer(GL_FLOAT, stride, b.vertices[0].n);
-        glColorPointer(4, GL_UNSIGNED_BYTE, stride, b.vertices[0].c);
-        glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(b.indices.size()), GL_UNSIGNED_INT, b.indices.data());
-        glDisableClientState(GL_COLOR_ARRAY);
-        glDisableClientState(GL_NORMAL_ARRAY);
-        glDisableClientState(GL_VERTEX_ARRAY);
+        gl().EnableClientState(GL_VERTEX_ARRAY);
+        gl().EnableClientState(GL_NORMAL_ARRAY);
+        gl().EnableClientState(GL_COLOR_ARRAY);
+        gl().VertexPointer(3, GL_FLOAT, stride, b.vertices[0].p);
+        gl().NormalPointer(GL_FLOAT, stride, b.vertices[0].n);
+        gl().ColorPointer(4, GL_UNSIGNED_BYTE, stride, b.vertices[0].c);
+        gl().DrawElements(GL_TRIANGLES, static_cast<GLsizei>(b.indices.size()), GL_UNSIGNED_INT,
+                          b.indices.data());
+        gl().DisableClientState(GL_COLOR_ARRAY);
+        gl().DisableClientState(GL_NORMAL_ARRAY);
+        gl().DisableClientState(GL_VERTEX_ARRAY);
     }
 
     // Draws the sub-rectangle [x0, x0 + w) x [y0, y0 + h) (OpenGL pixels, bottom-up) of a
@@ -215,24 +213,24 @@ struct Surface {
         const double top = pr.nearPlane * pr.tanHalfY, right = top * pr.aspect;
         const double l = -right + 2 * right * x0 / fullW, r = -right + 2 * right * (x0 + w) / fullW;
         const double b = -top + 2 * top * y0 / fullH, t = -top + 2 * top * (y0 + h) / fullH;
-        glViewport(0, 0, w, h);
-        glScissor(0, 0, w, h);  // the buffer may be larger (makeCurrent): clear only this corner
-        glEnable(GL_SCISSOR_TEST);
-        glDisable(GL_DITHER);
-        glDisable(GL_BLEND);
-        glDisable(GL_CULL_FACE);
-        glEnable(GL_DEPTH_TEST);
-        glDepthFunc(GL_LESS);
-        glDepthMask(GL_TRUE);
-        glClearColor(static_cast<GLfloat>(clear.r), static_cast<GLfloat>(clear.g),
-                     static_cast<GLfloat>(clear.b), 1.0f);
-        glClearDepth(1.0);
-        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-        glMatrixMode(GL_PROJECTION);
-        glLoadIdentity();
-        glFrustum(l, r, b, t, pr.nearPlane, pr.farPlane);
-        glMatrixMode(GL_MODELVIEW);
-        glLoadMatrixd(view.data());
+        gl().Viewport(0, 0, w, h);
+        gl().Scissor(0, 0, w, h);  // the buffer may be larger (makeCurrent): clear only this corner
+        gl().Enable(GL_SCISSOR_TEST);
+        gl().Disable(GL_DITHER);
+        gl().Disable(GL_BLEND);
+        gl().Disable(GL_CULL_FACE);
+        gl().Enable(GL_DEPTH_TEST);
+        gl().DepthFunc(GL_LESS);
+        gl().DepthMask(GL_TRUE);
+        gl().ClearColor(static_cast<GLfloat>(clear.r), static_cast<GLfloat>(clear.g),
+                        static_cast<GLfloat>(clear.b), 1.0f);
+        gl().ClearDepth(1.0);
+        gl().Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        gl().MatrixMode(GL_PROJECTION);
+        gl().LoadIdentity();
+        gl().Frustum(l, r, b, t, pr.nearPlane, pr.farPlane);
+        gl().MatrixMode(GL_MODELVIEW);
+        gl().LoadMatrixd(view.data());
         setLighting(true);
         draw(mesh.lit);
         setLighting(false);
@@ -242,21 +240,21 @@ struct Surface {
             // Over the opaque picture, hidden by what is in front, not hiding each other;
             // only the near side of each solid, so a ghost is as translucent as it says
             // (Mesh.cpp's solids wind clockwise seen from outside).
-            glEnable(GL_BLEND);
-            glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-            glDepthMask(GL_FALSE);
-            glEnable(GL_CULL_FACE);
-            glFrontFace(GL_CW);
-            glCullFace(GL_BACK);
+            gl().Enable(GL_BLEND);
+            gl().BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+            gl().DepthMask(GL_FALSE);
+            gl().Enable(GL_CULL_FACE);
+            gl().FrontFace(GL_CW);
+            gl().CullFace(GL_BACK);
             setLighting(true);
             draw(mesh.translucent);
             setLighting(false);
-            glFrontFace(GL_CCW);
-            glDisable(GL_CULL_FACE);
-            glDepthMask(GL_TRUE);
-            glDisable(GL_BLEND);
+            gl().FrontFace(GL_CCW);
+            gl().Disable(GL_CULL_FACE);
+            gl().DepthMask(GL_TRUE);
+            gl().Disable(GL_BLEND);
         }
-        glFinish();
+        gl().Finish();
     }
 
     // Renders with `s` samples per axis in equal tiles and box-downsamples; `sink` receives

@@ -10,6 +10,10 @@ target_include_directories(sinew_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/gui)
 target_compile_options(sinew_bench PRIVATE ${SINEW_WARNINGS})
 target_compile_definitions(sinew_bench PRIVATE SINEW_MODELS="${SINEW_MODELS}")
 target_compile_definitions(sinew_bench PRIVATE SINEW_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# The whole-process benchmarks run the programs themselves.
+target_compile_definitions(sinew_bench PRIVATE SINEW_CLI="$<TARGET_FILE:sinew>"
+                           SINEW_GUI="$<TARGET_FILE:sinew-gui>")
+add_dependencies(sinew_bench sinew sinew-gui)
 # MuJoCo beside Sinew (Debian's libmujoco-dev): the comparison is skipped, with a message,
 # where it is missing. Found by header and library rather than find_package(mujoco):
 # Debian 12's mujocoTargets.cmake lists /usr/include/libqhull_r/, which the package does

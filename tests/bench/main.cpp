@@ -16,6 +16,7 @@
 #include "MujocoComparison.h"
 #include "Benchmarks.h"
 #include "LiveBenchmarks.h"
+#include "ProcessBenchmarks.h"
 #include "TableReporter.h"
 
 int main(int argc, char** argv) {
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
         return 1;
     }
     sinew::bench::registerBenchmarks(fullChains);
+    sinew::bench::registerProcessBenchmarks();
     if (table) {
         sinew::bench::TableReporter reporter;
         benchmark::RunSpecifiedBenchmarks(&reporter);

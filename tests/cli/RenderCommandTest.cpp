@@ -1,6 +1,7 @@
 // `sinew render` as a user runs it: the PNG it writes, its options and its errors.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -146,4 +147,28 @@ TEST(RenderCommand, TimeDrawsThePerturbationsActingThen) {
     EXPECT_NE(png[1], png[0]);
     EXPECT_EQ(png[2], png[0]);
     EXPECT_EQ(runSinew(args + " --time -1 -o " + (tempDir() / "bad.png").string()).exitCode, 2);
+}
+
+// OSMesa (and the LLVM it brings) is loaded when something is drawn, not by every command:
+// linking it cost each command about 60 ms of start-up, three quarters of `sinew check`.
+TEST(RenderCommand, OnlyCommandsThatDrawLoadOsMesa) {
+    const std::string model = modelPath("three_link_pendulum_muscles.nmcb");
+    auto libraries = [](const std::string& args) {
+        ::setenv("LD_DEBUG", "files", 1);  // the dynamic loader lists what it opens
+        const CliResult r = runSinew(args, Stderr::Separate);
+        ::unsetenv("LD_DEBUG");
+        EXPECT_EQ(r.exitCode, 0) << args << "\n" << r.out;
+        return r.err;
+    };
+    for (const std::string& args :
+         {"check " + model, "equilibrate " + model + " --set link1rz=20deg",
+          "simulate " + model + " --duration 0.01"}) {
+        const std::string loaded = libraries(args);
+        EXPECT_NE(loaded.find("libSimTKsimbody"), std::string::npos) << args;  // it does list
+        EXPECT_EQ(loaded.find("libOSMesa"), std::string::npos) << args;
+    }
+    const fs::path out = tempDir() / "osmesa.png";
+    EXPECT_NE(libraries("render " + model + " --width 64 --height 48 -o " + out.string() + kPrefs)
+                  .find("libOSMesa"),
+              std::string::npos);
 }
