@@ -5,7 +5,8 @@ namespace sinew::dynamics {
 SimTK::Vec3 PerturbationForces::load(const SimTK::State& s, const AppliedLoad& l) const {
     const model::Perturbation& p = *l.perturbation;
     Eigen::Vector3d v = p.eqWrench;
-    if (shapesActive_) v += model::evaluate(p, s.getTime(), fromLeft_).value * p.direction;
+    if (shapesActive_)
+        v += model::evaluate(p, s.getTime(), s.getTime() == leftLimitAt_).value * p.direction;
     const SimTK::Vec3 inFrame(v.x(), v.y(), v.z());
     return matter_.getMobilizedBody(l.frame).getBodyRotation(s) * inFrame;
 }

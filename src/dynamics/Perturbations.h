@@ -6,6 +6,7 @@
 // derivatives). Private to the dynamics layer: Simulation builds and owns them.
 #include <Simbody.h>
 
+#include <limits>
 #include <vector>
 
 #include "sinew/model/Perturbation.h"
@@ -28,9 +29,10 @@ public:
     // invalidates the State's Dynamics stage after a change.
     void setShapesActive(bool on) { shapesActive_ = on; }
     bool shapesActive() const { return shapesActive_; }
-    // On: the shapes' limits from below (model::evaluate's fromLeft), for a step that ends
-    // on a jump.
-    void setFromLeft(bool on) { fromLeft_ = on; }
+    // At exactly time t (NaN: never) the shapes' limits from below (model::evaluate's
+    // fromLeft), for a step that ends on a jump there; a step that starts on a jump reads
+    // the values after it.
+    void setLeftLimitAt(double t) { leftLimitAt_ = t; }
 
     const std::vector<AppliedLoad>& loads() const { return loads_; }
     // The load in Ground at s (Stage::Position): a force (N) or a moment (N m).
@@ -45,7 +47,7 @@ private:
     const SimTK::SimbodyMatterSubsystem& matter_;
     std::vector<AppliedLoad> loads_;
     bool shapesActive_ = true;
-    bool fromLeft_ = false;
+    double leftLimitAt_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 // q(t) = held + the shape's value, on a one-coordinate mobilizer (Pin or Slider).

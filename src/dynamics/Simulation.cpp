@@ -566,7 +566,7 @@ bool Simulation::perturbationShapesActive() const { return impl_->loads->shapesA
 
 const std::vector<double>& Simulation::perturbationJumps() const { return impl_->jumps; }
 
-void Simulation::setPerturbationsFromLeft(bool on) { impl_->loads->setFromLeft(on); }
+void Simulation::setPerturbationsLeftLimitAt(double t) { impl_->loads->setLeftLimitAt(t); }
 
 Snapshot Simulation::snapshot() const {
     impl_->realize(SimTK::Stage::Velocity);

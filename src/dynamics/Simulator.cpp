@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -22,6 +23,7 @@ constexpr double kRunaway = 1e8;
 // Control comes back to us every kStepLimit internal steps (stop flag, runaway check).
 constexpr int kStepLimit = 2000;
 constexpr double kMinimumStep = 1e-12;  // s
+constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
 
 // Empty when the state is usable, else what is wrong with it.
 std::string badState(const Simulation& sim) {
@@ -232,7 +234,7 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
     };
     struct FromRight {  // the values after a jump again, however the run ends
         Simulation& sim;
-        ~FromRight() { sim.setPerturbationsFromLeft(false); }
+        ~FromRight() { sim.setPerturbationsLeftLimitAt(kNone); }
     } fromRight{sim};
 
     long stepsAtLastSample = 0;
@@ -254,10 +256,16 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
             while (integ->time() < t) {
                 const std::optional<double> jump = nextJump(integ->time(), t);
                 const double until = jump ? *jump : t;
-                sim.setPerturbationsFromLeft(jump.has_value());
-                const auto status = integ->stepTo(until);
+                // A stepper with dense output may step past t, up to the next jump (its
+                // last step ending there reads the values from before it) or the end of
+                // the run, and interpolate the sample.
+                const auto after = std::upper_bound(jumps.begin(), jumps.end(), integ->time());
+                const bool jumpAhead = after != jumps.end() && *after <= tEnd;
+                const double horizon = jumpAhead ? *after : tEnd;
+                sim.setPerturbationsLeftLimitAt(jump ? *jump : jumpAhead ? horizon : kNone);
+                const auto status = jump ? integ->stepTo(until) : integ->advanceTo(t, horizon);
                 if (jump && integ->time() >= until) {  // on the jump: start afresh after it
-                    sim.setPerturbationsFromLeft(false);
+                    sim.setPerturbationsLeftLimitAt(kNone);
                     SimTK::State s = integ->state();
                     s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
                     const long before = integ->steps();

@@ -1,5 +1,8 @@
 #include "Stepper.h"
 
+#include "DormandPrince54.h"
+#include "SimbodyOde.h"
+
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/generation.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_fehlberg78.hpp>
@@ -57,14 +60,10 @@ class Fehlberg78Stepper : public Stepper {
 public:
     Fehlberg78Stepper(const SimTK::System& system, double accuracy, int stepLimit,
                       double minimumStep)
-        : system_(system), accuracy_(accuracy), stepLimit_(stepLimit), minimumStep_(minimumStep) {}
+        : ode_(system), accuracy_(accuracy), stepLimit_(stepLimit), minimumStep_(minimumStep) {}
 
     void initialize(const SimTK::State& s) override {
-        work_ = s;
-        system_.realize(work_, SimTK::Stage::Acceleration);
-        const SimTK::Vector& y = work_.getY();
-        y_.assign(&y[0], &y[0] + y.size());
-        t_ = work_.getTime();
+        ode_.start(s, y_, t_);
         // A first step the error control shrinks or grows within a few tries.
         h_ = 1e-3;
         steps_ = 0;
@@ -79,7 +78,7 @@ public:
         namespace odeint = boost::numeric::odeint;
         auto controlled = odeint::make_controlled(accuracy_, accuracy_, Rk78());
         auto rhs = [this](const std::vector<double>& y, std::vector<double>& dydt, double t) {
-            evaluate(y, dydt, t);
+            ode_.evaluate(y, dydt, t);
         };
         int taken = 0;
         while (t_ < target) {
@@ -97,7 +96,7 @@ public:
                 ++taken;
                 if (onStep_) {
                     sync(Status::Reached);
-                    onStep_(work_);
+                    onStep_(ode_.state());
                 }
             } else {
                 h_ = h;  // the smaller step the controller suggests
@@ -110,8 +109,8 @@ public:
     }
 
     double time() const override { return t_; }
-    const SimTK::State& state() const override { return work_; }
-    const SimTK::State& advancedState() const override { return work_; }
+    const SimTK::State& state() const override { return ode_.state(); }
+    const SimTK::State& advancedState() const override { return ode_.state(); }
     double advancedTime() const override { return t_; }
     long steps() const override { return steps_; }
     double previousStepSize() const override { return previous_; }
@@ -119,31 +118,16 @@ public:
 private:
     using Rk78 = boost::numeric::odeint::runge_kutta_fehlberg78<std::vector<double>>;
 
-    void load(const std::vector<double>& y, double t) {
-        work_.setTime(t);
-        SimTK::Vector& Y = work_.updY();
-        for (int i = 0; i < Y.size(); ++i) Y[i] = y[static_cast<size_t>(i)];
-        system_.prescribe(work_);  // prescribed motions: their q and u at t, exactly
-    }
-    void evaluate(const std::vector<double>& y, std::vector<double>& dydt, double t) {
-        load(y, t);
-        system_.realize(work_, SimTK::Stage::Acceleration);
-        const SimTK::Vector& yd = work_.getYDot();
-        dydt.resize(static_cast<size_t>(yd.size()));
-        for (int i = 0; i < yd.size(); ++i) dydt[static_cast<size_t>(i)] = yd[i];
-    }
     // The working State at the current point (the last evaluation may be elsewhere).
     Status sync(Status s) {
-        load(y_, t_);
-        system_.realize(work_, SimTK::Stage::Velocity);
+        ode_.stateAt(y_, t_);
         return s;
     }
 
-    const SimTK::System& system_;
+    SimbodyOde ode_;
     double accuracy_;
     int stepLimit_;
     double minimumStep_;
-    SimTK::State work_;
     std::vector<double> y_;
     double t_ = 0, h_ = 1e-3, previous_ = 0, maximumStep_ = 0;
     std::function<void(const SimTK::State&)> onStep_;
@@ -155,6 +139,8 @@ private:
 std::unique_ptr<Stepper> makeStepper(const std::string& name, const SimTK::System& system,
                                      double accuracy, int internalStepLimit, double minimumStep) {
     auto is = [&](const char* n) { return name == n; };
+    if (is("DormandPrince54"))
+        return makeDormandPrince54(system, accuracy, internalStepLimit, minimumStep);
     if (is("RungeKuttaFehlberg78"))
         return std::make_unique<Fehlberg78Stepper>(system, accuracy, internalStepLimit,
                                                    minimumStep);

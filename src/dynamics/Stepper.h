@@ -1,8 +1,9 @@
 #pragma once
 // The integrators a Simulator runs, behind one interface: Simbody's own (Runge-Kutta-Merson,
-// ..., CPodes) and Fehlberg 7(8) from Boost.Odeint driving the same Simbody system (fewer
+// ..., CPodes), and from Boost.Odeint driving the same Simbody system Fehlberg 7(8) (fewer
 // evaluations of the equations of motion per simulated second on smooth, non-stiff models
-// at tight accuracies: 13 per step, but steps of 8th order).
+// at tight accuracies: 13 per step, but steps of 8th order) and Dormand-Prince 5(4) with
+// dense output (6 per step, samples interpolated between steps: DormandPrince54.h).
 #include <Simbody.h>
 
 #include <functional>
@@ -21,6 +22,14 @@ public:
     virtual void everyStep(double maximumStep, std::function<void(const SimTK::State&)> onStep) = 0;
     // Advances exactly to t (a step ends there), or stops after the internal step limit.
     virtual Status stepTo(double t) = 0;
+    // Advances to t, or stops after the internal step limit; state() is then at t. A
+    // stepper with dense output may step beyond t and interpolate, but never beyond
+    // horizon (>= t: where the equations jump, or the run ends), where a step ends exactly.
+    // The others step to t.
+    virtual Status advanceTo(double t, double horizon) {
+        (void)horizon;
+        return stepTo(t);
+    }
     virtual double time() const = 0;
     virtual const SimTK::State& state() const = 0;          // at time()
     virtual const SimTK::State& advancedState() const = 0;  // the furthest point reached

@@ -153,10 +153,12 @@ std::vector<ElementSpec> build() {
          .tag = "Integrator",
          .content = Content::Choice,
          .choices = {"RungeKuttaMerson", "RungeKutta3", "RungeKuttaFeldberg",
-                     "RungeKuttaFehlberg78", "CPodes", "Verlet", "SemiExplicitEuler2"},
+                     "RungeKuttaFehlberg78", "DormandPrince54", "CPodes", "Verlet",
+                     "SemiExplicitEuler2"},
          .defaultValue = "RungeKuttaMerson",
          .meaning = "the integrator (ours): Simbody's, or Fehlberg 7(8) (Boost.Odeint) for "
-                    "tight accuracies; CPodes (implicit) for stiff models"});
+                    "tight accuracies, or Dormand-Prince 5(4) (Boost.Odeint, samples "
+                    "interpolated); CPodes (implicit) for stiff models"});
 
     // ---- Environment ----------------------------------------------------------------------
     add(numbers("Environment", "Gravity", 3, kAcceleration, "m/s^2", O::Optional, "0 -9.80665 0",

@@ -381,6 +381,15 @@ void registerBenchmarks(bool fullChainSimulations) {
         b->Unit(kMillisecond)->UseRealTime();
         if (m.chain) b->Iterations(1);
     }
+    // Dormand-Prince 5(4) with dense output (samples interpolated) on the same two models.
+    for (const BenchModel& m : all) {
+        if (m.chain && m.links > 10) continue;
+        auto* b = benchmark::RegisterBenchmark(
+            ("simulate_dopri5/" + m.name).c_str(),
+            [&m](benchmark::State& s) { simulate(s, m, 1.0, "DormandPrince54"); });
+        b->Unit(kMillisecond)->UseRealTime();
+        if (m.chain) b->Iterations(1);
+    }
     for (const BenchModel& m : all) {
         auto* b = benchmark::RegisterBenchmark(
             ("simulate_cpodes/" + m.name).c_str(),

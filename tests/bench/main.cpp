@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
     benchmark::Initialize(&count, args.data());
     if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 2;
 
-    const std::vector<std::string> integrators = {"RungeKuttaMerson", "RungeKuttaFehlberg78"};
+    const std::vector<std::string> integrators = {"RungeKuttaMerson", "RungeKuttaFehlberg78",
+                                                  "DormandPrince54"};
     if (mujoco) {
         sinew::bench::compareWithMujoco(std::cout, integrators);
         return 0;

@@ -164,3 +164,43 @@ TEST(DelayedFeedback, NeuronOutputsAreRecordedAndThePastStartsConstant) {
     const double twice = Simulator(set).run(halves).samples.back().positions[0];
     EXPECT_NEAR(once, twice, 1e-8);
 }
+
+TEST(DelayedFeedback, DenseOutputKeepsThePastAndCapsItsSteps) {
+    // Dormand-Prince 5(4) steps beyond its samples; the delays still see every step it
+    // keeps, and no step is longer than the shortest delay (30 ms): 2 s need at least 67
+    // steps even at an accuracy where the motion alone would take far fewer.
+    const model::Model m = feedbackPendulum();
+    MethodOfSteps ref(m);
+    const double fine = ref.run(2.0, 2.5e-4);
+    SimulationSettings set;
+    set.duration = 2.0;
+    set.outputInterval = 0.1;
+    set.integrator = "DormandPrince54";
+    set.accuracy = 1e-10;
+    Simulation sim(m);
+    auto r = Simulator(set).run(sim);
+    ASSERT_EQ(r.status, RunStatus::Completed) << r.message;
+    const double theta = r.samples.back().positions[0];
+    std::printf("[measured] delayed-feedback pendulum at 2 s, DormandPrince54 at 1e-10: "
+                "%.12f rad, %ld steps, difference %.2e rad\n",
+                theta, r.steps, std::abs(theta - fine));
+    EXPECT_LT(std::abs(theta - fine), 1e-6);
+    set.accuracy = 1e-3;
+    Simulation loose(m);
+    r = Simulator(set).run(loose);
+    ASSERT_EQ(r.status, RunStatus::Completed) << r.message;
+    std::printf("[measured] the same at 1e-3: %ld steps, difference %.2e rad\n", r.steps,
+                std::abs(r.samples.back().positions[0] - fine));
+    EXPECT_GE(r.steps, static_cast<long>(std::ceil(2.0 / kDelayU)));
+    // A run continued where the last one stopped keeps its past, as with the other
+    // integrators: two halves give the run in one piece.
+    set.accuracy = 1e-10;
+    set.duration = 0.3;
+    set.outputInterval = 0.01;
+    Simulation whole(m), halves(m);
+    const double once = Simulator(set).run(whole).samples.back().positions[0];
+    set.duration = 0.15;
+    Simulator(set).run(halves);
+    const double twice = Simulator(set).run(halves).samples.back().positions[0];
+    EXPECT_NEAR(once, twice, 1e-8);
+}

@@ -4,8 +4,11 @@
 // 20 degrees per joint with the file's activations), and at 1e-9 without them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
+#include <utility>
 
 #include "TestModels.h"
 #include "sinew/dynamics/Simulation.h"
@@ -19,20 +22,40 @@ namespace {
 
 constexpr double kDeg = M_PI / 180;
 const char* const kIntegrators[] = {"RungeKuttaMerson", "RungeKuttaFeldberg",
-                                    "RungeKuttaFehlberg78"};
+                                    "RungeKuttaFehlberg78", "DormandPrince54"};
 
-Sample finalSample(const model::Model& m, const std::string& integrator, double accuracy,
-                   long* steps = nullptr) {
+SimulationResult simulate(const model::Model& m, const std::string& integrator, double accuracy,
+                          double outputInterval = 0.01) {
     Simulation sim(m);
     SimulationSettings set;
     set.duration = 1.0;
+    set.outputInterval = outputInterval;
     set.accuracy = accuracy;
     set.integrator = integrator;
-    const SimulationResult r = Simulator(set).run(sim);
+    SimulationResult r = Simulator(set).run(sim);
     EXPECT_EQ(r.status, RunStatus::Completed) << integrator << ": " << r.message;
-    EXPECT_EQ(r.samples.size(), 101u) << integrator;
+    EXPECT_EQ(r.samples.size(), static_cast<size_t>(std::lround(1 / outputInterval)) + 1)
+        << integrator;
+    return r;
+}
+
+Sample finalSample(const model::Model& m, const std::string& integrator, double accuracy,
+                   long* steps = nullptr) {
+    const SimulationResult r = simulate(m, integrator, accuracy);
     if (steps) *steps = r.steps;
     return r.samples.empty() ? Sample{} : r.samples.back();
+}
+
+// The largest difference of positions and of velocities over all samples of a and b.
+std::pair<double, double> worstDifference(const SimulationResult& a, const SimulationResult& b) {
+    double dq = 0, du = 0;
+    for (size_t i = 0; i < std::min(a.samples.size(), b.samples.size()); ++i) {
+        EXPECT_DOUBLE_EQ(a.samples[i].time, b.samples[i].time);
+        dq = std::max(dq, (a.samples[i].positions - b.samples[i].positions).cwiseAbs().maxCoeff());
+        du = std::max(du,
+                      (a.samples[i].velocities - b.samples[i].velocities).cwiseAbs().maxCoeff());
+    }
+    return {dq, du};
 }
 
 void expectWithinOfReference(const model::Model& m, double accuracy, double tightAgreement,
@@ -64,4 +87,38 @@ TEST(IntegratorAccuracy, ThreeLinkPendulumWithoutMuscles) {
     // about a thousandfold (at 1e-6 each integrator ends 2e-5 to 2e-4 rad off): the bar is
     // the same 1e-6 rad, reached at accuracy 1e-9.
     expectWithinOfReference(threeLink(20 * kDeg, 20 * kDeg, 20 * kDeg), 1e-9, 1e-7, "no muscles");
+}
+
+TEST(IntegratorAccuracy, InterpolatedSamplesBetweenStepsAreOnTheTrajectory) {
+    // Dormand-Prince 5(4) interpolates the samples inside its steps (here about 2 ms
+    // long): every sample, not only the last, is held to the same 1e-6 rad of a tight
+    // reference that ends a step on each sample. Interpolating linearly between the step
+    // ends would miss by about |q''| h^2 / 8, 1e-5 rad or more.
+    const model::Model m = threeLinkMuscles(20 * kDeg, 20 * kDeg, 20 * kDeg);
+    for (const double interval : {0.01, 0.001}) {
+        const SimulationResult reference = simulate(m, "RungeKuttaMerson", 1e-10, interval);
+        const SimulationResult dense = simulate(m, "DormandPrince54", 1e-6, interval);
+        const auto [dq, du] = worstDifference(dense, reference);
+        std::printf("[measured] DormandPrince54 at 1e-6, a sample every %g s: %ld steps for "
+                    "%zu samples, worst sample %.2e rad, %.2e rad/s off the reference\n",
+                    interval, dense.steps, dense.samples.size() - 1, dq, du);
+        // With a sample every millisecond most samples fall inside a step (interpolated),
+        // not on a step's end.
+        if (interval == 0.001)
+            EXPECT_LT(static_cast<double>(dense.steps), 0.6 * (dense.samples.size() - 1));
+        EXPECT_LT(dq, 1e-6) << interval;
+        EXPECT_LT(du, 1e-5) << interval;
+        // The samples are the same whether 100 or 1000 of them are asked for: the steps do
+        // not depend on the output times.
+        if (interval == 0.001) {
+            const SimulationResult coarse = simulate(m, "DormandPrince54", 1e-6, 0.01);
+            EXPECT_EQ(coarse.steps, dense.steps);
+            for (size_t i = 0; i < coarse.samples.size(); ++i)
+                EXPECT_NEAR((coarse.samples[i].positions - dense.samples[10 * i].positions)
+                                .cwiseAbs()
+                                .maxCoeff(),
+                            0, 1e-12)
+                    << coarse.samples[i].time;
+        }
+    }
 }

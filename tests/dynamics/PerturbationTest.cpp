@@ -52,9 +52,10 @@ std::string freeBody(const std::string& perturbations) {
 // hanging from a base whose x translation is locked, with the perturbations given.
 constexpr double kMass = 0.5, kCom = 0.25, kIzz = 0.5 * 0.5 * 0.5 / 12.0, kG = 9.80665;
 constexpr double kPivotInertia = kIzz + kMass * kCom * kCom;
-std::string hangingPendulum(const std::string& perturbations) {
-    return "<NeuromechanicFile><Parameters><Integrator>RungeKuttaFehlberg78</Integrator>"
-           "</Parameters><Environment><Perturbations>" +
+std::string hangingPendulum(const std::string& perturbations,
+                            const std::string& integrator = "RungeKuttaFehlberg78") {
+    return "<NeuromechanicFile><Parameters><Integrator>" + integrator +
+           "</Integrator></Parameters><Environment><Perturbations>" +
            perturbations +
            "</Perturbations></Environment><Bodies>"
            "<RigidBody Name=\"base\"><Mass>1</Mass><Inertia>0.1 0.1 0.1 0 0 0</Inertia>" +
@@ -125,14 +126,19 @@ TEST(Perturbation, GaussianPulseImpulseIsTheChangeOfMomentum) {
         4 * 0.05 * std::sqrt(2 * kPi), 1.0);
 }
 
-TEST(Perturbation, MomentPulseOnAPendulumMatchesTheSmallAngleResponse) {
-    // I theta'' + m g d theta = M(t), M a square pulse of M0 on [t0, t1): with w^2 = m g d / I,
-    // theta = M0 / (I w^2) [(1 - cos w(t - t0)) - (1 - cos w(t - t1)) H(t - t1)].
-    const double M0 = 1e-4, t0 = 0.1, t1 = t0 + 0.2;  // the end as the pulse computes it
+namespace {
+
+// I theta'' + m g d theta = M(t), M a square pulse of M0 on [t0, t1): with w^2 = m g d / I,
+// theta = M0 / (I w^2) [(1 - cos w(t - t0)) - (1 - cos w(t - t1)) H(t - t1)].
+void expectMomentPulseResponse(const std::string& start, const std::string& integrator,
+                               const std::string& length = "0.2") {
+    const double M0 = 1e-4, t0 = std::stod(start), t1 = t0 + std::stod(length);  // as computed
     Simulation sim(compiled(hangingPendulum(
         "<Perturbation Name=\"twist\" Type=\"Moment\" Parent=\"link1\">"
         "<ApplicationDirection>0 0 2</ApplicationDirection>"
-        "<ShapeParameters Type=\"SquarePulse\">0.1 0.2 1e-4</ShapeParameters></Perturbation>")));
+        "<ShapeParameters Type=\"SquarePulse\">" +
+            start + " " + length + " 1e-4</ShapeParameters></Perturbation>",
+        integrator)));
     const auto r = run(sim, 2.0, 0.01, 1e-12);
     const double w = std::sqrt(kMass * kG * kCom / kPivotInertia);
     const double scale = M0 / (kPivotInertia * w * w);
@@ -144,10 +150,34 @@ TEST(Perturbation, MomentPulseOnAPendulumMatchesTheSmallAngleResponse) {
         worst = std::max(worst, std::abs(s.positions[1] - scale * theta));
         EXPECT_DOUBLE_EQ(s.perturbations[0], t >= t0 && t < t1 ? M0 : 0.0) << t;
     }
-    std::cout << "[measured] moment pulse: worst angle error " << worst << " rad of a peak "
-              << 2 * scale << " rad\n";
+    std::cout << "[measured] moment pulse of " << length << " s from " << start << " s, "
+              << integrator
+              << ": worst angle error " << worst << " rad of a peak " << 2 * scale << " rad\n";
     // The neglected sin(theta) - theta is theta^3 / 6, ~1e-13 here.
-    EXPECT_LT(worst, 1e-7 * scale);
+    EXPECT_LT(worst, 1e-7 * scale) << integrator;
+}
+
+}  // namespace
+
+TEST(Perturbation, MomentPulseOnAPendulumMatchesTheSmallAngleResponse) {
+    expectMomentPulseResponse("0.1", "RungeKuttaFehlberg78");
+}
+
+TEST(Perturbation, DenseOutputStepsNeitherAcrossNorOntoAPulsesEdge) {
+    // Dormand-Prince 5(4) steps beyond the samples and interpolates; its steps still end on
+    // each edge, here between samples (0.105 s and 0.305 s), and its last stage there reads
+    // the value from before the edge.
+    expectMomentPulseResponse("0.1", "DormandPrince54");
+    expectMomentPulseResponse("0.105", "DormandPrince54");
+}
+
+TEST(Perturbation, AStepThatStartsOnAnEdgeReadsTheValueAfterIt) {
+    // Pulses as long as one output interval, and shorter, between samples: the step from
+    // the first edge to the second reads the pulse on at its start and off only at its end.
+    for (const char* integrator : {"RungeKuttaFehlberg78", "DormandPrince54"}) {
+        expectMomentPulseResponse("0.1", integrator, "0.01");
+        expectMomentPulseResponse("0.105", integrator, "0.002");
+    }
 }
 
 TEST(Perturbation, MovingPivotMatchesTheSmallAngleResponse) {

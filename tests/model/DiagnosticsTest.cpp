@@ -225,7 +225,8 @@ TEST(Diagnostics, BadEnumerationsAndBooleans) {
     expectError(replaced(kBase, "<Functions>",
                          "<Parameters><Integrator>CPode</Integrator></Parameters><Functions>"),
                 "unknown Integrator 'CPode' (expected RungeKuttaMerson, RungeKutta3, "
-                "RungeKuttaFeldberg, RungeKuttaFehlberg78, CPodes, Verlet or SemiExplicitEuler2); "
+                "RungeKuttaFeldberg, RungeKuttaFehlberg78, DormandPrince54, CPodes, Verlet or "
+                "SemiExplicitEuler2); "
                 "did you mean 'CPodes'?");
 }
 

@@ -57,7 +57,8 @@ std::function<int()> setup(CLI::App& app) {
     auto* integrator =
         cmd->add_option("--integrator", o->integrator,
                         "RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg, RungeKuttaFehlberg78 "
-                        "(8th order: fewest steps at tight accuracies), CPodes (implicit: "
+                        "(8th order: fewest steps at tight accuracies), DormandPrince54 (5th "
+                        "order, samples interpolated between steps), CPodes (implicit: "
                         "for stiff models such as long chains), Verlet or SemiExplicitEuler2 "
                         "(default: Parameters/Integrator, else RungeKuttaMerson)")
             ->check(CLI::IsMember(model::integratorNames(), CLI::ignore_case));

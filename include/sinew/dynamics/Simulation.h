@@ -158,10 +158,11 @@ public:
     bool perturbationShapesActive() const;
     // The times at which a Force's or Moment's value jumps (model::jumpTimes), sorted.
     const std::vector<double>& perturbationJumps() const;
-    // For the Simulator: on while an integrator step ends on a jump, so that the step reads
-    // the values from before it (Simbody evaluates at the step's end too). The caller
-    // starts its integrator again after a change: cached accelerations are stale.
-    void setPerturbationsFromLeft(bool on);
+    // For the Simulator: the time of the jump an integrator step is about to end on (NaN:
+    // none), so that the step reads the values from before it there (Simbody evaluates at
+    // the step's end too), while a step that starts on a jump reads those after it. The
+    // caller starts its integrator again after a change: cached accelerations are stale.
+    void setPerturbationsLeftLimitAt(double t);
 
     // --- The mouse push (the GUI's Ctrl+drag on a body during a run) ---
     // A spring and damper from a point of a body to a target point in space, as MuJoCo's
