@@ -38,7 +38,7 @@ public:
     void initialize(const SimTK::State& s) override {
         ode_.start(s, y_, t_);
         ode_.evaluate(y_, dydt_, t_);  // FSAL: the first stage of the first step
-        yOld_ = yNew_ = yOut_ = y_;  // Odeint writes into them and does not resize them
+        yOld_ = yNew_ = yOut_ = y_;    // Odeint writes into them and does not resize them
         dydtOld_ = dydtNew_ = dydt_;
         tOld_ = tOut_ = t_;
         pending_ = false;
@@ -77,8 +77,7 @@ public:
         } else {
             // tOld_ <= target < t_: the last try_step succeeded (a rejected step leaves
             // t_ where it was), so the stepper's stages are this step's.
-            controlled_.stepper().calc_state(target, yOut_, yOld_, dydtOld_, tOld_, y_, dydt_,
-                                             t_);
+            controlled_.stepper().calc_state(target, yOut_, yOld_, dydtOld_, tOld_, y_, dydt_, t_);
             ode_.stateAt(yOut_, target);
         }
         return Status::Reached;

@@ -181,9 +181,10 @@ TEST(DelayedFeedback, DenseOutputKeepsThePastAndCapsItsSteps) {
     auto r = Simulator(set).run(sim);
     ASSERT_EQ(r.status, RunStatus::Completed) << r.message;
     const double theta = r.samples.back().positions[0];
-    std::printf("[measured] delayed-feedback pendulum at 2 s, DormandPrince54 at 1e-10: "
-                "%.12f rad, %ld steps, difference %.2e rad\n",
-                theta, r.steps, std::abs(theta - fine));
+    std::printf(
+        "[measured] delayed-feedback pendulum at 2 s, DormandPrince54 at 1e-10: "
+        "%.12f rad, %ld steps, difference %.2e rad\n",
+        theta, r.steps, std::abs(theta - fine));
     EXPECT_LT(std::abs(theta - fine), 1e-6);
     set.accuracy = 1e-3;
     Simulation loose(m);
@@ -203,4 +204,52 @@ TEST(DelayedFeedback, DenseOutputKeepsThePastAndCapsItsSteps) {
     Simulator(set).run(halves);
     const double twice = Simulator(set).run(halves).samples.back().positions[0];
     EXPECT_NEAR(once, twice, 1e-8);
+}
+
+TEST(DelayedFeedback, AMousePushStartsDenseOutputAfreshAtTheSample) {
+    // The push acts from the output interval after its request: the Simulator starts the
+    // integrator again at that sample, inside a step Dormand-Prince 5(4) had already taken
+    // beyond it. That step is dropped, from the delays' past too: the run agrees with
+    // Runge-Kutta-Merson, which ends a step on every sample. Not closer than ~1e-7 rad:
+    // the push's onset and end are kinks the delays carry 30 and 50 ms on, which no error
+    // control sees (Runge-Kutta-Merson at 1e-11 and 1e-12 differ by 8e-8 rad); with the
+    // dropped step's end left in the past the difference is 2.8e-6 rad.
+    const model::Model m = feedbackPendulum();
+    auto run = [&](const char* integrator) {
+        Simulation sim(m);
+        SimulationSettings set;
+        set.duration = 0.6;
+        set.outputInterval = 0.01;
+        set.accuracy = 1e-11;
+        set.integrator = integrator;
+        Simulation::Push push;
+        push.body = 0;
+        push.station = {0, -0.25, 0};
+        push.target = {0.15, -0.2, 0};
+        const auto r = Simulator(set).run(sim, nullptr, [&](const Sample& s) {
+            if (std::abs(s.time - 0.2) < 1e-9) sim.requestPush(push);
+            if (std::abs(s.time - 0.35) < 1e-9) sim.requestPush(std::nullopt);
+        });
+        EXPECT_EQ(r.status, RunStatus::Completed) << integrator << ": " << r.message;
+        return r;
+    };
+    const auto dense = run("DormandPrince54"), merson = run("RungeKuttaMerson");
+    ASSERT_EQ(dense.samples.size(), merson.samples.size());
+    double worst = 0;
+    for (size_t i = 0; i < dense.samples.size(); ++i)
+        worst = std::max(worst,
+                         std::abs(dense.samples[i].positions[0] - merson.samples[i].positions[0]));
+    // The push moved the pendulum.
+    Simulation still(m);
+    SimulationSettings set;
+    set.duration = 0.6;
+    set.accuracy = 1e-11;
+    const double unpushed = Simulator(set).run(still).samples.back().positions[0];
+    std::printf(
+        "[measured] pushed delayed-feedback pendulum: Dormand-Prince 5(4) and "
+        "Runge-Kutta-Merson differ by at most %.2e rad (%ld and %ld steps); the push "
+        "moved it by %.2e rad\n",
+        worst, dense.steps, merson.steps, std::abs(dense.samples.back().positions[0] - unpushed));
+    EXPECT_GT(std::abs(dense.samples.back().positions[0] - unpushed), 1e-3);
+    EXPECT_LT(worst, 1e-6);
 }

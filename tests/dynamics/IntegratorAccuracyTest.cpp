@@ -52,8 +52,8 @@ std::pair<double, double> worstDifference(const SimulationResult& a, const Simul
     for (size_t i = 0; i < std::min(a.samples.size(), b.samples.size()); ++i) {
         EXPECT_DOUBLE_EQ(a.samples[i].time, b.samples[i].time);
         dq = std::max(dq, (a.samples[i].positions - b.samples[i].positions).cwiseAbs().maxCoeff());
-        du = std::max(du,
-                      (a.samples[i].velocities - b.samples[i].velocities).cwiseAbs().maxCoeff());
+        du =
+            std::max(du, (a.samples[i].velocities - b.samples[i].velocities).cwiseAbs().maxCoeff());
     }
     return {dq, du};
 }
@@ -99,13 +99,15 @@ TEST(IntegratorAccuracy, InterpolatedSamplesBetweenStepsAreOnTheTrajectory) {
         const SimulationResult reference = simulate(m, "RungeKuttaMerson", 1e-10, interval);
         const SimulationResult dense = simulate(m, "DormandPrince54", 1e-6, interval);
         const auto [dq, du] = worstDifference(dense, reference);
-        std::printf("[measured] DormandPrince54 at 1e-6, a sample every %g s: %ld steps for "
-                    "%zu samples, worst sample %.2e rad, %.2e rad/s off the reference\n",
-                    interval, dense.steps, dense.samples.size() - 1, dq, du);
+        std::printf(
+            "[measured] DormandPrince54 at 1e-6, a sample every %g s: %ld steps for "
+            "%zu samples, worst sample %.2e rad, %.2e rad/s off the reference\n",
+            interval, dense.steps, dense.samples.size() - 1, dq, du);
         // With a sample every millisecond most samples fall inside a step (interpolated),
         // not on a step's end.
-        if (interval == 0.001)
+        if (interval == 0.001) {
             EXPECT_LT(static_cast<double>(dense.steps), 0.6 * (dense.samples.size() - 1));
+        }
         EXPECT_LT(dq, 1e-6) << interval;
         EXPECT_LT(du, 1e-5) << interval;
         // The samples are the same whether 100 or 1000 of them are asked for: the steps do

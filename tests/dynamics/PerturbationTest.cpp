@@ -55,8 +55,7 @@ constexpr double kPivotInertia = kIzz + kMass * kCom * kCom;
 std::string hangingPendulum(const std::string& perturbations,
                             const std::string& integrator = "RungeKuttaFehlberg78") {
     return "<NeuromechanicFile><Parameters><Integrator>" + integrator +
-           "</Integrator></Parameters><Environment><Perturbations>" +
-           perturbations +
+           "</Integrator></Parameters><Environment><Perturbations>" + perturbations +
            "</Perturbations></Environment><Bodies>"
            "<RigidBody Name=\"base\"><Mass>1</Mass><Inertia>0.1 0.1 0.1 0 0 0</Inertia>" +
            dofXml("basetx", "Translation", "1 0 0", true) +
@@ -133,12 +132,12 @@ namespace {
 void expectMomentPulseResponse(const std::string& start, const std::string& integrator,
                                const std::string& length = "0.2") {
     const double M0 = 1e-4, t0 = std::stod(start), t1 = t0 + std::stod(length);  // as computed
-    Simulation sim(compiled(hangingPendulum(
-        "<Perturbation Name=\"twist\" Type=\"Moment\" Parent=\"link1\">"
-        "<ApplicationDirection>0 0 2</ApplicationDirection>"
-        "<ShapeParameters Type=\"SquarePulse\">" +
-            start + " " + length + " 1e-4</ShapeParameters></Perturbation>",
-        integrator)));
+    Simulation sim(compiled(
+        hangingPendulum("<Perturbation Name=\"twist\" Type=\"Moment\" Parent=\"link1\">"
+                        "<ApplicationDirection>0 0 2</ApplicationDirection>"
+                        "<ShapeParameters Type=\"SquarePulse\">" +
+                            start + " " + length + " 1e-4</ShapeParameters></Perturbation>",
+                        integrator)));
     const auto r = run(sim, 2.0, 0.01, 1e-12);
     const double w = std::sqrt(kMass * kG * kCom / kPivotInertia);
     const double scale = M0 / (kPivotInertia * w * w);
@@ -151,8 +150,8 @@ void expectMomentPulseResponse(const std::string& start, const std::string& inte
         EXPECT_DOUBLE_EQ(s.perturbations[0], t >= t0 && t < t1 ? M0 : 0.0) << t;
     }
     std::cout << "[measured] moment pulse of " << length << " s from " << start << " s, "
-              << integrator
-              << ": worst angle error " << worst << " rad of a peak " << 2 * scale << " rad\n";
+              << integrator << ": worst angle error " << worst << " rad of a peak " << 2 * scale
+              << " rad\n";
     // The neglected sin(theta) - theta is theta^3 / 6, ~1e-13 here.
     EXPECT_LT(worst, 1e-7 * scale) << integrator;
 }
