@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "sinew/Assert.h"
 #include "sinew/dynamics/Simulation.h"
 #include "sinew/io/Document.h"
 #include "sinew/model/DocumentEdits.h"
@@ -231,6 +232,8 @@ namespace {
 void setNeuronsForForces(dynamics::Simulation& sim, const QuadraticProgram& qp,
                          EquilibrationResult& result, bool apply, bool polish) {
     const int nm = qp.variables();
+    SINEW_ASSERT(static_cast<int>(result.muscles.size()) == nm,
+                 "the equilibration QP has one variable per muscle of the result");
     const model::Model& m = sim.model();
     std::vector<double> neuronValue(m.neurons.size(), kNaN);
     auto computeActivations = [&](bool warn) {

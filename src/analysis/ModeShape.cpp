@@ -24,21 +24,22 @@ std::vector<Eigen::VectorXd> ModeMotion::poses(int count) const {
 }
 
 bool modeMotion(const StabilityReport& report, int index, double amplitude, ModeMotion& out,
-                std::string& error) {
+                std::string* error) {
     const int count = static_cast<int>(report.modes.size());
     if (count == 0) {
-        error = "the stability report has no modes";
+        if (error) *error = "the stability report has no modes";
         return false;
     }
     if (index < 0 || index >= count) {
-        error = "there is no mode " + std::to_string(index + 1) + ": the table has modes 1 to " +
-                std::to_string(count);
+        if (error)
+            *error = "there is no mode " + std::to_string(index + 1) +
+                     ": the table has modes 1 to " + std::to_string(count);
         return false;
     }
     const Mode& m = report.modes[index];
     const auto n = static_cast<Eigen::Index>(report.dofs.size());
     if (m.shape.size() < n || n == 0) {
-        error = "mode " + std::to_string(index + 1) + " has no shape";
+        if (error) *error = "mode " + std::to_string(index + 1) + " has no shape";
         return false;
     }
     Eigen::VectorXcd p = m.shape.head(n);
@@ -47,8 +48,9 @@ bool modeMotion(const StabilityReport& report, int index, double amplitude, Mode
     if (!oscillatory) p = p.real().cast<std::complex<double>>();
     const double largest = p.cwiseAbs().maxCoeff();
     if (!(largest > 0)) {
-        error = "mode " + std::to_string(index + 1) +
-                " moves no DOF (it lives in the activations alone)";
+        if (error)
+            *error = "mode " + std::to_string(index + 1) +
+                     " moves no DOF (it lives in the activations alone)";
         return false;
     }
     out.dofs = report.dofs;

@@ -25,18 +25,18 @@ double AtlasAxis::value(int k) const {
     return from + (to - from) * static_cast<double>(k) / (count - 1);
 }
 
-bool parseAtlasAxis(const std::string& text, AtlasAxis& out, std::string& error) {
+bool parseAtlasAxis(const std::string& text, AtlasAxis& out, std::string* error) {
     const auto eq = text.find('=');
     const std::string usage = "expected DOF=FROM:TO:N, e.g. link1rz=-30deg:30deg:13";
     if (eq == std::string::npos || eq == 0) {
-        error = "'" + text + "': " + usage;
+        if (error) *error = "'" + text + "': " + usage;
         return false;
     }
     const std::string name = text.substr(0, eq), range = text.substr(eq + 1);
     const auto c1 = range.find(':');
     const auto c2 = c1 == std::string::npos ? c1 : range.find(':', c1 + 1);
     if (c2 == std::string::npos || range.find(':', c2 + 1) != std::string::npos) {
-        error = "'" + text + "': " + usage;
+        if (error) *error = "'" + text + "': " + usage;
         return false;
     }
     // Each bound reads as a --set value does (radians, or a deg suffix).
@@ -48,8 +48,9 @@ bool parseAtlasAxis(const std::string& text, AtlasAxis& out, std::string& error)
     char* end = nullptr;
     const long count = std::strtol(n.c_str(), &end, 10);
     if (n.empty() || *end != 0 || count < 1 || count > kMaxAxisCount) {
-        error = "'" + text + "': the number of postures N must be a whole number from 1 to " +
-                std::to_string(kMaxAxisCount) + ", got '" + n + "'";
+        if (error)
+            *error = "'" + text + "': the number of postures N must be a whole number from 1 to " +
+                     std::to_string(kMaxAxisCount) + ", got '" + n + "'";
         return false;
     }
     out = {lo.dof, lo.value, hi.value, static_cast<int>(count)};

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sinew/Assert.h"
+
 namespace sinew::dynamics {
 
 void DelayLine::reset(int channels, double span) {
@@ -47,6 +49,8 @@ void DelayLine::append(double t, const double* values, const double* rates) {
         data_.push_back(r);
     }
     times_.push_back(t);
+    SINEW_ASSERT(data_.size() == times_.size() * w,
+                 "a delay line holds a value and a rate per channel for every sample");
     // Keep one sample at or before t - span: enough to read back span seconds.
     while (times_.size() > 2 && times_[1] <= t - span_) {
         times_.pop_front();

@@ -952,7 +952,7 @@ bool MainWindow::applyDofSetting(const QString& text, QString* error) {
     if (!m) return fail(tr("no model is open"));
     model::DofSetting setting;
     std::string why;
-    if (!model::parseDofSetting(text.trimmed().toStdString(), setting, why))
+    if (!model::parseDofSetting(text.trimmed().toStdString(), setting, &why))
         return fail(QString::fromStdString(why));
     const QString name = QString::fromStdString(setting.dof);
     const double v = setting.value;

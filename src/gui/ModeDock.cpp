@@ -246,7 +246,7 @@ void ModeDock::selectionChanged() {
         return;
     }
     std::string error;
-    if (!analysis::modeMotion(report_, row, amplitude_->value() * kPi / 180, motion_, error)) {
+    if (!analysis::modeMotion(report_, row, amplitude_->value() * kPi / 180, motion_, &error)) {
         caption_->setText(QString::fromStdString(analysis::describeMode(report_, row)) + "\n" +
                           tr("It cannot be shown: %1.").arg(QString::fromStdString(error)));
         return;
@@ -262,7 +262,7 @@ void ModeDock::selectionChanged() {
 void ModeDock::amplitudeChanged() {
     if (shown_ < 0) return;
     std::string error;
-    if (analysis::modeMotion(report_, shown_, amplitude_->value() * kPi / 180, motion_, error))
+    if (analysis::modeMotion(report_, shown_, amplitude_->value() * kPi / 180, motion_, &error))
         showPoseAt(animationTime(), isPlaying());
 }
 

@@ -5,10 +5,10 @@
 
 namespace sinew::model {
 
-bool parseDofSetting(const std::string& text, DofSetting& out, std::string& error) {
+bool parseDofSetting(const std::string& text, DofSetting& out, std::string* error) {
     const auto eq = text.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
-        error = "expected DOF=VALUE (e.g. link1rz=20deg), got '" + text + "'";
+        if (error) *error = "expected DOF=VALUE (e.g. link1rz=20deg), got '" + text + "'";
         return false;
     }
     auto trim = [](std::string t) {
@@ -19,7 +19,7 @@ bool parseDofSetting(const std::string& text, DofSetting& out, std::string& erro
     out.dof = trim(text.substr(0, eq));
     std::string value = trim(text.substr(eq + 1));
     if (out.dof.empty() || value.empty()) {
-        error = "expected DOF=VALUE (e.g. link1rz=20deg), got '" + text + "'";
+        if (error) *error = "expected DOF=VALUE (e.g. link1rz=20deg), got '" + text + "'";
         return false;
     }
     double scale = 1;
@@ -37,8 +37,9 @@ bool parseDofSetting(const std::string& text, DofSetting& out, std::string& erro
     double v = 0;
     auto [ptr, ec] = std::from_chars(first, value.c_str() + value.size(), v);
     if (ec != std::errc() || ptr != value.c_str() + value.size() || !std::isfinite(v)) {
-        error = "'" + text.substr(eq + 1) +
-                "' is not a finite number (radians, or degrees with a deg suffix)";
+        if (error)
+            *error = "'" + text.substr(eq + 1) +
+                     "' is not a finite number (radians, or degrees with a deg suffix)";
         return false;
     }
     out.value = v * scale;

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <numbers>
 
+#include "sinew/Assert.h"
 #include "sinew/io/Document.h"
 
 // The table below names only the fields that differ from ElementSpec's defaults; GCC 12
@@ -478,12 +479,9 @@ std::string listChoices(const std::vector<std::string_view>& choices) {
 
 const ElementSpec& element(std::string_view parent, std::string_view tag) {
     const ElementSpec* s = findElement(parent, tag);
-    if (!s) {
-        std::fprintf(stderr, "sinew: internal error: the vocabulary has no <%.*s> in <%.*s>\n",
-                     static_cast<int>(tag.size()), tag.data(), static_cast<int>(parent.size()),
-                     parent.data());
-        std::abort();
-    }
+    SINEW_ASSERT(
+        s, ("the vocabulary has a <" + std::string(tag) + "> in <" + std::string(parent) + ">")
+               .c_str());
     return *s;
 }
 

@@ -129,7 +129,7 @@ void setValues(ModelObject& m, const py::object& given, bool velocities) {
 void setFromText(ModelObject& m, const std::string& assignment) {
     sinew::model::DofSetting s;
     std::string error;
-    if (!sinew::model::parseDofSetting(assignment, s, error)) throw std::invalid_argument(error);
+    if (!sinew::model::parseDofSetting(assignment, s, &error)) throw std::invalid_argument(error);
     m.setPosition(m.dof(s.dof), s.value);
 }
 

@@ -118,7 +118,7 @@ TEST(ModeMotions, ScaledToTheAmplitudeAndMovingAsTheModeDoes) {
     // Mode 1 is the tutorial's fastest UNM (4.11 1/s): a real motion, both ways.
     ModeMotion real;
     std::string error;
-    ASSERT_TRUE(modeMotion(r, 0, 0.2, real, error)) << error;
+    ASSERT_TRUE(modeMotion(r, 0, 0.2, real, &error)) << error;
     EXPECT_FALSE(real.oscillatory);
     const std::vector<Eigen::VectorXd> poses = real.poses(4);
     ASSERT_EQ(poses.size(), 4u);
@@ -131,7 +131,7 @@ TEST(ModeMotions, ScaledToTheAmplitudeAndMovingAsTheModeDoes) {
         if (r.modes[k].type == ModeType::SOM && r.modes[k].im > 0) pair = static_cast<int>(k);
     ASSERT_GE(pair, 0);
     ModeMotion oscillation;
-    ASSERT_TRUE(modeMotion(r, pair, 0.2, oscillation, error)) << error;
+    ASSERT_TRUE(modeMotion(r, pair, 0.2, oscillation, &error)) << error;
     EXPECT_TRUE(oscillation.oscillatory);
     const std::vector<Eigen::VectorXd> phases = oscillation.poses(6);
     ASSERT_EQ(phases.size(), 6u);
@@ -146,9 +146,9 @@ TEST(ModeMotions, ANumberOutsideTheTableIsAClearError) {
     const StabilityReport r = withShapes(sim);
     ModeMotion motion;
     std::string error;
-    EXPECT_FALSE(modeMotion(r, 2, 0.1, motion, error));
+    EXPECT_FALSE(modeMotion(r, 2, 0.1, motion, &error));
     EXPECT_EQ(error, "there is no mode 3: the table has modes 1 to 2");
     const StabilityReport none = analyzeStability(sim);  // shapes off
-    EXPECT_FALSE(modeMotion(none, 0, 0.1, motion, error));
+    EXPECT_FALSE(modeMotion(none, 0, 0.1, motion, &error));
     EXPECT_EQ(error, "mode 1 has no shape");
 }

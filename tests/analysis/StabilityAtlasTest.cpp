@@ -21,20 +21,20 @@ constexpr double kDeg = M_PI / 180;
 TEST(AtlasAxis, ParsesRadiansDegreesAndRefusesNonsense) {
     AtlasAxis a;
     std::string error;
-    ASSERT_TRUE(parseAtlasAxis("link1rz=-30deg:30deg:13", a, error)) << error;
+    ASSERT_TRUE(parseAtlasAxis("link1rz=-30deg:30deg:13", a, &error)) << error;
     EXPECT_EQ(a.dof, "link1rz");
     EXPECT_NEAR(a.from, -30 * kDeg, 1e-15);
     EXPECT_NEAR(a.to, 30 * kDeg, 1e-15);
     EXPECT_EQ(a.count, 13);
     EXPECT_NEAR(a.value(6), 0, 1e-15);
     EXPECT_NEAR(a.value(12), 30 * kDeg, 1e-15);
-    ASSERT_TRUE(parseAtlasAxis("x=0.5:-0.5:1", a, error)) << error;
+    ASSERT_TRUE(parseAtlasAxis("x=0.5:-0.5:1", a, &error)) << error;
     EXPECT_EQ(a.value(0), 0.5);  // one posture: the first bound
     for (const char* bad :
          {"link1rz", "=1:2:3", "link1rz=1:2", "link1rz=1:2:3:4", "link1rz=a:2:3", "link1rz=1:2:0",
           "link1rz=1:2:10001", "link1rz=1:2:2.5", "link1rz=nan:2:3", "link1rz=1:1e400:3"}) {
         error.clear();
-        EXPECT_FALSE(parseAtlasAxis(bad, a, error)) << bad;
+        EXPECT_FALSE(parseAtlasAxis(bad, a, &error)) << bad;
         EXPECT_FALSE(error.empty()) << bad;
     }
 }

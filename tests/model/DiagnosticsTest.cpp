@@ -287,16 +287,16 @@ TEST(Diagnostics, InertiaMustBePhysical) {
 TEST(DofSetting, RadiansDegreesAndErrors) {
     sinew::model::DofSetting s;
     std::string error;
-    ASSERT_TRUE(sinew::model::parseDofSetting("link1rz=20deg", s, error)) << error;
+    ASSERT_TRUE(sinew::model::parseDofSetting("link1rz=20deg", s, &error)) << error;
     EXPECT_EQ(s.dof, "link1rz");
     EXPECT_NEAR(s.value, 0.3490658503988659, 1e-15);
-    ASSERT_TRUE(sinew::model::parseDofSetting(" base1tx = -0.25 ", s, error)) << error;
+    ASSERT_TRUE(sinew::model::parseDofSetting(" base1tx = -0.25 ", s, &error)) << error;
     EXPECT_EQ(s.dof, "base1tx");
     EXPECT_DOUBLE_EQ(s.value, -0.25);
-    ASSERT_TRUE(sinew::model::parseDofSetting("q=1.5rad", s, error));
+    ASSERT_TRUE(sinew::model::parseDofSetting("q=1.5rad", s, &error));
     EXPECT_DOUBLE_EQ(s.value, 1.5);
     for (const char* bad : {"link1rz", "=1", "link1rz=", "link1rz=abc", "link1rz=nan", "link1rz=1e999", "a=1.0.0"})
-        EXPECT_FALSE(sinew::model::parseDofSetting(bad, s, error)) << bad;
+        EXPECT_FALSE(sinew::model::parseDofSetting(bad, s, &error)) << bad;
 }
 
 TEST(ClosestName, NearMisspellingsOnly) {

@@ -33,7 +33,7 @@ std::optional<model::LoadedModel> loadForCommand(const std::string& path,
     for (const auto& text : sets) {
         model::DofSetting s;
         std::string e;
-        if (!model::parseDofSetting(text, s, e)) {
+        if (!model::parseDofSetting(text, s, &e)) {
             err << "error: --set " << text << ": " << e << "\n";
             return std::nullopt;
         }

@@ -154,7 +154,7 @@ int run(const AtlasCommandOptions& o) {
     for (const auto& text : o.sweeps) {
         analysis::AtlasAxis axis;
         std::string error;
-        if (!analysis::parseAtlasAxis(text, axis, error)) {
+        if (!analysis::parseAtlasAxis(text, axis, &error)) {
             std::cerr << "error: --sweep " << error << "\n";
             return 2;
         }

@@ -37,7 +37,7 @@ bool addModeGhosts(dynamics::Simulation& sim, const RenderCommandOptions& o,
                    std::string& caption, std::ostream& err) {
     model::DofSetting amplitude;
     std::string error;
-    if (!model::parseDofSetting("amplitude=" + o.amplitude, amplitude, error) ||
+    if (!model::parseDofSetting("amplitude=" + o.amplitude, amplitude, &error) ||
         !(amplitude.value > 0)) {
         err << "error: --amplitude " << o.amplitude
             << ": expected a positive number (radians or metres, or degrees as 15deg)\n";
@@ -48,7 +48,7 @@ bool addModeGhosts(dynamics::Simulation& sim, const RenderCommandOptions& o,
     const analysis::StabilityReport report = analysis::analyzeStability(sim, options);
     for (const auto& w : report.warnings) err << "warning: " << w << "\n";
     analysis::ModeMotion motion;
-    if (!analysis::modeMotion(report, o.mode - 1, amplitude.value, motion, error)) {
+    if (!analysis::modeMotion(report, o.mode - 1, amplitude.value, motion, &error)) {
         err << "error: --mode " << o.mode << ": " << error << "\n";
         return false;
     }

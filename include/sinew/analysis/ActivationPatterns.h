@@ -61,7 +61,7 @@ struct PatternStudyOptions {
 };
 inline constexpr int kMaxPatternSamples = 1'000'000;
 
-struct PatternStudy {
+struct [[nodiscard]] PatternStudy {
     std::vector<std::string> muscles;     // Model order: the columns of forces
     std::vector<std::string> dofs;        // the unlocked DOFs balanced: the rows of Aeq
     EquilibrationResult equilibrium;      // F6 at the posture: the start of the chain

@@ -69,7 +69,7 @@ struct EquilibrationOptions {
     bool apply = true;  // on success, set the synapses in the Simulation
 };
 
-struct EquilibrationResult {
+struct [[nodiscard]] EquilibrationResult {
     EquilibrationStatus status = EquilibrationStatus::Failed;
     std::string message;  // one sentence for the user
     model::EquilibrationType type = model::EquilibrationType::MinimumActivation;
@@ -120,6 +120,6 @@ EquilibrationResult applyMuscleForces(dynamics::Simulation& sim, const Quadratic
 
 // Writes a solved result's synapses into the Document (model::setNeuronSynapse), so a
 // save keeps them. Returns false (and writes nothing) unless result.solved().
-bool writeEquilibrium(const EquilibrationResult& result, io::Document& doc);
+[[nodiscard]] bool writeEquilibrium(const EquilibrationResult& result, io::Document& doc);
 
 }  // namespace sinew::analysis

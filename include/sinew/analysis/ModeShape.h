@@ -27,8 +27,8 @@ struct ModeMotion {
 
 // False with a message when mode `index` (0-based, the report's order) does not exist or
 // has no shape (StabilityOptions::modeShapes was off, or no position moves in it).
-bool modeMotion(const StabilityReport& report, int index, double amplitude, ModeMotion& out,
-                std::string& error);
+[[nodiscard]] bool modeMotion(const StabilityReport& report, int index, double amplitude,
+                              ModeMotion& out, std::string* error);
 
 // One line for a caption: "Mode 1 of 12: UNM, lambda = 4.105 1/s, doubling time 0.169 s".
 std::string describeMode(const StabilityReport& report, int index);

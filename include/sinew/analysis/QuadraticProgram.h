@@ -75,7 +75,7 @@ struct QpOptions {
     std::vector<std::pair<std::string, std::string>> ipoptOptions;
 };
 
-struct QpSolution {
+struct [[nodiscard]] QpSolution {
     QpStatus status = QpStatus::Failed;
     std::string message;     // Ipopt's status in words, or why it is infeasible
     std::string ipoptStatus;  // Ipopt's ApplicationReturnStatus name

@@ -27,7 +27,7 @@ struct AtlasAxis {
 // "link1rz=-30deg:30deg:13" (DofSetting's units: radians, or a deg suffix on each bound).
 // False with a message when the text is not NAME=FROM:TO:N with finite bounds and
 // 1 <= N <= 10000.
-bool parseAtlasAxis(const std::string& text, AtlasAxis& out, std::string& error);
+[[nodiscard]] bool parseAtlasAxis(const std::string& text, AtlasAxis& out, std::string* error);
 
 struct AtlasPoint {
     bool computed = false;        // false: not reached before the atlas was stopped
@@ -57,7 +57,7 @@ struct AtlasOptions {
     const std::atomic<bool>* stop = nullptr;
 };
 
-struct StabilityAtlas {
+struct [[nodiscard]] StabilityAtlas {
     std::vector<AtlasAxis> axes;
     std::vector<std::string> muscles;  // Model order: the columns of activations
     // Every posture, the first axis varying slowest (row-major over the axes).

@@ -14,13 +14,13 @@ namespace sinew::dynamics {
 // matrix of the unlocked DOFs is not singular or nearly so (checkMassMatrix). Never throws.
 // On failure returns null and adds the errors, at the line of the body or DOF they are
 // about, to diagnostics.
-std::unique_ptr<Simulation> makeSimulation(const model::Model& model,
-                                           model::Diagnostics& diagnostics);
+[[nodiscard]] std::unique_ptr<Simulation> makeSimulation(const model::Model& model,
+                                                         model::Diagnostics& diagnostics);
 
 // Errors for a mass matrix of the unlocked DOFs that is singular or nearly so at sim's
 // state: a DOF that moves no inertia (mass without inertia turning about its centre of
 // mass), or a combination of DOFs that moves none (two rotations about one axis), each named
 // with its body. Added to diagnostics; returns false when there was one.
-bool checkMassMatrix(const Simulation& sim, model::Diagnostics& diagnostics);
+[[nodiscard]] bool checkMassMatrix(const Simulation& sim, model::Diagnostics& diagnostics);
 
 }  // namespace sinew::dynamics

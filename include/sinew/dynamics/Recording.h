@@ -45,22 +45,22 @@ Recording makeRecording(const model::Model& model, const std::vector<Sample>& sa
 // recordings: then the samples have none of them); the mouse push's columns are read when
 // all of them are there (else no sample has a push). False with a message when a column the model
 // needs is missing, a value is not a number or the times do not increase.
-bool samplesFromRecording(const model::Model& model, const Recording& rec,
-                          std::vector<Sample>& out, std::string* error);
+[[nodiscard]] bool samplesFromRecording(const model::Model& model, const Recording& rec,
+                                        std::vector<Sample>& out, std::string* error);
 
 // Numbers are written in their shortest round-trip form, so reading gives the same doubles.
 std::string toCsv(const Recording& rec);
-bool writeCsv(const std::string& path, const Recording& rec, std::string* error);
-bool parseCsv(const std::string& text, Recording& out, std::string* error);
-bool readCsv(const std::string& path, Recording& out, std::string* error);
+[[nodiscard]] bool writeCsv(const std::string& path, const Recording& rec, std::string* error);
+[[nodiscard]] bool parseCsv(const std::string& text, Recording& out, std::string* error);
+[[nodiscard]] bool readCsv(const std::string& path, Recording& out, std::string* error);
 
 // Replaces every <Dynamic> element of doc's root with one holding rec.
 void setDynamic(io::Document& doc, const Recording& rec);
 // Reads the <Dynamic> element; false with a message when absent or malformed.
-bool readDynamic(const io::Document& doc, Recording& out, std::string* error);
+[[nodiscard]] bool readDynamic(const io::Document& doc, Recording& out, std::string* error);
 // Writes doc plus rec as <Dynamic> to path (atomically, via Document::saveFile); doc itself
 // is left as it was.
-bool saveNmco(const io::Document& doc, const Recording& rec, const std::string& path,
-              std::string* error);
+[[nodiscard]] bool saveNmco(const io::Document& doc, const Recording& rec, const std::string& path,
+                            std::string* error);
 
 }  // namespace sinew::dynamics

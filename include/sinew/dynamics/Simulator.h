@@ -49,7 +49,7 @@ SimulationSettings settingsFrom(const model::Parameters& p);
 
 enum class RunStatus { Completed, Stopped, Failed };
 
-struct SimulationResult {
+struct [[nodiscard]] SimulationResult {
     RunStatus status = RunStatus::Completed;
     std::string message;           // why it failed or stopped
     std::vector<Sample> samples;   // first sample is the initial state

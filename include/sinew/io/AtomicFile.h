@@ -7,6 +7,7 @@
 
 namespace sinew::io {
 
-bool writeFileAtomically(const std::string& path, std::string_view bytes, std::string* error);
+[[nodiscard]] bool writeFileAtomically(const std::string& path, std::string_view bytes,
+                                       std::string* error);
 
 }  // namespace sinew::io

@@ -52,14 +52,15 @@ public:
     // then empty, and error has the line and a message in the user's words. Refuses input
     // larger than 256 MiB (io/TextInput.h), text that is not UTF-8 or holds characters XML
     // forbids, nesting deeper than tinyxml2 allows, and a second root element.
-    bool loadFile(const std::string& path, LoadError* error);
-    bool loadString(const std::string& xml, const std::string& path, LoadError* error);
+    [[nodiscard]] bool loadFile(const std::string& path, LoadError* error);
+    [[nodiscard]] bool loadString(const std::string& xml, const std::string& path,
+                                  LoadError* error);
 
     // Writes the whole tree back. Atomic: writes path.tmp-XXXX in the same folder, flushes,
     // then renames over path; on any failure path is untouched and error says why.
     // Elements untouched since the load are written as they were (their whitespace and
     // spelling); changed and new ones are indented like their siblings.
-    bool saveFile(const std::string& path, std::string* error) const;
+    [[nodiscard]] bool saveFile(const std::string& path, std::string* error) const;
     std::string toString() const;
 
     // Copies the whole tree of other into this document (for undo snapshots).

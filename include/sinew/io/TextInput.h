@@ -24,15 +24,15 @@ struct TextProblem {
 // so /dev/zero is refused at once). A pipe or device that sends nothing for
 // `idleSeconds` is given up on. On failure returns false and *error says why, with the
 // line in *line when it is about a byte of the file (else 0).
-bool readTextFile(const std::string& path, std::string& text, std::string* error,
-                  int* line = nullptr, std::size_t maxBytes = kMaxTextFileBytes,
-                  int idleSeconds = 10);
+[[nodiscard]] bool readTextFile(const std::string& path, std::string& text, std::string* error,
+                                int* line = nullptr, std::size_t maxBytes = kMaxTextFileBytes,
+                                int idleSeconds = 10);
 
 // The first problem that makes `text` unusable as XML text: a UTF-16 or UTF-32 byte-order
 // mark, a NUL byte, a byte sequence that is not UTF-8 (overlong forms, surrogates and
 // code points above U+10FFFF included), or a control character XML does not allow (all of
 // U+0000 to U+001F but tab, line feed and carriage return). False when there is none.
-bool findTextProblem(std::string_view text, TextProblem& problem);
+[[nodiscard]] bool findTextProblem(std::string_view text, TextProblem& problem);
 
 // True when s is valid UTF-8 (any code point, controls included).
 bool isValidUtf8(std::string_view s);

@@ -10,7 +10,7 @@
 
 namespace sinew::model {
 
-struct CompileResult {
+struct [[nodiscard]] CompileResult {
     std::optional<Model> model;  // empty when there are errors
     Diagnostics diagnostics;     // errors and warnings, in file order
     bool ok() const { return model.has_value(); }

@@ -11,6 +11,6 @@ struct DofSetting {
 };
 
 // False with a message when the text is not NAME=FINITE_NUMBER[deg|rad].
-bool parseDofSetting(const std::string& text, DofSetting& out, std::string& error);
+[[nodiscard]] bool parseDofSetting(const std::string& text, DofSetting& out, std::string* error);
 
 }  // namespace sinew::model

@@ -98,8 +98,8 @@ std::optional<std::string_view> matchChoice(const AttributeSpec& spec, std::stri
 // "A, B or C"
 std::string listChoices(const std::vector<std::string_view>& choices);
 
-// The element spec at a tag path, e.g. element("Parameters", "Integrator"); aborts (an
-// internal error, never user input) when the vocabulary lacks it.
+// The element spec at a tag path, e.g. element("Parameters", "Integrator"); throws
+// InternalError (SINEW_ASSERT: a bug, never user input) when the vocabulary lacks it.
 const ElementSpec& element(std::string_view parent, std::string_view tag);
 
 // The most samples a run may record: the model's SimulationDuration / OutputInterval and the

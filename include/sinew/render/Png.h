@@ -13,10 +13,12 @@ std::vector<std::uint8_t> encodePng(const Image& image);
 
 // Writes atomically: a temporary file next to `path`, then rename. False plus a message
 // on failure (the old file, if any, is left untouched).
-bool writePng(const Image& image, const std::string& path, std::string* error = nullptr);
+[[nodiscard]] bool writePng(const Image& image, const std::string& path,
+                            std::string* error = nullptr);
 
 // Reads any PNG (grey, palette, RGB, 16-bit...) as RGBA8.
-bool readPng(const std::string& path, Image& image, std::string* error = nullptr);
-bool decodePng(const std::vector<std::uint8_t>& bytes, Image& image, std::string* error = nullptr);
+[[nodiscard]] bool readPng(const std::string& path, Image& image, std::string* error = nullptr);
+[[nodiscard]] bool decodePng(const std::vector<std::uint8_t>& bytes, Image& image,
+                             std::string* error = nullptr);
 
 }  // namespace sinew::render

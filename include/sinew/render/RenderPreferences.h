@@ -46,16 +46,17 @@ const std::vector<std::string>& preferenceNames();
 // SaturatedForceColor to a colour (or "true") enables it and disables
 // SaturatedActivationColor, and vice versa; "false"/"off"/"none" disables it. Returns false
 // with a message (and leaves `prefs` unchanged) on an unknown name or a bad value.
-bool setPreference(RenderPreferences& prefs, const std::string& name, const std::string& value,
-                   std::string* error);
+[[nodiscard]] bool setPreference(RenderPreferences& prefs, const std::string& name,
+                                 const std::string& value, std::string* error);
 
 // "NAME=VALUE" (the CLI's --pref argument) through setPreference.
-bool applyPreferenceAssignment(RenderPreferences& prefs, const std::string& assignment, std::string* error);
+[[nodiscard]] bool applyPreferenceAssignment(RenderPreferences& prefs,
+                                             const std::string& assignment, std::string* error);
 
 // The current value as setPreference would accept it ("" for an unknown name).
 std::string preferenceValue(const RenderPreferences& prefs, const std::string& name);
 
-bool parseColor(const std::string& text, Color& out, std::string* error);
+[[nodiscard]] bool parseColor(const std::string& text, Color& out, std::string* error);
 std::string formatColor(const Color& c);
 
 // $SINEW_PREFERENCES if set, else $XDG_CONFIG_HOME/sinew/preferences.json, else
@@ -70,7 +71,7 @@ RenderPreferences loadPreferences(const std::string& path, std::string* error = 
 // Writes the preferences as the file's "Rendering" object, keeping any other top-level keys
 // an existing file has (the GUI keeps its own sections there). Atomic: a temporary file in
 // the same folder, then rename. Creates the folder if needed.
-bool savePreferences(const RenderPreferences& prefs, const std::string& path,
-                     std::string* error = nullptr);
+[[nodiscard]] bool savePreferences(const RenderPreferences& prefs, const std::string& path,
+                                   std::string* error = nullptr);
 
 }  // namespace sinew::render
