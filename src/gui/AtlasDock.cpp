@@ -16,7 +16,7 @@
 #include <cmath>
 #include <exception>
 
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "sinew/render/HeatMap.h"
 
 namespace sinew::gui {

@@ -1,7 +1,10 @@
-# The Qt 6 Widgets application: the sinew_gui library (every widget, the session core) and the
+# The Qt 6 Widgets application: the sinew_gui library (every widget, and in session/ the
+# non-widget core: ModelSession, SimulationController, SnapshotCommand, DocumentSync) and the
 # sinew-gui executable (app/main.cpp) at the build folder's top level.
 set(CMAKE_AUTOMOC ON)
 sinew_layer(sinew_gui)
+file(GLOB _session_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/session/*.cpp)
+target_sources(sinew_gui PRIVATE ${_session_sources})
 target_link_libraries(sinew_gui
   PUBLIC sinew_model sinew_dynamics sinew_analysis sinew_render Qt6::Widgets Qt6::Charts nlohmann_json::nlohmann_json)
 

@@ -14,7 +14,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "ModelTreeModel.h"
 #include "ValueDelegate.h"
 #include "sinew/analysis/Equilibrator.h"

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "sinew/dynamics/Simulation.h"
 #include "sinew/io/Document.h"
 

@@ -14,7 +14,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "sinew/model/DocumentEdits.h"
 
 namespace sinew::gui {

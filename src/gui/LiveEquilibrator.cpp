@@ -3,8 +3,8 @@
 #include <QUndoStack>
 #include <limits>
 
-#include "ModelSession.h"
-#include "SnapshotCommand.h"
+#include "session/ModelSession.h"
+#include "session/SnapshotCommand.h"
 #include "sinew/dynamics/MakeSimulation.h"
 #include "sinew/dynamics/Simulation.h"
 

@@ -13,8 +13,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ModelSession.h"
-#include "SimulationController.h"
+#include "session/ModelSession.h"
+#include "session/SimulationController.h"
 #include "ViewportWidget.h"
 #include "sinew/dynamics/Simulation.h"
 

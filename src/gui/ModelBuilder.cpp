@@ -13,7 +13,7 @@
 
 #include "ElementDialog.h"
 #include "ElementValue.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "ModelTreeDock.h"
 #include "ModelTreeModel.h"
 #include "ShapeRowsDialog.h"

@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <functional>
 
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "ModelTreeModel.h"
 #include "ValueDelegate.h"
 

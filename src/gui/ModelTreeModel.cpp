@@ -6,7 +6,7 @@
 #include <functional>
 
 #include "ElementValue.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "sinew/io/Document.h"
 #include "sinew/model/DocumentEdits.h"
 #include "sinew/model/FeedbackPath.h"

@@ -30,8 +30,8 @@
 #include <limits>
 #include <numbers>
 
-#include "ModelSession.h"
-#include "SimulationController.h"
+#include "session/ModelSession.h"
+#include "session/SimulationController.h"
 #include "sinew/io/Document.h"
 
 namespace sinew::gui {

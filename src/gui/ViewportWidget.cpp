@@ -9,10 +9,10 @@
 #include <cmath>
 
 #include "FrameRenderer.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "PreferencesStore.h"
 #include "ScenePicking.h"
-#include "SimulationController.h"
+#include "session/SimulationController.h"
 
 namespace sinew::gui {
 

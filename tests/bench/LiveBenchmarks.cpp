@@ -31,7 +31,7 @@
 #include "JointEditor.h"
 #include "LiveEquilibrator.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "ViewportWidget.h"
 #include "sinew/model/DocumentEdits.h"
 

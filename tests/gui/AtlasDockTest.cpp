@@ -17,7 +17,7 @@
 #include "AtlasDock.h"
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "sinew/analysis/StabilityAtlas.h"
 #include "sinew/io/Document.h"
 #include "sinew/render/HeatMap.h"

@@ -18,7 +18,7 @@
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
 #include "ModelBuilder.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "ModelTreeDock.h"
 #include "ModelTreeModel.h"
 #include "ViewportWidget.h"

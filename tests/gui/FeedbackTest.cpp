@@ -34,11 +34,11 @@
 #include "LogDock.h"
 #include "MainWindow.h"
 #include "ModelBuilder.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "ModelTreeDock.h"
 #include "ModelTreeModel.h"
 #include "PlotDock.h"
-#include "SimulationController.h"
+#include "session/SimulationController.h"
 #include "sinew/dynamics/Simulation.h"
 #include "sinew/model/FeedbackPath.h"
 

@@ -21,10 +21,10 @@
 #include "JointEditor.h"
 #include "LogDock.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "ModelTreeDock.h"
 #include "ModelTreeModel.h"
-#include "SimulationController.h"
+#include "session/SimulationController.h"
 #include "sinew/model/Compiler.h"
 
 using namespace sinew::gui;

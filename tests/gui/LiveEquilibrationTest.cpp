@@ -20,7 +20,7 @@
 #include "JointEditor.h"
 #include "LiveEquilibrator.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "PreferencesStore.h"
 #include "ViewportWidget.h"
 #include "sinew/dynamics/Simulation.h"

@@ -17,7 +17,7 @@
 
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
-#include "SimulationController.h"
+#include "session/SimulationController.h"
 #include "ViewportWidget.h"
 
 using namespace sinew::gui;

@@ -18,10 +18,10 @@
 
 #include "GuiTestSupport.h"
 #include "InspectorDock.h"
-#include "SimulationController.h"
+#include "session/SimulationController.h"
 #include "LogDock.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "ModelTreeDock.h"
 #include "ModelTreeModel.h"
 #include "FrameRenderer.h"

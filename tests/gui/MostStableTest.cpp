@@ -13,7 +13,7 @@
 #include "GuiTestSupport.h"
 #include "LogDock.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "sinew/analysis/ActivationPatterns.h"
 #include "sinew/io/Document.h"
 

@@ -21,9 +21,9 @@
 
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "PlotDock.h"
-#include "SimulationController.h"
+#include "session/SimulationController.h"
 #include "sinew/model/DocumentEdits.h"
 
 using namespace sinew::gui;

@@ -11,8 +11,8 @@
 
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
-#include "SimulationController.h"
+#include "session/ModelSession.h"
+#include "session/SimulationController.h"
 #include "ViewportWidget.h"
 #include "sinew/dynamics/Recording.h"
 #include "sinew/render/Scene.h"

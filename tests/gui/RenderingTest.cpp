@@ -18,10 +18,10 @@
 #include "FrameRenderer.h"
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "PreferencesDialog.h"
 #include "PreferencesStore.h"
-#include "SimulationController.h"
+#include "session/SimulationController.h"
 #include "ViewportWidget.h"
 #include "sinew/render/Png.h"
 

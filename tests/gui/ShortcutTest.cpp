@@ -14,9 +14,9 @@
 #include "JointEditor.h"
 #include "LogDock.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "ModelTreeDock.h"
-#include "SimulationController.h"
+#include "session/SimulationController.h"
 
 using namespace sinew::gui;
 using namespace sinew::gui::testing;

@@ -14,8 +14,8 @@
 #include "JointEditor.h"
 #include "LogDock.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
-#include "SimulationController.h"
+#include "session/ModelSession.h"
+#include "session/SimulationController.h"
 #include "ViewportWidget.h"
 
 using namespace sinew::gui;

@@ -16,8 +16,8 @@
 #include "GuiTestSupport.h"
 #include "LogDock.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
-#include "SimulationController.h"
+#include "session/ModelSession.h"
+#include "session/SimulationController.h"
 #include "sinew/dynamics/Recording.h"
 
 using namespace sinew;
