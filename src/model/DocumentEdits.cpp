@@ -1,5 +1,6 @@
 #include "sinew/model/DocumentEdits.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cstring>
 #include <charconv>
@@ -294,8 +295,8 @@ bool setNeuronEqCCost(io::Document& doc, const std::string& neuron, double value
     return true;
 }
 
-void setEquilibrationType(io::Document& doc, const std::string& type) {
-    setParameter(doc, "EquilibrationType", type);
+bool setEquilibrationType(io::Document& doc, const std::string& type) {
+    return setParameter(doc, "EquilibrationType", type);
 }
 
 bool setParameter(io::Document& doc, const char* tag, const std::string& text) {
@@ -319,6 +320,38 @@ bool storePosture(io::Document& doc, const std::string& name, const std::vector<
         any = true;
     }
     return any;
+}
+
+bool setSimulationDuration(io::Document& doc, double seconds) {
+    return setParameter(doc, "SimulationDuration", formatNumber(seconds));
+}
+
+bool setIntegrator(io::Document& doc, const std::string& name) {
+    return setParameter(doc, "Integrator", name);
+}
+
+bool setNeuronsEquilibration(io::Document& doc, const std::vector<NeuronEqTarget>& neurons,
+                             NeuronEqSetting setting, double value) {
+    for (const auto& n : neurons)
+        if (!doc.root() || !findNeuron(doc, n.neuron)) return false;
+    for (const auto& n : neurons) switch (setting) {
+            case NeuronEqSetting::CCost: setNeuronEqCCost(doc, n.neuron, value); break;
+            case NeuronEqSetting::LowerBound:
+                setNeuronEqBounds(doc, n.neuron, value, n.upper);
+                break;
+            case NeuronEqSetting::UpperBound:
+                setNeuronEqBounds(doc, n.neuron, n.lower, value);
+                break;
+            case NeuronEqSetting::QCost: setNeuronEqQCost(doc, n.neuron, value); break;
+        }
+    return true;
+}
+
+bool setDofStates(io::Document& doc, const std::vector<DofValue>& values) {
+    for (const auto& v : values)
+        if (!doc.root() || !findDof(doc, v.dof)) return false;
+    for (const auto& v : values) setDofState(doc, v.dof, v.position, v.velocity);
+    return true;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -800,6 +833,57 @@ bool removeFeedbackSynapse(io::Document& doc, const std::string& neuron, int ind
     return true;
 }
 
+namespace {
+
+// By neuron, last index first within each, so that removing one leaves the others' indices.
+bool removalOrder(const FeedbackSynapseRef& a, const FeedbackSynapseRef& b) {
+    return a.neuron != b.neuron ? a.neuron < b.neuron : a.index > b.index;
+}
+
+}  // namespace
+
+bool changeFeedbackSynapses(io::Document& doc, const std::vector<FeedbackSynapseChange>& changes,
+                            std::string* error) {
+    for (const auto& c : changes)
+        if (!feedbackSynapse(doc, c.synapse.neuron, c.synapse.index))
+            return fail(error, missingSynapse(doc, c.synapse.neuron, c.synapse.index));
+    for (const auto& c : changes)
+        if (!findNeuron(doc, c.to)) return fail(error, "there is no neuron named '" + c.to + "'");
+    std::vector<FeedbackSynapseChange> sorted = changes;
+    std::sort(sorted.begin(), sorted.end(),
+              [](const FeedbackSynapseChange& a, const FeedbackSynapseChange& b) {
+                  return removalOrder(a.synapse, b.synapse);
+              });
+    for (const auto& c : sorted) {
+        XMLElement* s = feedbackSynapse(doc, c.synapse.neuron, c.synapse.index);
+        if (io::equalsIgnoreCase(c.synapse.neuron, c.to)) writeFeedbackSynapse(s, c.spec);
+        else s->Parent()->DeleteChild(s);
+    }
+    for (const auto& c : sorted)
+        if (!io::equalsIgnoreCase(c.synapse.neuron, c.to))
+            addFeedbackSynapse(doc, c.to, c.spec, error);
+    return true;
+}
+
+bool removeFeedbackSynapses(io::Document& doc, const std::vector<FeedbackSynapseRef>& synapses,
+                            std::string* error) {
+    for (const auto& r : synapses)
+        if (!feedbackSynapse(doc, r.neuron, r.index))
+            return fail(error, missingSynapse(doc, r.neuron, r.index));
+    std::vector<FeedbackSynapseRef> sorted = synapses;
+    std::sort(sorted.begin(), sorted.end(), removalOrder);
+    sorted.erase(std::unique(sorted.begin(), sorted.end(),
+                             [](const FeedbackSynapseRef& a, const FeedbackSynapseRef& b) {
+                                 return a.neuron == b.neuron && a.index == b.index;
+                             }),
+                 sorted.end());
+    for (const auto& r : sorted) {
+        XMLElement* s = feedbackSynapse(doc, r.neuron, r.index);
+        s->Parent()->DeleteChild(s);
+    }
+    return true;
+}
+
 bool removeElement(io::Document& doc, XMLElement* e, std::string* error, bool withNeuron) {
     if (!e || !e->Parent() || e == doc.root()) return fail(error, "this element cannot be deleted");
     const std::vector<std::string> refs = referencesTo(doc, e);
@@ -995,6 +1079,60 @@ bool setPerturbationVector(io::Document& doc, const std::string& name, const cha
     }
     io::setText(e, vectorText(v.data(), 3));
     return true;
+}
+
+// ---------------------------------------------------------------------------------------
+// Edits of an element named by its path
+
+namespace {
+
+// The element at path in doc, or null with "...: no such element".
+XMLElement* at(io::Document& doc, const io::ElementPath& path, std::string* error) {
+    XMLElement* e = path.resolve(doc);
+    if (!e)
+        fail(error, (path.empty() ? std::string("the element") : path.toString()) +
+                        ": no such element (it was removed or renamed)");
+    return e;
+}
+
+}  // namespace
+
+bool renameElement(io::Document& doc, const io::ElementPath& path, const std::string& newName,
+                   std::string* error) {
+    XMLElement* e = at(doc, path, error);
+    return e && renameElement(doc, e, newName, error);
+}
+
+bool setAttributesFromText(io::Document& doc, const io::ElementPath& path, const std::string& text,
+                           std::string* error) {
+    XMLElement* e = at(doc, path, error);
+    return e && setAttributesFromText(e, text, error);
+}
+
+bool setElementText(io::Document& doc, const io::ElementPath& path, const std::string& text,
+                    std::string* error) {
+    XMLElement* e = at(doc, path, error);
+    if (!e) return false;
+    io::setText(e, text);
+    return true;
+}
+
+bool setFeedbackSource(io::Document& doc, const io::ElementPath& synapse, const std::string& source,
+                       std::string* error) {
+    XMLElement* e = at(doc, synapse, error);
+    if (!e) return false;
+    const char* type = io::attribute(e, "Type");
+    if (!isTag(e, "Synapse") || !type || !io::equalsIgnoreCase(type, "treevalue"))
+        return fail(error,
+                    io::pathOf(e) + " is not a feedback synapse (Synapse Type=\"treevalue\")");
+    io::setAttribute(e, "Name", source.c_str());
+    return true;
+}
+
+bool removeElement(io::Document& doc, const io::ElementPath& path, std::string* error,
+                   bool withNeuron) {
+    XMLElement* e = at(doc, path, error);
+    return e && removeElement(doc, e, error, withNeuron);
 }
 
 }  // namespace sinew::model

@@ -1,11 +1,15 @@
 #pragma once
 // Writes values back into the Document by name, creating the element when the file
 // lacks it, so a save keeps them. Returns false when the named object does not exist.
+// Each function is one edit as the GUI makes it (one undo step), named after what it does,
+// so that the GUI's edits are one call each and are tested on plain Documents. Elements
+// chosen in a view are named by an io::ElementPath, resolved inside the edit.
 #include <array>
 #include <string>
 #include <vector>
 
 #include "sinew/io/Document.h"
+#include "sinew/io/ElementPath.h"
 
 namespace sinew::model {
 
@@ -21,15 +25,36 @@ bool setNeuronEqCCost(io::Document& doc, const std::string& neuron, double value
 bool setNeuronEqBounds(io::Document& doc, const std::string& neuron, double lower, double upper);
 // <Neuron Name=neuron><EqQCost>value</EqQCost>
 bool setNeuronEqQCost(io::Document& doc, const std::string& neuron, double value);
-// <Parameters><EquilibrationType>type</EquilibrationType>
-void setEquilibrationType(io::Document& doc, const std::string& type);
+// <Parameters><EquilibrationType>type</EquilibrationType>; false without a root.
+bool setEquilibrationType(io::Document& doc, const std::string& type);
 // <Parameters><tag>text</tag> (Parameters created when missing); false without a root.
 bool setParameter(io::Document& doc, const char* tag, const std::string& text);
+// <Parameters><SimulationDuration>seconds</SimulationDuration>, as formatNumber writes it.
+bool setSimulationDuration(io::Document& doc, double seconds);
+// <Parameters><Integrator>name</Integrator> (whether it is one is the compiler's to say).
+bool setIntegrator(io::Document& doc, const std::string& name);
+
+// One of a motor neuron's equilibration settings: EqCCost, either end of EqBounds, EqQCost.
+enum class NeuronEqSetting { CCost, LowerBound, UpperBound, QCost };
+struct NeuronEqTarget {
+    std::string neuron;
+    // Its EqBounds as they are (the compiled Model's, defaults included): setting one end
+    // writes both.
+    double lower = 0.01, upper = 0.95;
+};
+// Sets `setting` to value in every listed neuron (several selected rows of the
+// equilibration editor: one edit). False, the Document untouched, when any does not exist.
+bool setNeuronsEquilibration(io::Document& doc, const std::vector<NeuronEqTarget>& neurons,
+                             NeuronEqSetting setting, double value);
 
 struct DofValue {
     std::string dof;
     double position = 0, velocity = 0;
 };
+// Sets each listed DOF's <State> (setDofState): zeroing the joints, recalling a posture,
+// writing the state an equilibration was found at. False, the Document untouched, when any
+// of them does not exist; an empty list changes nothing and is true.
+bool setDofStates(io::Document& doc, const std::vector<DofValue>& values);
 // Adds (or replaces) <Posture Name=name>position velocity</Posture> in each listed DOF;
 // false when none of them exists. Recalling a posture is setDofState with its values.
 bool storePosture(io::Document& doc, const std::string& name, const std::vector<DofValue>& values);
@@ -49,6 +74,23 @@ bool renameElement(io::Document& doc, tinyxml2::XMLElement* e, const std::string
 // values in '...' or "...", with &quot; &apos; &amp; &lt; &gt; decoded).
 // False with a message, the element untouched, when the text is not name="value" pairs.
 bool setAttributesFromText(tinyxml2::XMLElement* e, const std::string& text, std::string* error);
+
+// --- Edits of an element chosen in a view, named by its path ---
+// Each resolves the path in doc first: false with a message ("...: no such element"), the
+// Document untouched, when the element is no longer there.
+// renameElement and setAttributesFromText above, of the element at `path`.
+bool renameElement(io::Document& doc, const io::ElementPath& path, const std::string& newName,
+                   std::string* error);
+bool setAttributesFromText(io::Document& doc, const io::ElementPath& path, const std::string& text,
+                           std::string* error);
+// The element's own text (io::setText: its child elements kept). Whether the value is valid
+// is the compiler's to say.
+bool setElementText(io::Document& doc, const io::ElementPath& path, const std::string& text,
+                    std::string* error);
+// A feedback synapse's source: the PATH in its Name (not a rename: nothing refers to it).
+// False with a message when the element is not a treevalue Synapse.
+bool setFeedbackSource(io::Document& doc, const io::ElementPath& synapse, const std::string& source,
+                       std::string* error);
 
 // --- Feedback synapses: <Synapse Type="treevalue" Name="PATH">GAIN DELAY</Synapse> ---
 // A neuron's feedback synapses are counted in file order among its treevalue synapses (as
@@ -70,6 +112,28 @@ bool setFeedbackSynapse(io::Document& doc, const std::string& neuron, int index,
                         const FeedbackSynapseSpec& spec, std::string* error);
 bool removeFeedbackSynapse(io::Document& doc, const std::string& neuron, int index,
                            std::string* error);
+// A neuron's index-th feedback synapse, counted as the Document holds them before an edit.
+struct FeedbackSynapseRef {
+    std::string neuron;
+    int index = 0;
+};
+// Several feedback synapses changed as one edit (the feedback table's selected rows): each
+// gets `spec`, in place when `to` is its own neuron (ignoring case), else moved to the
+// neuron `to`: removed, then added after that neuron's last synapse (the moves in order of
+// their neuron's name and, within a neuron, last index first).
+struct FeedbackSynapseChange {
+    FeedbackSynapseRef synapse;
+    std::string to;
+    FeedbackSynapseSpec spec;
+};
+// False with a message, the Document untouched, when a synapse or a neuron `to` does not
+// exist.
+bool changeFeedbackSynapses(io::Document& doc, const std::vector<FeedbackSynapseChange>& changes,
+                            std::string* error);
+// Removes them all (a synapse listed twice is removed once). False with a message, the
+// Document untouched, when any does not exist.
+bool removeFeedbackSynapses(io::Document& doc, const std::vector<FeedbackSynapseRef>& synapses,
+                            std::string* error);
 
 // --- Perturbations: <Environment><Perturbations><Perturbation Name Type Parent> ---
 // Each holds ApplicationDirection, ApplicationPoint and EqWrench (Force, Moment) or a
@@ -203,6 +267,9 @@ std::vector<std::string> referencesTo(const io::Document& doc, const tinyxml2::X
 // Removes an element; refused (false, the message lists what refers to it) while anything
 // does. A muscle's motor neuron goes with it (withNeuron) when no other muscle uses it.
 bool removeElement(io::Document& doc, tinyxml2::XMLElement* e, std::string* error,
+                   bool withNeuron = true);
+// The same, of the element at `path` (a message when it is no longer there).
+bool removeElement(io::Document& doc, const io::ElementPath& path, std::string* error,
                    bool withNeuron = true);
 
 }  // namespace sinew::model
