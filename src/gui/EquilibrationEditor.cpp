@@ -13,6 +13,7 @@
 #include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "session/ModelSession.h"
 #include "ModelTreeModel.h"
@@ -316,18 +317,13 @@ bool EquilibrationEditor::setFeedback(int row, FeedbackColumn column, const QStr
             return false;
         }
     }
-    // What each row becomes, then the edit: moves (a new neuron) remove from the last index
-    // down, so that the indices of the rest still hold, then add.
-    struct Change {
-        std::string neuron, to;
-        int index;
-        model::FeedbackSynapseSpec spec;
-    };
-    std::vector<Change> changes;
+    // What each row becomes: the same neuron in place, another one a move.
+    std::vector<model::FeedbackSynapseChange> changes;
     for (int r : rows) {
         const model::Neuron& n = m->neurons[feedbackRows_[r].neuron];
         const model::FeedbackSynapse& f = n.feedback[feedbackRows_[r].index];
-        Change c{n.name, n.name, feedbackRows_[r].index, {f.path, f.gain, f.delay}};
+        model::FeedbackSynapseChange c{
+            {n.name, feedbackRows_[r].index}, n.name, {f.path, f.gain, f.delay}};
         switch (column) {
             case FeedbackNeuronColumn: c.to = value.toStdString(); break;
             case SourceColumn:
@@ -341,23 +337,9 @@ bool EquilibrationEditor::setFeedback(int row, FeedbackColumn column, const QStr
         }
         changes.push_back(std::move(c));
     }
-    std::sort(changes.begin(), changes.end(), [](const Change& a, const Change& b) {
-        return a.neuron != b.neuron ? a.neuron < b.neuron : a.index > b.index;
-    });
     std::string why;
     const bool ok = session_->applyEdit(label, [&](io::Document& doc) {
-        for (const Change& c : changes) {
-            if (io::equalsIgnoreCase(c.neuron, c.to)) {
-                if (!model::setFeedbackSynapse(doc, c.neuron, c.index, c.spec, &why)) return false;
-            } else if (!model::removeFeedbackSynapse(doc, c.neuron, c.index, &why)) {
-                return false;
-            }
-        }
-        for (const Change& c : changes)
-            if (!io::equalsIgnoreCase(c.neuron, c.to) &&
-                !model::addFeedbackSynapse(doc, c.to, c.spec, &why))
-                return false;
-        return true;
+        return model::changeFeedbackSynapses(doc, changes, &why);
     });
     if (!ok && !why.empty()) session_->refuseEdit(label, QString::fromStdString(why));
     refresh();  // a refused edit shows the Document's values again
@@ -412,25 +394,22 @@ bool EquilibrationEditor::removeFeedback(QList<int> rows) {
     if (rows.isEmpty())
         for (const QTableWidgetItem* i : feedback_->selectedItems()) rows << i->row();
     if (rows.isEmpty() && feedback_->currentRow() >= 0) rows << feedback_->currentRow();
-    std::vector<std::pair<std::string, int>> doomed;  // by neuron, last index first
+    std::set<std::pair<std::string, int>> unique;  // a row selected in several columns
+    std::vector<model::FeedbackSynapseRef> doomed;
     for (int r : rows)
-        if (r >= 0 && r < static_cast<int>(feedbackRows_.size()))
-            doomed.emplace_back(m->neurons[feedbackRows_[r].neuron].name, feedbackRows_[r].index);
-    std::sort(doomed.begin(), doomed.end(), [](const auto& a, const auto& b) {
-        return a.first != b.first ? a.first < b.first : a.second > b.second;
-    });
-    doomed.erase(std::unique(doomed.begin(), doomed.end()), doomed.end());
+        if (r >= 0 && r < static_cast<int>(feedbackRows_.size())) {
+            const std::string& neuron = m->neurons[feedbackRows_[r].neuron].name;
+            if (unique.emplace(neuron, feedbackRows_[r].index).second)
+                doomed.push_back({neuron, feedbackRows_[r].index});
+        }
     if (doomed.empty()) return false;
     const QString label =
         doomed.size() == 1
-            ? tr("Remove feedback synapse of %1").arg(QString::fromStdString(doomed[0].first))
+            ? tr("Remove feedback synapse of %1").arg(QString::fromStdString(doomed[0].neuron))
             : tr("Remove %1 feedback synapses").arg(doomed.size());
     std::string why;
-    const bool ok = session_->applyEdit(label, [&](io::Document& doc) {
-        for (const auto& [neuron, index] : doomed)
-            if (!model::removeFeedbackSynapse(doc, neuron, index, &why)) return false;
-        return true;
-    });
+    const bool ok = session_->applyEdit(
+        label, [&](io::Document& doc) { return model::removeFeedbackSynapses(doc, doomed, &why); });
     if (!ok && !why.empty()) session_->refuseEdit(label, QString::fromStdString(why));
     refresh();
     return ok;
@@ -440,8 +419,7 @@ void EquilibrationEditor::typeChosen(int index) {
     if (index < 0 || index >= 3) return;
     const std::string type = model::toString(static_cast<model::EquilibrationType>(index));
     session_->applyEdit(tr("Set EquilibrationType"), [type](io::Document& doc) {
-        model::setEquilibrationType(doc, type);
-        return true;
+        return model::setEquilibrationType(doc, type);
     });
     refresh();
 }
@@ -478,35 +456,23 @@ bool EquilibrationEditor::setValue(int row, Column column, double value) {
             rowSelected = rowSelected || i->row() == row;
         }
     if (!rowSelected) rows = {row};
-    std::vector<std::string> names;
-    std::vector<std::pair<double, double>> bounds;
-    for (int r : rows) {
-        names.push_back(m->neurons[r].name);
-        bounds.emplace_back(m->neurons[r].eqLower, m->neurons[r].eqUpper);
-    }
+    std::vector<model::NeuronEqTarget> neurons;
+    for (int r : rows)
+        neurons.push_back({m->neurons[r].name, m->neurons[r].eqLower, m->neurons[r].eqUpper});
+    const model::NeuronEqSetting setting =
+        column == CCostColumn   ? model::NeuronEqSetting::CCost
+        : column == LowerColumn ? model::NeuronEqSetting::LowerBound
+        : column == UpperColumn ? model::NeuronEqSetting::UpperBound
+                                : model::NeuronEqSetting::QCost;
     const QString tag = QString::fromLatin1(columnTag(column));
-    const QString label = names.size() == 1
-                              ? tr("Set %1 of %2").arg(tag, QString::fromStdString(names[0]))
-                              : tr("Set %1 of %2 neurons").arg(tag).arg(names.size());
+    const QString label =
+        neurons.size() == 1 ? tr("Set %1 of %2").arg(tag, QString::fromStdString(neurons[0].neuron))
+                            : tr("Set %1 of %2 neurons").arg(tag).arg(neurons.size());
     QString error;
     const bool ok = session_->applyEdit(
         label,
         [&](io::Document& doc) {
-            bool all = true;
-            for (std::size_t k = 0; k < names.size(); ++k) {
-                switch (column) {
-                    case CCostColumn: all = model::setNeuronEqCCost(doc, names[k], value) && all; break;
-                    case LowerColumn:
-                        all = model::setNeuronEqBounds(doc, names[k], value, bounds[k].second) && all;
-                        break;
-                    case UpperColumn:
-                        all = model::setNeuronEqBounds(doc, names[k], bounds[k].first, value) && all;
-                        break;
-                    case QCostColumn: all = model::setNeuronEqQCost(doc, names[k], value) && all; break;
-                    default: break;
-                }
-            }
-            return all;
+            return model::setNeuronsEquilibration(doc, neurons, setting, value);
         },
         &error);
     refresh();

@@ -326,18 +326,13 @@ void JointEditor::focusFirstDof() {
 void JointEditor::zeroAll() {
     const model::Model* m = session_->model();
     if (!m) return;
-    std::vector<std::string> names;
+    std::vector<model::DofValue> zero;
     for (const auto& ref : m->dofOrder())
-        if (!m->dof(ref).locked) names.push_back(m->dof(ref).name);
+        if (!m->dof(ref).locked) zero.push_back({m->dof(ref).name, 0, 0});
     const QString key = QStringLiteral("zero:%1").arg(++edit_);
     const bool ok = session_->applyEdit(
         tr("Zero All Joint Angles"),
-        [names](io::Document& doc) {
-            bool all = true;
-            for (const auto& n : names) all = model::setDofState(doc, n, 0, 0) && all;
-            return all;
-        },
-        nullptr, key);
+        [zero](io::Document& doc) { return model::setDofStates(doc, zero); }, nullptr, key);
     refresh();
     if (ok) emit postureEdited(key);
 }
@@ -377,13 +372,7 @@ bool JointEditor::recallPosture(const QString& name) {
     const QString key = QStringLiteral("recall:%1").arg(++edit_);
     const bool ok = session_->applyEdit(
         tr("Recall Posture %1").arg(name.trimmed()),
-        [values](io::Document& doc) {
-            bool all = true;
-            for (const auto& v : values)
-                all = model::setDofState(doc, v.dof, v.position, v.velocity) && all;
-            return all;
-        },
-        nullptr, key);
+        [values](io::Document& doc) { return model::setDofStates(doc, values); }, nullptr, key);
     refresh();
     if (ok) emit postureEdited(key);
     return ok;

@@ -644,9 +644,8 @@ void MainWindow::durationEdited() {
     const model::Model* m = session_->model();
     const double v = duration_->value();
     if (!m || std::abs(v - m->parameters.simulationDuration) < 1e-12) return;
-    session_->applyEdit(tr("Set SimulationDuration"), [v](io::Document& doc) {
-        return model::setParameter(doc, "SimulationDuration", model::formatNumber(v));
-    });
+    session_->applyEdit(tr("Set SimulationDuration"),
+                        [v](io::Document& doc) { return model::setSimulationDuration(doc, v); });
     updateTime();
 }
 
@@ -654,9 +653,8 @@ void MainWindow::integratorEdited() {
     const model::Model* m = session_->model();
     const std::string name = integrator_->currentText().toStdString();
     if (!m || name == m->parameters.integrator) return;
-    session_->applyEdit(tr("Set Integrator"), [name](io::Document& doc) {
-        return model::setParameter(doc, "Integrator", name);
-    });
+    session_->applyEdit(tr("Set Integrator"),
+                        [name](io::Document& doc) { return model::setIntegrator(doc, name); });
     updateTime();
 }
 
@@ -979,8 +977,7 @@ bool MainWindow::storeEquilibrium(const QString& label, const std::vector<model:
     return session_->applyEdit(
         label,
         [&](io::Document& doc) {
-            for (const auto& s : state) model::setDofState(doc, s.dof, s.position, s.velocity);
-            return analysis::writeEquilibrium(result, doc);
+            return model::setDofStates(doc, state) && analysis::writeEquilibrium(result, doc);
         },
         error);
 }

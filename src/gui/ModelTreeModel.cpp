@@ -8,6 +8,7 @@
 #include "ElementValue.h"
 #include "session/ModelSession.h"
 #include "sinew/io/Document.h"
+#include "sinew/io/ElementPath.h"
 #include "sinew/model/DocumentEdits.h"
 #include "sinew/model/FeedbackPath.h"
 
@@ -35,7 +36,10 @@ QString shortFormOf(const model::Model* m, const std::string& path) {
 }  // namespace
 
 struct ModelTreeModel::Node {
-    tinyxml2::XMLElement* element = nullptr;
+    // Read for display only: the session keeps the live Document's elements in place
+    // (DocumentSync) and says when elements are removed (structureChanged). Edits name the
+    // element by its io::ElementPath instead, resolved inside the edit.
+    const tinyxml2::XMLElement* element = nullptr;
     Node* parent = nullptr;
     int row = 0;
     std::vector<std::unique_ptr<Node>> children;
@@ -79,24 +83,23 @@ void ModelTreeModel::rebuild() {
     root_ = std::make_unique<Node>();
     const io::Document* doc = session_->document();
     if (!doc || !doc->root()) return;
-    std::function<void(Node*, tinyxml2::XMLElement*)> add = [&](Node* parent,
-                                                                 tinyxml2::XMLElement* e) {
-        auto n = std::make_unique<Node>();
-        n->element = e;
-        n->parent = parent;
-        n->row = static_cast<int>(parent->children.size());
-        n->value = elementValue(e, session_->model());
-        n->attributes = attributesText(e);
-        n->label = elementLabel(e);
-        n->named = io::attribute(e, "Name") != nullptr;
-        n->feedback = isFeedbackSynapse(e);
-        n->shape = isPerturbationShape(e);
-        Node* raw = n.get();
-        parent->children.push_back(std::move(n));
-        for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) add(raw, c);
-    };
-    // The tree only ever shows the live Document, whose elements the session keeps in place.
-    add(root_.get(), const_cast<tinyxml2::XMLElement*>(doc->root()));
+    std::function<void(Node*, const tinyxml2::XMLElement*)> add =
+        [&](Node* parent, const tinyxml2::XMLElement* e) {
+            auto n = std::make_unique<Node>();
+            n->element = e;
+            n->parent = parent;
+            n->row = static_cast<int>(parent->children.size());
+            n->value = elementValue(e, session_->model());
+            n->attributes = attributesText(e);
+            n->label = elementLabel(e);
+            n->named = io::attribute(e, "Name") != nullptr;
+            n->feedback = isFeedbackSynapse(e);
+            n->shape = isPerturbationShape(e);
+            Node* raw = n.get();
+            parent->children.push_back(std::move(n));
+            for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) add(raw, c);
+        };
+    add(root_.get(), doc->root());
 }
 
 bool ModelTreeModel::matchesDocument() const {
@@ -292,7 +295,7 @@ bool ModelTreeModel::setData(const QModelIndex& index, const QVariant& value, in
 
 bool ModelTreeModel::commit(const QModelIndex& index, const QString& text) {
     Node* n = node(index);
-    tinyxml2::XMLElement* e = n->element;
+    const tinyxml2::XMLElement* e = n->element;
     if (text.simplified() == simplifiedText(e)) return true;  // keeps multi-line layouts
     // "Set EquilibrationType", "Set Mass of link1": the tag and the nearest named owner.
     QString label = tr("Set %1").arg(QString::fromUtf8(e->Name()));
@@ -307,15 +310,17 @@ bool ModelTreeModel::commit(const QModelIndex& index, const QString& text) {
         }
     }
     const std::string newText = text.trimmed().toStdString();
-    // A refused edit is reported by the session (ModelSession::editRefused).
-    return session_->applyEdit(label, [e, newText](io::Document&) {
-        io::setText(e, newText);
-        return true;
-    });
+    const io::ElementPath path = io::ElementPath::of(e);
+    // A value that does not compile is refused by the session (ModelSession::editRefused).
+    std::string why;
+    const bool ok = session_->applyEdit(
+        label, [&](io::Document& doc) { return model::setElementText(doc, path, newText, &why); });
+    if (!ok && !why.empty()) session_->refuseEdit(label, QString::fromStdString(why));
+    return ok;
 }
 
 bool ModelTreeModel::rename(const QModelIndex& index, const QString& name) {
-    tinyxml2::XMLElement* e = node(index)->element;
+    const tinyxml2::XMLElement* e = node(index)->element;
     const std::string newName = name.trimmed().toStdString();
     const std::string old = io::nameOf(e);
     if (newName == old) return true;
@@ -323,15 +328,15 @@ bool ModelTreeModel::rename(const QModelIndex& index, const QString& name) {
                               .arg(QString::fromUtf8(e->Name()), QString::fromStdString(old),
                                    QString::fromStdString(newName));
     std::string why;
-    const bool ok = session_->applyEdit(label, [e, newName, &why](io::Document& doc) {
-        return model::renameElement(doc, e, newName, &why);
-    });
+    const io::ElementPath path = io::ElementPath::of(e);
+    const bool ok = session_->applyEdit(
+        label, [&](io::Document& doc) { return model::renameElement(doc, path, newName, &why); });
     if (!ok && !why.empty()) session_->refuseEdit(label, QString::fromStdString(why));
     return ok;
 }
 
 bool ModelTreeModel::setSource(const QModelIndex& index, const QString& path) {
-    tinyxml2::XMLElement* e = node(index)->element;
+    const tinyxml2::XMLElement* e = node(index)->element;
     const std::string newPath = path.trimmed().toStdString();
     const std::string old = io::nameOf(e);
     // The same source in another spelling is no change (a tree path stays as written).
@@ -343,15 +348,18 @@ bool ModelTreeModel::setSource(const QModelIndex& index, const QString& path) {
                               .arg(QString::fromStdString(neuron ? io::nameOf(neuron) : ""),
                                    QString::fromStdString(newPath));
     // An unknown PATH does not compile: the session refuses it with the closest names.
-    return session_->applyEdit(label, [e, newPath](io::Document&) {
-        io::setAttribute(e, "Name", newPath.c_str());
-        return true;
+    std::string why;
+    const io::ElementPath synapse = io::ElementPath::of(e);
+    const bool ok = session_->applyEdit(label, [&](io::Document& doc) {
+        return model::setFeedbackSource(doc, synapse, newPath, &why);
     });
+    if (!ok && !why.empty()) session_->refuseEdit(label, QString::fromStdString(why));
+    return ok;
 }
 
 bool ModelTreeModel::commitAttributes(const QModelIndex& index, const QString& text) {
     Node* n = node(index);
-    tinyxml2::XMLElement* e = n->element;
+    const tinyxml2::XMLElement* e = n->element;
     if (text.simplified() == n->attributes.simplified()) return true;
     const std::string owner = io::nameOf(e);
     const QString label = owner.empty() ? tr("Set attributes of %1").arg(QString::fromUtf8(e->Name()))
@@ -359,8 +367,9 @@ bool ModelTreeModel::commitAttributes(const QModelIndex& index, const QString& t
                                               .arg(QString::fromUtf8(e->Name()), QString::fromStdString(owner));
     std::string why;
     const std::string newText = text.toStdString();
-    const bool ok = session_->applyEdit(label, [e, newText, &why](io::Document&) {
-        return model::setAttributesFromText(e, newText, &why);
+    const io::ElementPath path = io::ElementPath::of(e);
+    const bool ok = session_->applyEdit(label, [&](io::Document& doc) {
+        return model::setAttributesFromText(doc, path, newText, &why);
     });
     if (!ok && !why.empty()) session_->refuseEdit(label, QString::fromStdString(why));
     return ok;
@@ -384,7 +393,7 @@ QStringList ModelTreeModel::shapeChoices(const tinyxml2::XMLElement* shape) cons
 }
 
 bool ModelTreeModel::setShapeType(const QModelIndex& index, const QString& type) {
-    tinyxml2::XMLElement* e = node(index)->element;
+    const tinyxml2::XMLElement* e = node(index)->element;
     if (type.trimmed() == shapeType(e)) return true;
     const auto* p = e->Parent()->ToElement();
     const std::string perturbation = io::nameOf(p);
