@@ -29,6 +29,11 @@ function(sinew_gui_test suite)
   endforeach()
 endfunction()
 
+# The non-widget core (src/gui/session) on its own: no window, no widget.
+sinew_gui_test(SessionTest
+  openAFileThenAnotherThatFails editUndoRedo refusedEditLeavesTheDocumentAsItWas
+  structuralEditAndItsUndo aPathToARemovedElementIsRefusedCleanly sliderDragMergesIntoOneUndoStep
+  resetAndBorrowedSimulation)
 sinew_gui_test(ModelTreeTest
   opensTenMuscleModel editEquilibrationTypeThenUndo renameCarriesReferencesAndUndoes
   doubleClickExpandsInsteadOfRenaming attributesEditReparentsAndRefusesACycle invalidValueIsRefused booleanIsCheckBox

@@ -92,6 +92,8 @@ public:
     double time() const { return snapshot_.time; }
 
 signals:
+    // The order in which these fire, call by call, is in docs/architecture.md ("ModelSession's
+    // signals and their order"); tests/gui/SessionTest.cpp checks it.
     // A file was opened or closed: everything is new.
     void modelReplaced();
     // An edit, undo or redo changed the Document (and so the Model and the Simulation).
