@@ -19,6 +19,7 @@
 #include "ShapeRowsDialog.h"
 #include "ViewportWidget.h"
 #include "sinew/io/Document.h"
+#include "sinew/io/ElementPath.h"
 #include "sinew/model/FeedbackPath.h"
 
 namespace sinew::gui {
@@ -254,8 +255,7 @@ bool ModelBuilder::addMuscle(const model::MuscleSpec& muscle) {
 
 bool ModelBuilder::remove(const tinyxml2::XMLElement* element) {
     if (!deletable(element)) return false;
-    auto* e =
-        const_cast<tinyxml2::XMLElement*>(element);  // of the live Document, as the tree's edits
+    const tinyxml2::XMLElement* e = element;
     QString label =
         tr("Delete %1 %2").arg(QString::fromUtf8(e->Name()), QString::fromStdString(io::nameOf(e)));
     if (is(e, "Perturbation")) {
@@ -280,8 +280,10 @@ bool ModelBuilder::remove(const tinyxml2::XMLElement* element) {
                     .arg(k)
                     .arg(QString::fromStdString(io::nameOf(enclosing(e, "Muscle"))));
     }
-    return apply(label.trimmed(), [e](io::Document& doc, std::string* why) {
-        return model::removeElement(doc, e, why);
+    // By its path, resolved inside the edit: no write through the pointer the view gave.
+    const io::ElementPath path = io::ElementPath::of(e);
+    return apply(label.trimmed(), [path](io::Document& doc, std::string* why) {
+        return model::removeElement(doc, path, why);
     });
 }
 
