@@ -10,6 +10,7 @@
 #include "sinew/model/Compiler.h"
 #include "sinew/model/DocumentEdits.h"
 #include "SeedModelParts.h"
+#include "ShippedDocuments.h"
 
 using namespace sinew;
 using namespace sinew::model;
@@ -17,30 +18,19 @@ using tinyxml2::XMLElement;
 
 namespace {
 
-std::unique_ptr<io::Document> load(const std::string& file) {
-    auto doc = std::make_unique<io::Document>();
-    io::LoadError e;
-    EXPECT_TRUE(doc->loadFile(std::string(SINEW_MODELS) + "/" + file, &e)) << e.message;
-    return doc;
-}
-
-Model compiled(const io::Document& doc) {
-    CompileResult r = compile(doc);
-    EXPECT_TRUE(r.ok()) << (r.diagnostics.items().empty() ? ""
-                                                          : r.diagnostics.items().front().format());
-    return r.ok() ? *r.model : Model{};
-}
+using sinew::testing::compiled;
+using sinew::testing::loadShipped;
 
 }  // namespace
 
 TEST(DocumentEdits, TheTutorialsMusclesGiveTheShippedModel) {
-    auto doc = load("three_link_pendulum.nmcb");
+    auto doc = loadShipped("three_link_pendulum.nmcb");
     for (const MuscleSpec& m : sinew::testing::tutorialMuscles()) {
         std::string error;
         ASSERT_TRUE(addMuscle(*doc, m, &error)) << error;
     }
     const Model built = compiled(*doc);
-    const Model shipped = compiled(*load("three_link_pendulum_muscles.nmcb"));
+    const Model shipped = compiled(*loadShipped("three_link_pendulum_muscles.nmcb"));
     ASSERT_EQ(built.muscles.size(), 10u);
     ASSERT_EQ(built.neurons.size(), shipped.neurons.size());
     ASSERT_EQ(built.splines.size(), 3u);
@@ -91,7 +81,7 @@ TEST(DocumentEdits, TheTutorialsMusclesGiveTheShippedModel) {
 }
 
 TEST(DocumentEdits, BodiesAndDofs) {
-    auto doc = load("three_link_pendulum.nmcb");
+    auto doc = loadShipped("three_link_pendulum.nmcb");
     BodySpec b;
     b.name = "link4";
     b.parent = "link3";
@@ -145,7 +135,7 @@ TEST(DocumentEdits, BodiesAndDofs) {
 }
 
 TEST(DocumentEdits, PathPointsInOrder) {
-    auto doc = load("three_link_pendulum_muscles.nmcb");
+    auto doc = loadShipped("three_link_pendulum_muscles.nmcb");
     std::string error;
     ASSERT_TRUE(insertPathPoint(*doc, "MuscleLink12A", 1, {"link1", {-0.04, 0.24, 0}}, &error))
         << error;
@@ -173,7 +163,7 @@ TEST(DocumentEdits, PathPointsInOrder) {
 }
 
 TEST(DocumentEdits, DeletingWhatOthersReferToIsRefusedWithTheList) {
-    auto doc = load("three_link_pendulum_muscles.nmcb");
+    auto doc = loadShipped("three_link_pendulum_muscles.nmcb");
     auto named = [&](const char* section, const char* tag, const char* name) {
         for (auto* s : io::children(doc->root(), section))
             for (auto* e : io::children(s, tag))
@@ -217,8 +207,8 @@ TEST(DocumentEdits, DeletingWhatOthersReferToIsRefusedWithTheList) {
 
 TEST(DocumentEdits, TheSequelsFeedbackSynapsesGiveTheShippedFeedbackModel) {
     // The twelve synapses of user-guide part 2, added to the tutorial's muscle model.
-    auto doc = load("three_link_pendulum_muscles.nmcb");
-    const Model shipped = compiled(*load("three_link_pendulum_feedback.nmcb"));
+    auto doc = loadShipped("three_link_pendulum_muscles.nmcb");
+    const Model shipped = compiled(*loadShipped("three_link_pendulum_feedback.nmcb"));
     for (const Neuron& n : shipped.neurons)
         for (const FeedbackSynapse& f : n.feedback) {
             std::string error;
@@ -273,7 +263,7 @@ TEST(DocumentEdits, TheSequelsFeedbackSynapsesGiveTheShippedFeedbackModel) {
 // The push model's two perturbations, added by name to the feedback model it was made from,
 // compile to the shipped ones; then each edit of a shape, its rows and its vectors.
 TEST(DocumentEdits, PerturbationsAddedByNameGiveThePushModels) {
-    auto doc = load("three_link_pendulum_feedback.nmcb");
+    auto doc = loadShipped("three_link_pendulum_feedback.nmcb");
     PerturbationSpec push;
     push.name = "push";
     push.pointBody = "link3";
@@ -294,7 +284,7 @@ TEST(DocumentEdits, PerturbationsAddedByNameGiveThePushModels) {
     EXPECT_FALSE(addPerturbation(*doc, platform, &error));
 
     const Model built = compiled(*doc);
-    const Model shipped = compiled(*load("three_link_pendulum_push.nmcb"));
+    const Model shipped = compiled(*loadShipped("three_link_pendulum_push.nmcb"));
     ASSERT_EQ(built.perturbations.size(), 2u);
     for (std::size_t i = 0; i < 2; ++i) {
         const Perturbation &b = built.perturbations[i], &s = shipped.perturbations[i];

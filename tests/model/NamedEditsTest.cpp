@@ -10,26 +10,14 @@
 #include "sinew/io/ElementPath.h"
 #include "sinew/model/Compiler.h"
 #include "sinew/model/DocumentEdits.h"
+#include "ShippedDocuments.h"
 
 using namespace sinew;
 using namespace sinew::model;
+using namespace sinew::testing;  // loadShipped, compiled
 using tinyxml2::XMLElement;
 
 namespace {
-
-std::unique_ptr<io::Document> load(const std::string& file) {
-    auto doc = std::make_unique<io::Document>();
-    io::LoadError e;
-    EXPECT_TRUE(doc->loadFile(std::string(SINEW_MODELS) + "/" + file, &e)) << e.message;
-    return doc;
-}
-
-Model compiled(const io::Document& doc) {
-    CompileResult r = compile(doc);
-    EXPECT_TRUE(r.ok()) << (r.diagnostics.items().empty() ? ""
-                                                          : r.diagnostics.items().front().format());
-    return r.ok() ? *r.model : Model{};
-}
 
 const DegreeOfFreedom& dof(const Model& m, const std::string& name) {
     return m.dof(*m.findDof(name));
@@ -51,7 +39,7 @@ XMLElement* named(io::Document& d, const char* section, const char* tag, const c
 }  // namespace
 
 TEST(NamedEdits, SeveralDofStatesAreOneEditOrNone) {
-    auto doc = load("three_link_pendulum_muscles.nmcb");
+    auto doc = loadShipped("three_link_pendulum_muscles.nmcb");
     ASSERT_TRUE(setDofStates(*doc, {{"link1rz", 0.3, 0.1}, {"LINK2RZ", -0.2, 0}}));
     Model m = compiled(*doc);
     EXPECT_EQ(dof(m, "link1rz").position, 0.3);
@@ -68,7 +56,7 @@ TEST(NamedEdits, SeveralDofStatesAreOneEditOrNone) {
 }
 
 TEST(NamedEdits, ParametersOfTheToolbar) {
-    auto doc = load("three_link_pendulum_muscles.nmcb");
+    auto doc = loadShipped("three_link_pendulum_muscles.nmcb");
     ASSERT_TRUE(setSimulationDuration(*doc, 2.5));
     ASSERT_TRUE(setIntegrator(*doc, "CPodes"));
     const Model m = compiled(*doc);
@@ -79,7 +67,7 @@ TEST(NamedEdits, ParametersOfTheToolbar) {
 }
 
 TEST(NamedEdits, OneEquilibrationSettingOfSeveralNeurons) {
-    auto doc = load("three_link_pendulum_muscles.nmcb");
+    auto doc = loadShipped("three_link_pendulum_muscles.nmcb");
     const Model before = compiled(*doc);
     auto targets = [&](std::initializer_list<const char*> names) {
         std::vector<NeuronEqTarget> out;
@@ -113,7 +101,7 @@ TEST(NamedEdits, OneEquilibrationSettingOfSeveralNeurons) {
 }
 
 TEST(NamedEdits, FeedbackSynapsesChangedMovedAndRemovedByTheirIndex) {
-    auto doc = load("three_link_pendulum_feedback.nmcb");
+    auto doc = loadShipped("three_link_pendulum_feedback.nmcb");
     const Model before = compiled(*doc);
     ASSERT_EQ(neuron(before, "NeuronLink1A").feedback.size(), 2u);
     const std::size_t feedback3A = neuron(before, "NeuronLink3A").feedback.size();
@@ -157,7 +145,7 @@ TEST(NamedEdits, FeedbackSynapsesChangedMovedAndRemovedByTheirIndex) {
 }
 
 TEST(NamedEdits, AnElementsPathHoldsInACopyAndIsRefusedOnceItIsGone) {
-    auto doc = load("three_link_pendulum_muscles.nmcb");
+    auto doc = loadShipped("three_link_pendulum_muscles.nmcb");
     XMLElement* link1 = named(*doc, "Bodies", "RigidBody", "link1");
     const io::ElementPath mass = io::ElementPath::of(io::firstChild(link1, "Mass"));
     const io::ElementPath body = io::ElementPath::of(link1);
@@ -202,7 +190,7 @@ TEST(NamedEdits, AnElementsPathHoldsInACopyAndIsRefusedOnceItIsGone) {
 }
 
 TEST(NamedEdits, AFeedbackSynapsesSourceByItsPath) {
-    auto doc = load("three_link_pendulum_feedback.nmcb");
+    auto doc = loadShipped("three_link_pendulum_feedback.nmcb");
     XMLElement* n = named(*doc, "Neurons", "Neuron", "NeuronLink2B");
     const auto synapses = io::children(n, "Synapse");
     ASSERT_GE(synapses.size(), 3u);
