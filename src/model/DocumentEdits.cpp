@@ -334,24 +334,26 @@ bool setNeuronsEquilibration(io::Document& doc, const std::vector<NeuronEqTarget
                              NeuronEqSetting setting, double value) {
     for (const auto& n : neurons)
         if (!doc.root() || !findNeuron(doc, n.neuron)) return false;
+    bool all = true;  // (each exists: checked above)
     for (const auto& n : neurons) switch (setting) {
-            case NeuronEqSetting::CCost: setNeuronEqCCost(doc, n.neuron, value); break;
+            case NeuronEqSetting::CCost: all = setNeuronEqCCost(doc, n.neuron, value) && all; break;
             case NeuronEqSetting::LowerBound:
-                setNeuronEqBounds(doc, n.neuron, value, n.upper);
+                all = setNeuronEqBounds(doc, n.neuron, value, n.upper) && all;
                 break;
             case NeuronEqSetting::UpperBound:
-                setNeuronEqBounds(doc, n.neuron, n.lower, value);
+                all = setNeuronEqBounds(doc, n.neuron, n.lower, value) && all;
                 break;
-            case NeuronEqSetting::QCost: setNeuronEqQCost(doc, n.neuron, value); break;
+            case NeuronEqSetting::QCost: all = setNeuronEqQCost(doc, n.neuron, value) && all; break;
         }
-    return true;
+    return all;
 }
 
 bool setDofStates(io::Document& doc, const std::vector<DofValue>& values) {
     for (const auto& v : values)
         if (!doc.root() || !findDof(doc, v.dof)) return false;
-    for (const auto& v : values) setDofState(doc, v.dof, v.position, v.velocity);
-    return true;
+    bool all = true;  // (each exists: checked above)
+    for (const auto& v : values) all = setDofState(doc, v.dof, v.position, v.velocity) && all;
+    return all;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -859,10 +861,11 @@ bool changeFeedbackSynapses(io::Document& doc, const std::vector<FeedbackSynapse
         if (io::equalsIgnoreCase(c.synapse.neuron, c.to)) writeFeedbackSynapse(s, c.spec);
         else s->Parent()->DeleteChild(s);
     }
+    bool all = true;  // (each neuron exists: checked above)
     for (const auto& c : sorted)
         if (!io::equalsIgnoreCase(c.synapse.neuron, c.to))
-            addFeedbackSynapse(doc, c.to, c.spec, error);
-    return true;
+            all = addFeedbackSynapse(doc, c.to, c.spec, error) != nullptr && all;
+    return all;
 }
 
 bool removeFeedbackSynapses(io::Document& doc, const std::vector<FeedbackSynapseRef>& synapses,
