@@ -69,6 +69,13 @@ set(SINEW_WARNINGS -Wall -Wextra -Wpedantic)
 # (the run's UBSAN_OPTIONS make every report fatal); with clang also libFuzzer's coverage
 # instrumentation, so that tests/fuzz builds its fuzz targets against the same libraries.
 option(SINEW_SANITIZE "Build with -fsanitize=address,undefined (see tools/sanitize.sh)" OFF)
+# A test's time limit: the sanitizers make everything 3-5 times slower (a GUI test that
+# takes 60 s on a loaded machine takes over 240 s sanitized).
+if(SINEW_SANITIZE)
+  set(SINEW_TEST_TIMEOUT 1200)
+else()
+  set(SINEW_TEST_TIMEOUT 240)
+endif()
 if(SINEW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

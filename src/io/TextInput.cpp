@@ -168,7 +168,8 @@ bool readTextFile(const std::string& path, std::string& text, std::string* error
         if (const void* nul = std::memchr(buffer, 0, got)) {
             text.append(buffer, static_cast<const char*>(nul) - buffer + 1);
             TextProblem problem;
-            findTextProblem(text, problem);  // a UTF-16 mark explains the NUL bytes better
+            // There is one (the NUL); a UTF-16 mark, if any, explains it better.
+            (void)findTextProblem(text, problem);
             if (line) *line = problem.line;
             return fail(problem.message);
         }

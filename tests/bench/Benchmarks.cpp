@@ -30,6 +30,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <memory>
+#include <utility>
 
 #include "BenchModels.h"
 #include "LiveBenchmarks.h"
@@ -269,10 +270,11 @@ RenderSetup renderSetup(const BenchModel& m) {
     r.sim = postured(m);
     if (!analysis::equilibrate(*r.sim).solved()) r.error = "equilibration failed";
     std::string e;
-    render::setPreference(r.prefs, "MuscleColor", "1,0,0", &e);
-    render::setPreference(r.prefs, "SaturatedForceColor", "0,1,1", &e);
-    render::setPreference(r.prefs, "LowForceSaturation", "0", &e);
-    render::setPreference(r.prefs, "HighForceSaturation", "40", &e);
+    for (const auto& [name, value] : {std::pair{"MuscleColor", "1,0,0"},
+                                      {"SaturatedForceColor", "0,1,1"},
+                                      {"LowForceSaturation", "0"},
+                                      {"HighForceSaturation", "40"}})
+        if (!render::setPreference(r.prefs, name, value, &e)) r.error = e;
     r.renderer = std::make_unique<render::OffscreenRenderer>();
     if (!r.renderer->valid()) r.error = "no OSMesa context: " + r.renderer->error();
     return r;

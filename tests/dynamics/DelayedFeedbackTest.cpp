@@ -160,7 +160,7 @@ TEST(DelayedFeedback, NeuronOutputsAreRecordedAndThePastStartsConstant) {
     set.accuracy = 1e-10;
     const double once = Simulator(set).run(whole).samples.back().positions[0];
     set.duration = 0.15;
-    Simulator(set).run(halves);
+    ASSERT_EQ(Simulator(set).run(halves).status, RunStatus::Completed);
     const double twice = Simulator(set).run(halves).samples.back().positions[0];
     EXPECT_NEAR(once, twice, 1e-8);
 }

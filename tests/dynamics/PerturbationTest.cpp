@@ -96,7 +96,7 @@ void expectImpulseIsMomentum(const std::string& shape, double impulse, double du
                           shape + "</Perturbation>")));
     ASSERT_EQ(sim.perturbationCount(), 1);
     const Eigen::Vector3d before = linearMomentum(sim);
-    run(sim, duration, 0.01, 1e-12);
+    ASSERT_EQ(run(sim, duration, 0.01, 1e-12).status, RunStatus::Completed);
     const Eigen::Vector3d change = linearMomentum(sim) - before;
     const Eigen::Vector3d expected = impulse * Eigen::Vector3d(1, 2, 2) / 3.0;
     std::cout << "[measured] " << shape << ": momentum change " << change.transpose()

@@ -24,7 +24,7 @@ function(sinew_gui_test suite)
   foreach(fn ${ARGN})
     set(_home ${CMAKE_CURRENT_BINARY_DIR}/home/${suite}.${fn})
     add_test(NAME gui.${suite}.${fn} COMMAND ${suite} ${fn})
-    set_tests_properties(gui.${suite}.${fn} PROPERTIES TIMEOUT 240 ENVIRONMENT
+    set_tests_properties(gui.${suite}.${fn} PROPERTIES TIMEOUT ${SINEW_TEST_TIMEOUT} ENVIRONMENT
       "QT_QPA_PLATFORM=offscreen;SINEW_PREFERENCES=${_home}/preferences.json;XDG_CONFIG_HOME=${_home}/config")
   endforeach()
 endfunction()

@@ -139,10 +139,12 @@ private slots:
         const quint64 frames = view->frameCount();
         QElapsedTimer playing;
         playing.start();
+        // Frames keep coming while it plays (how many in a given time is the machine's:
+        // 18 in 300 ms offscreen, one under the sanitizers at a load of 6).
         QTest::qWait(300);
+        QTRY_VERIFY_WITH_TIMEOUT(view->frameCount() >= frames + 3, 20000);
         qInfo("%d frames drawn in %lld ms of animation", int(view->frameCount() - frames),
               playing.elapsed());
-        QVERIFY(view->frameCount() >= frames + 3);
         QVERIFY(dock->animationTime() > 0.25);
 
         // Paused at the sweep's extreme (s = 1): the offsets are the shape's position part,

@@ -25,8 +25,20 @@ namespace {
 
 constexpr double kBoxMass = 2;
 
+// The run must outlast the drag. Under the sanitizers everything takes 3-5 times longer
+// (the eight mouse moves and the checks after them took over 1.4 s), so the run is longer.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+constexpr bool kSanitized = __has_feature(address_sanitizer);
+#else
+constexpr bool kSanitized = false;
+#endif
+constexpr int kRunMs = kSanitized ? 6000 : 1500;
+constexpr std::size_t kSamples = kRunMs + 1;  // one a millisecond, both ends
+
 // A 2 kg box that slides freely in x and y (rotations locked), in zero gravity, sampled
-// every millisecond for 1.5 s. Its centre of mass 0.2 m above its origin makes it a 0.4 m
+// every millisecond for kRunMs. Its centre of mass 0.2 m above its origin makes it a 0.4 m
 // rod in the view.
 QString writeFreeBox(const QTemporaryDir& dir) {
     const QString path = dir.filePath(QStringLiteral("box.nmcb"));
@@ -36,7 +48,8 @@ QString writeFreeBox(const QTemporaryDir& dir) {
                axis + "</Axis><Locked>" + (locked ? "true" : "false") +
                "</Locked></DegreeOfFreedom>";
     };
-    out << "<NeuromechanicFile><Parameters><SimulationDuration>1.5</SimulationDuration>"
+    out << "<NeuromechanicFile><Parameters><SimulationDuration>" << kRunMs / 1000.0
+        << "</SimulationDuration>"
            "<OutputInterval>0.001</OutputInterval></Parameters>"
            "<Environment><Gravity>0 0 0</Gravity></Environment><Bodies>"
            "<RigidBody Name=\"box\"><Mass>2</Mass><CenterOfMass>0 0.2 0</CenterOfMass>"
@@ -105,7 +118,7 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(pushArrowPrimitives(v->scene()) == 0, 5000);
 
         const std::vector<dynamics::Sample> samples = c->samples();
-        QCOMPARE(samples.size(), std::size_t(1501));
+        QCOMPARE(samples.size(), kSamples);
         // Nonzero in one block, from after the press to about the release (the worker takes
         // the mouse at its next output interval; the view shows a sample or two behind it).
         int first = -1, last = -1;
@@ -209,7 +222,7 @@ private slots:
         w->action("RealTime")->setChecked(false);
         w->action("Run")->trigger();
         QTRY_COMPARE_WITH_TIMEOUT(c->state(), SimulationController::State::Finished, 60000);
-        QCOMPARE(c->samples().size(), std::size_t(1501));
+        QCOMPARE(c->samples().size(), kSamples);
         QCOMPARE(c->samples().back().positions[0], 0.0);
         QCOMPARE(c->samples().back().pushForce.norm(), 0.0);
         QCOMPARE(c->recording().column("mouse_push_value"), -1);  // no push, no columns

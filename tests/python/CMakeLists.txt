@@ -25,6 +25,6 @@ foreach(_test ${_tests})
   add_test(NAME python.${_name}
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${_test}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(python.${_name} PROPERTIES TIMEOUT 240 ENVIRONMENT
+  set_tests_properties(python.${_name} PROPERTIES TIMEOUT ${SINEW_TEST_TIMEOUT} ENVIRONMENT
     "PYTHONPATH=${SINEW_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;SINEW_CLI=$<TARGET_FILE:sinew>;SINEW_MODELS=${SINEW_MODELS};SINEW_SOURCE=${PROJECT_SOURCE_DIR};SINEW_PREFERENCES=${CMAKE_CURRENT_BINARY_DIR}/no-preferences.json;MPLBACKEND=Agg;SINEW_TEST_WORK=${CMAKE_CURRENT_BINARY_DIR}")
 endforeach()

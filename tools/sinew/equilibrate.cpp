@@ -98,8 +98,9 @@ int run(const EquilibrateOptions& o) {
     if (!o.out.empty()) {
         if (!result.solved()) {
             saveError = "not saved: the equilibration did not succeed";
+        } else if (!analysis::writeEquilibrium(result, *loaded->document)) {
+            saveError = "not saved: the equilibrium's synapses could not be written into the file";
         } else {
-            analysis::writeEquilibrium(result, *loaded->document);
             if (type) model::setEquilibrationType(*loaded->document, model::toString(*type));
             if (loaded->document->saveFile(o.out, &saveError)) saved = o.out, saveError.clear();
         }

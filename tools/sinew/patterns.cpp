@@ -195,7 +195,11 @@ int run(const PatternsCommandOptions& o) {
             std::cerr << "error: " << saveAs << ": not saved: no pattern was analysed\n";
             return 1;
         }
-        analysis::writeEquilibrium(study.best, *loaded->document);
+        if (!analysis::writeEquilibrium(study.best, *loaded->document)) {
+            std::cerr << "error: " << saveAs
+                      << ": not saved: the pattern's synapses could not be written into the file\n";
+            return 1;
+        }
         if (!loaded->document->saveFile(saveAs, &error)) {
             std::cerr << "error: " << saveAs << ": " << error << "\n";
             return 1;

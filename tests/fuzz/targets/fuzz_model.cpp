@@ -59,6 +59,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     settings.duration = 0.02;
     settings.outputInterval = 0.01;
     settings.maxStepsPerInterval = 2000;
-    dynamics::Simulator(settings).run(*sim);
+    (void)dynamics::Simulator(settings).run(
+        *sim);  // a crash or a hang is the finding, not the result
     return 0;
 }
