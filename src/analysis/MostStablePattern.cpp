@@ -123,7 +123,8 @@ public:
     }
     double measure(const Eigen::VectorXd& z) {
         sim_.resetToInitialState();
-        applyMuscleForces(sim_, problem_, posed_, pattern(z), false);
+        // Only the synapses it sets in sim_ matter here, not the result's table.
+        (void)applyMuscleForces(sim_, problem_, posed_, pattern(z), false);
         return smoothSpectralAbscissa(analyzeStability(sim_, stability_));
     }
 

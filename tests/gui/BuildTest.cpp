@@ -29,7 +29,7 @@
 
 using namespace sinew;
 using namespace sinew::gui;
-using namespace sinew::gui::testing;
+using namespace sinew::testing;
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include "MainWindow.h"
 #include "ViewportWidget.h"
 
-namespace sinew::gui::testing {
+namespace sinew::testing {
 
 QString isolateEnvironment() {
     static QTemporaryDir dir;
@@ -23,10 +23,10 @@ QString modelPath(const char* file) { return QStringLiteral(SINEW_MODELS "/") + 
 TestWindow openWindow(const QString& path) {
     TestWindow t;
     t.prompts = std::make_shared<StubPrompts>();
-    MainWindowOptions options;
+    gui::MainWindowOptions options;
     options.prompts = t.prompts;
     options.restoreWindowState = false;
-    t.window = std::make_unique<MainWindow>(options);
+    t.window = std::make_unique<gui::MainWindow>(options);
     t.window->resize(1400, 900);
     t.window->show();
     if (!QTest::qWaitForWindowExposed(t.window.get())) qWarning("window not exposed");
@@ -35,8 +35,8 @@ TestWindow openWindow(const QString& path) {
     return t;
 }
 
-bool waitSettled(ViewportWidget* viewport, int timeoutMs) {
+bool waitSettled(gui::ViewportWidget* viewport, int timeoutMs) {
     return QTest::qWaitFor([viewport] { return viewport->isSettled(); }, timeoutMs);
 }
 
-}  // namespace sinew::gui::testing
+}  // namespace sinew::testing

@@ -13,10 +13,11 @@ class MainWindow;
 class ViewportWidget;
 }
 
-namespace sinew::gui::testing {
+// The same namespace as tests/support's helpers: one test-support namespace.
+namespace sinew::testing {
 
 // Answers the main window's questions without a modal dialog and records them.
-class StubPrompts : public UserPrompts {
+class StubPrompts : public gui::UserPrompts {
 public:
     SaveChoice answer = SaveChoice::Discard;
     int saveQuestions = 0;
@@ -36,8 +37,8 @@ public:
         return equilibrateAnswer;
     }
     // Tools > Most Stable Equilibrium: these settings, or cancel when null.
-    std::optional<PatternStudySettings> patternStudy;
-    bool askPatternStudy(QWidget*, PatternStudySettings& settings) override {
+    std::optional<gui::PatternStudySettings> patternStudy;
+    bool askPatternStudy(QWidget*, gui::PatternStudySettings& settings) override {
         if (!patternStudy) return false;
         settings = *patternStudy;
         return true;
@@ -51,13 +52,13 @@ QString modelPath(const char* file = "three_link_pendulum_muscles.nmcb");
 
 struct TestWindow {
     std::shared_ptr<StubPrompts> prompts;
-    std::unique_ptr<MainWindow> window;
-    MainWindow* operator->() const { return window.get(); }
+    std::unique_ptr<gui::MainWindow> window;
+    gui::MainWindow* operator->() const { return window.get(); }
 };
 // A main window with stub prompts, shown, with the ten-muscle model open.
 TestWindow openWindow(const QString& path = modelPath());
 
 // Waits until the viewport shows a full-quality frame of its newest request.
-bool waitSettled(ViewportWidget* viewport, int timeoutMs = 60000);
+bool waitSettled(gui::ViewportWidget* viewport, int timeoutMs = 60000);
 
-}  // namespace sinew::gui::testing
+}  // namespace sinew::testing

@@ -19,7 +19,7 @@
 #include "ViewportWidget.h"
 
 using namespace sinew::gui;
-using namespace sinew::gui::testing;
+using namespace sinew::testing;
 
 namespace {
 

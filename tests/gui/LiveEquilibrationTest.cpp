@@ -28,7 +28,7 @@
 #include "sinew/render/RenderPreferences.h"
 
 using namespace sinew::gui;
-using namespace sinew::gui::testing;
+using namespace sinew::testing;
 
 namespace {
 

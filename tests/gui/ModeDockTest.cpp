@@ -25,7 +25,7 @@
 #include "sinew/io/Document.h"
 
 using namespace sinew::gui;
-using namespace sinew::gui::testing;
+using namespace sinew::testing;
 namespace analysis = sinew::analysis;
 
 namespace {

@@ -18,7 +18,7 @@
 #include "sinew/io/Document.h"
 
 using namespace sinew::gui;
-using namespace sinew::gui::testing;
+using namespace sinew::testing;
 
 namespace {
 

@@ -27,7 +27,7 @@
 #include "sinew/model/DocumentEdits.h"
 
 using namespace sinew::gui;
-using namespace sinew::gui::testing;
+using namespace sinew::testing;
 
 class PlotTest : public QObject {
     Q_OBJECT
