@@ -17,14 +17,14 @@
 #include "AtlasDock.h"
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "sinew/analysis/StabilityAtlas.h"
 #include "sinew/io/Document.h"
 #include "sinew/render/HeatMap.h"
 
 using namespace sinew;
 using namespace sinew::gui;
-using namespace sinew::gui::testing;
+using namespace sinew::testing;
 
 namespace {
 

@@ -24,11 +24,16 @@ function(sinew_gui_test suite)
   foreach(fn ${ARGN})
     set(_home ${CMAKE_CURRENT_BINARY_DIR}/home/${suite}.${fn})
     add_test(NAME gui.${suite}.${fn} COMMAND ${suite} ${fn})
-    set_tests_properties(gui.${suite}.${fn} PROPERTIES TIMEOUT 240 ENVIRONMENT
+    set_tests_properties(gui.${suite}.${fn} PROPERTIES TIMEOUT ${SINEW_TEST_TIMEOUT} ENVIRONMENT
       "QT_QPA_PLATFORM=offscreen;SINEW_PREFERENCES=${_home}/preferences.json;XDG_CONFIG_HOME=${_home}/config")
   endforeach()
 endfunction()
 
+# The non-widget core (src/gui/session) on its own: no window, no widget.
+sinew_gui_test(SessionTest
+  openAFileThenAnotherThatFails editUndoRedo refusedEditLeavesTheDocumentAsItWas
+  structuralEditAndItsUndo aPathToARemovedElementIsRefusedCleanly sliderDragMergesIntoOneUndoStep
+  resetAndBorrowedSimulation)
 sinew_gui_test(ModelTreeTest
   opensTenMuscleModel editEquilibrationTypeThenUndo renameCarriesReferencesAndUndoes
   doubleClickExpandsInsteadOfRenaming attributesEditReparentsAndRefusesACycle invalidValueIsRefused booleanIsCheckBox

@@ -19,14 +19,14 @@
 #include "JointEditor.h"
 #include "LogDock.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
-#include "SimulationController.h"
+#include "session/ModelSession.h"
+#include "session/SimulationController.h"
 #include "sinew/analysis/Stability.h"
 #include "sinew/dynamics/Simulation.h"
 #include "sinew/io/Document.h"
 
 using namespace sinew::gui;
-using namespace sinew::gui::testing;
+using namespace sinew::testing;
 
 namespace {
 

@@ -17,11 +17,11 @@
 
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
-#include "SimulationController.h"
+#include "session/SimulationController.h"
 #include "ViewportWidget.h"
 
 using namespace sinew::gui;
-using namespace sinew::gui::testing;
+using namespace sinew::testing;
 
 namespace {
 

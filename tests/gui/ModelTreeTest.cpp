@@ -18,17 +18,17 @@
 
 #include "GuiTestSupport.h"
 #include "InspectorDock.h"
-#include "SimulationController.h"
+#include "session/SimulationController.h"
 #include "LogDock.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "ModelTreeDock.h"
 #include "ModelTreeModel.h"
 #include "FrameRenderer.h"
 #include "ViewportWidget.h"
 
 using namespace sinew::gui;
-using namespace sinew::gui::testing;
+using namespace sinew::testing;
 
 namespace {
 

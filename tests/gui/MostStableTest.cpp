@@ -13,12 +13,12 @@
 #include "GuiTestSupport.h"
 #include "LogDock.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "sinew/analysis/ActivationPatterns.h"
 #include "sinew/io/Document.h"
 
 using namespace sinew::gui;
-using namespace sinew::gui::testing;
+using namespace sinew::testing;
 
 namespace {
 

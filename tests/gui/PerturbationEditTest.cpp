@@ -25,18 +25,18 @@
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
 #include "ModelBuilder.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "ModelTreeDock.h"
 #include "ModelTreeModel.h"
 #include "PlotDock.h"
 #include "ShapeRowsDialog.h"
-#include "SimulationController.h"
+#include "session/SimulationController.h"
 #include "sinew/dynamics/Recording.h"
 #include "sinew/model/Perturbation.h"
 
 using namespace sinew;
 using namespace sinew::gui;
-using namespace sinew::gui::testing;
+using namespace sinew::testing;
 
 namespace {
 

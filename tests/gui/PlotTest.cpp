@@ -21,13 +21,13 @@
 
 #include "GuiTestSupport.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
+#include "session/ModelSession.h"
 #include "PlotDock.h"
-#include "SimulationController.h"
+#include "session/SimulationController.h"
 #include "sinew/model/DocumentEdits.h"
 
 using namespace sinew::gui;
-using namespace sinew::gui::testing;
+using namespace sinew::testing;
 
 class PlotTest : public QObject {
     Q_OBJECT

@@ -14,12 +14,12 @@
 #include "JointEditor.h"
 #include "LogDock.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
-#include "SimulationController.h"
+#include "session/ModelSession.h"
+#include "session/SimulationController.h"
 #include "ViewportWidget.h"
 
 using namespace sinew::gui;
-using namespace sinew::gui::testing;
+using namespace sinew::testing;
 
 namespace {
 constexpr double kDegree = 3.14159265358979323846 / 180;

@@ -16,13 +16,13 @@
 #include "GuiTestSupport.h"
 #include "LogDock.h"
 #include "MainWindow.h"
-#include "ModelSession.h"
-#include "SimulationController.h"
+#include "session/ModelSession.h"
+#include "session/SimulationController.h"
 #include "sinew/dynamics/Recording.h"
 
 using namespace sinew;
 using namespace sinew::gui;
-using namespace sinew::gui::testing;
+using namespace sinew::testing;
 
 namespace {
 
