@@ -4,9 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
-#include <mutex>
-#include <thread>
 
+#include "SimulationPool.h"
 #include "sinew/analysis/MostStablePattern.h"
 #include "sinew/dynamics/MakeSimulation.h"
 #include "sinew/dynamics/Simulation.h"
@@ -106,41 +105,20 @@ PatternStudy studyActivationPatterns(const model::Model& model,
     const std::size_t total = static_cast<std::size_t>(samples.x.cols());
     study.patterns.resize(total);
 
-    int threads = options.threads > 0 ? options.threads
-                                      : static_cast<int>(std::thread::hardware_concurrency());
-    threads = std::clamp(threads, 1, static_cast<int>(std::min<std::size_t>(total, 256)));
-    std::vector<std::unique_ptr<dynamics::Simulation>> sims;
-    sims.push_back(std::move(first));
-    for (int t = 1; t < threads; ++t) {
-        model::Diagnostics ignored;  // the same model built once already
-        auto sim = dynamics::makeSimulation(model, ignored);
-        if (!sim) break;
-        sim->setPerturbationShapesActive(false);
-        sims.push_back(std::move(sim));
-    }
-    study.threads = static_cast<int>(sims.size());
-
-    std::atomic<std::size_t> next{0};
-    std::mutex progressMutex;
+    SimulationPool pool(model, std::move(first), options.threads, total,
+                        [](dynamics::Simulation& sim) { sim.setPerturbationShapesActive(false); });
+    study.threads = pool.threads();
     std::size_t done = 0;
-    auto work = [&](dynamics::Simulation& sim) {
-        for (;;) {
-            if (options.stop && options.stop->load()) return;
-            const std::size_t i = next.fetch_add(1);
-            if (i >= total) return;
+    pool.run(
+        total, options.stop,
+        [&](dynamics::Simulation& sim, std::size_t i) {
             study.patterns[i] =
                 evaluatePattern(sim, problem, posed, samples.x.col(static_cast<Eigen::Index>(i)),
                                 options.stability);
-            const std::lock_guard<std::mutex> lock(progressMutex);
-            ++done;
-            if (options.progress) options.progress(done, total);
-        }
-    };
-    {
-        std::vector<std::jthread> pool;
-        for (std::size_t t = 1; t < sims.size(); ++t) pool.emplace_back(work, std::ref(*sims[t]));
-        work(*sims[0]);
-    }
+        },
+        [&](std::size_t) {
+            if (options.progress) options.progress(++done, total);
+        });
     for (std::size_t i = 0; i < total; ++i) {
         const PatternResult& p = study.patterns[i];
         if (!p.computed) continue;
@@ -153,12 +131,12 @@ PatternStudy studyActivationPatterns(const model::Model& model,
     study.stopped = study.computed < total;
     if (study.mostStable >= total) return finish();
     if (options.refine && !study.stopped)
-        study.refinement = refineMostStable(*sims[0], problem, posed,
+        study.refinement = refineMostStable(pool.first(), problem, posed,
                                             study.patterns[study.mostStable], options.stability);
     const PatternResult& best =
         study.refinement.improved ? study.refinement.after : study.patterns[study.mostStable];
-    sims[0]->resetToInitialState();
-    study.best = applyMuscleForces(*sims[0], problem, posed, best.forces);
+    pool.first().resetToInitialState();
+    study.best = applyMuscleForces(pool.first(), problem, posed, best.forces);
     return finish();
 }
 

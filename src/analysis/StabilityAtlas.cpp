@@ -5,9 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <mutex>
-#include <thread>
 
+#include "SimulationPool.h"
 #include "sinew/dynamics/MakeSimulation.h"
 #include "sinew/dynamics/Simulation.h"
 #include "sinew/model/ClosestName.h"
@@ -156,40 +155,19 @@ StabilityAtlas computeStabilityAtlas(const model::Model& model, const std::vecto
         dofs.push_back(d);
     }
 
-    int threads = options.threads > 0 ? options.threads
-                                      : static_cast<int>(std::thread::hardware_concurrency());
-    threads = std::clamp(threads, 1, static_cast<int>(std::min<std::size_t>(total, 256)));
-    atlas.threads = threads;
     atlas.points.resize(total);
-
-    std::atomic<std::size_t> next{0};
-    std::mutex progressMutex;
+    SimulationPool pool(model, std::move(first), options.threads, total);
+    atlas.threads = pool.threads();
     std::size_t done = 0;
-    auto work = [&](dynamics::Simulation& sim) {
-        for (;;) {
-            if (options.stop && options.stop->load()) return;
-            const std::size_t i = next.fetch_add(1);
-            if (i >= total) return;
+    pool.run(
+        total, options.stop,
+        [&](dynamics::Simulation& sim, std::size_t i) {
             atlas.points[i] = computePoint(sim, dofs, postureOf(axes, i), options);
-            const std::lock_guard<std::mutex> lock(progressMutex);
-            ++done;
+        },
+        [&](std::size_t i) {
             if (options.pointDone) options.pointDone(i, atlas.points[i]);
-            if (options.progress) options.progress(done, total);
-        }
-    };
-    std::vector<std::unique_ptr<dynamics::Simulation>> sims;
-    sims.push_back(std::move(first));
-    for (int t = 1; t < threads; ++t) {
-        model::Diagnostics ignored;  // the same model built once already
-        auto sim = dynamics::makeSimulation(model, ignored);
-        if (!sim) break;
-        sims.push_back(std::move(sim));
-    }
-    {
-        std::vector<std::jthread> pool;
-        for (std::size_t t = 1; t < sims.size(); ++t) pool.emplace_back(work, std::ref(*sims[t]));
-        work(*sims[0]);
-    }
+            if (options.progress) options.progress(++done, total);
+        });
     for (std::size_t i = 0; i < total; ++i) {
         if (atlas.points[i].computed) ++atlas.computed;
         else atlas.points[i].posture = postureOf(axes, i);
