@@ -8,6 +8,8 @@
 #include <functional>
 #include <sstream>
 
+#include "sinew/Assert.h"
+
 namespace sinew::model {
 
 using tinyxml2::XMLElement;
@@ -635,7 +637,7 @@ XMLElement* addMuscle(io::Document& doc, const MuscleSpec& spec, std::string* er
     if (!taken(doc, "Neuron", neuron)) {
         NeuronSpec n;
         n.name = neuron;
-        addNeuron(doc, n, nullptr);
+        SINEW_ASSERT(addNeuron(doc, n, nullptr), "a free neuron name can be added");
     }
     XMLElement* m = section(doc, "Muscles")->InsertNewChildElement("Muscle");
     m->SetAttribute("Name", spec.name.c_str());

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <utility>
 
+#include "sinew/Assert.h"
 #include "sinew/dynamics/MakeSimulation.h"
 #include "sinew/model/ClosestName.h"
 #include "sinew/model/Compiler.h"
@@ -172,13 +173,18 @@ void ModelObject::writeState(io::Document& doc) const {
     for (int d = 0; d < sim_->dofCount(); ++d) {
         const model::DegreeOfFreedom& was = loaded_.dof(order[d]);
         const double q = sim_->position(d), u = sim_->velocity(d);
-        if (q != was.position || u != was.velocity) model::setDofState(doc, was.name, q, u);
-        if (sim_->isLocked(d) != was.locked) model::setDofLocked(doc, was.name, sim_->isLocked(d));
+        // The names are the loaded document's own, so the edits find their elements.
+        if (q != was.position || u != was.velocity)
+            SINEW_ASSERT(model::setDofState(doc, was.name, q, u), "the DOF is in its document");
+        if (sim_->isLocked(d) != was.locked)
+            SINEW_ASSERT(model::setDofLocked(doc, was.name, sim_->isLocked(d)),
+                         "the DOF is in its document");
     }
     for (size_t n = 0; n < loaded_.neurons.size(); ++n) {
         const double s = sim_->neuronSynapse(static_cast<int>(n));
         if (s != loaded_.neurons[n].synapse)
-            model::setNeuronSynapse(doc, loaded_.neurons[n].name, s);
+            SINEW_ASSERT(model::setNeuronSynapse(doc, loaded_.neurons[n].name, s),
+                         "the neuron is in its document");
     }
 }
 

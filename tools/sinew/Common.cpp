@@ -7,6 +7,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "sinew/Assert.h"
 #include "sinew/dynamics/MakeSimulation.h"
 #include "sinew/model/DofSetting.h"
 #include "sinew/model/DocumentEdits.h"
@@ -43,7 +44,8 @@ std::optional<model::LoadedModel> loadForCommand(const std::string& path,
             return std::nullopt;
         }
         const auto& dof = loaded.compiled.model->dof(*ref);
-        model::setDofState(*loaded.document, dof.name, s.value, dof.velocity);
+        SINEW_ASSERT(model::setDofState(*loaded.document, dof.name, s.value, dof.velocity),
+                     "a compiled DOF is in its document");
     }
     auto recompiled = model::compile(*loaded.document);
     report(recompiled.diagnostics);

@@ -12,6 +12,7 @@
 
 #include "Command.h"
 
+#include "sinew/Assert.h"
 #include "sinew/io/Document.h"
 #include "Common.h"
 #include "sinew/analysis/EquilibrationReport.h"
@@ -83,7 +84,8 @@ int run(const EquilibrateOptions& o) {
             return 2;
         }
         m.neurons[n].eqCCost = v;
-        model::setNeuronEqCCost(*loaded->document, m.neurons[n].name, v);
+        SINEW_ASSERT(model::setNeuronEqCCost(*loaded->document, m.neurons[n].name, v),
+                     "a compiled neuron is in its document");
     }
 
     const std::unique_ptr<dynamics::Simulation> sim = simulationForCommand(m, std::cerr);
@@ -101,7 +103,9 @@ int run(const EquilibrateOptions& o) {
         } else if (!analysis::writeEquilibrium(result, *loaded->document)) {
             saveError = "not saved: the equilibrium's synapses could not be written into the file";
         } else {
-            if (type) model::setEquilibrationType(*loaded->document, model::toString(*type));
+            if (type)
+                SINEW_ASSERT(model::setEquilibrationType(*loaded->document, model::toString(*type)),
+                             "the loaded file has a root element");
             if (loaded->document->saveFile(o.out, &saveError)) saved = o.out, saveError.clear();
         }
     }

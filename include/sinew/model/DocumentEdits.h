@@ -14,25 +14,27 @@
 namespace sinew::model {
 
 // <DegreeOfFreedom Name=dof><State>position velocity</State>
-bool setDofState(io::Document& doc, const std::string& dof, double position, double velocity);
+[[nodiscard]] bool setDofState(io::Document& doc, const std::string& dof, double position,
+                               double velocity);
 // <DegreeOfFreedom Name=dof><Locked>true|false</Locked>
-bool setDofLocked(io::Document& doc, const std::string& dof, bool locked);
+[[nodiscard]] bool setDofLocked(io::Document& doc, const std::string& dof, bool locked);
 // <Neuron Name=neuron><Synapse Type="constant">value ...</Synapse> (first number replaced)
-bool setNeuronSynapse(io::Document& doc, const std::string& neuron, double value);
+[[nodiscard]] bool setNeuronSynapse(io::Document& doc, const std::string& neuron, double value);
 // <Neuron Name=neuron><EqCCost>value</EqCCost>
-bool setNeuronEqCCost(io::Document& doc, const std::string& neuron, double value);
+[[nodiscard]] bool setNeuronEqCCost(io::Document& doc, const std::string& neuron, double value);
 // <Neuron Name=neuron><EqBounds>lower upper</EqBounds>
-bool setNeuronEqBounds(io::Document& doc, const std::string& neuron, double lower, double upper);
+[[nodiscard]] bool setNeuronEqBounds(io::Document& doc, const std::string& neuron, double lower,
+                                     double upper);
 // <Neuron Name=neuron><EqQCost>value</EqQCost>
-bool setNeuronEqQCost(io::Document& doc, const std::string& neuron, double value);
+[[nodiscard]] bool setNeuronEqQCost(io::Document& doc, const std::string& neuron, double value);
 // <Parameters><EquilibrationType>type</EquilibrationType>; false without a root.
-bool setEquilibrationType(io::Document& doc, const std::string& type);
+[[nodiscard]] bool setEquilibrationType(io::Document& doc, const std::string& type);
 // <Parameters><tag>text</tag> (Parameters created when missing); false without a root.
-bool setParameter(io::Document& doc, const char* tag, const std::string& text);
+[[nodiscard]] bool setParameter(io::Document& doc, const char* tag, const std::string& text);
 // <Parameters><SimulationDuration>seconds</SimulationDuration>, as formatNumber writes it.
-bool setSimulationDuration(io::Document& doc, double seconds);
+[[nodiscard]] bool setSimulationDuration(io::Document& doc, double seconds);
 // <Parameters><Integrator>name</Integrator> (whether it is one is the compiler's to say).
-bool setIntegrator(io::Document& doc, const std::string& name);
+[[nodiscard]] bool setIntegrator(io::Document& doc, const std::string& name);
 
 // One of a motor neuron's equilibration settings: EqCCost, either end of EqBounds, EqQCost.
 enum class NeuronEqSetting { CCost, LowerBound, UpperBound, QCost };
@@ -44,8 +46,9 @@ struct NeuronEqTarget {
 };
 // Sets `setting` to value in every listed neuron (several selected rows of the
 // equilibration editor: one edit). False, the Document untouched, when any does not exist.
-bool setNeuronsEquilibration(io::Document& doc, const std::vector<NeuronEqTarget>& neurons,
-                             NeuronEqSetting setting, double value);
+[[nodiscard]] bool setNeuronsEquilibration(io::Document& doc,
+                                           const std::vector<NeuronEqTarget>& neurons,
+                                           NeuronEqSetting setting, double value);
 
 struct DofValue {
     std::string dof;
@@ -54,10 +57,11 @@ struct DofValue {
 // Sets each listed DOF's <State> (setDofState): zeroing the joints, recalling a posture,
 // writing the state an equilibration was found at. False, the Document untouched, when any
 // of them does not exist; an empty list changes nothing and is true.
-bool setDofStates(io::Document& doc, const std::vector<DofValue>& values);
+[[nodiscard]] bool setDofStates(io::Document& doc, const std::vector<DofValue>& values);
 // Adds (or replaces) <Posture Name=name>position velocity</Posture> in each listed DOF;
 // false when none of them exists. Recalling a posture is setDofState with its values.
-bool storePosture(io::Document& doc, const std::string& name, const std::vector<DofValue>& values);
+[[nodiscard]] bool storePosture(io::Document& doc, const std::string& name,
+                                const std::vector<DofValue>& values);
 
 // Renames a named element (its Name attribute) and every reference to it: a RigidBody in
 // every Parent attribute (FrameLocation, path points), a Neuron in every muscle's
@@ -66,31 +70,32 @@ bool storePosture(io::Document& doc, const std::string& name, const std::vector<
 // as the compiler does. False with a message, the Document untouched, when the new
 // name is empty, holds whitespace, is "ground" for a body, or is taken by a sibling of the
 // same tag.
-bool renameElement(io::Document& doc, tinyxml2::XMLElement* e, const std::string& newName,
-                   std::string* error);
+[[nodiscard]] bool renameElement(io::Document& doc, tinyxml2::XMLElement* e,
+                                 const std::string& newName, std::string* error);
 
 // Replaces an element's attributes other than Name with those in text, written as the
 // tree shows them: `Parent="ground" Type="Rotation"` (an attribute left out is removed;
 // values in '...' or "...", with &quot; &apos; &amp; &lt; &gt; decoded).
 // False with a message, the element untouched, when the text is not name="value" pairs.
-bool setAttributesFromText(tinyxml2::XMLElement* e, const std::string& text, std::string* error);
+[[nodiscard]] bool setAttributesFromText(tinyxml2::XMLElement* e, const std::string& text,
+                                         std::string* error);
 
 // --- Edits of an element chosen in a view, named by its path ---
 // Each resolves the path in doc first: false with a message ("...: no such element"), the
 // Document untouched, when the element is no longer there.
 // renameElement and setAttributesFromText above, of the element at `path`.
-bool renameElement(io::Document& doc, const io::ElementPath& path, const std::string& newName,
-                   std::string* error);
-bool setAttributesFromText(io::Document& doc, const io::ElementPath& path, const std::string& text,
-                           std::string* error);
+[[nodiscard]] bool renameElement(io::Document& doc, const io::ElementPath& path,
+                                 const std::string& newName, std::string* error);
+[[nodiscard]] bool setAttributesFromText(io::Document& doc, const io::ElementPath& path,
+                                         const std::string& text, std::string* error);
 // The element's own text (io::setText: its child elements kept). Whether the value is valid
 // is the compiler's to say.
-bool setElementText(io::Document& doc, const io::ElementPath& path, const std::string& text,
-                    std::string* error);
+[[nodiscard]] bool setElementText(io::Document& doc, const io::ElementPath& path,
+                                  const std::string& text, std::string* error);
 // A feedback synapse's source: the PATH in its Name (not a rename: nothing refers to it).
 // False with a message when the element is not a treevalue Synapse.
-bool setFeedbackSource(io::Document& doc, const io::ElementPath& synapse, const std::string& source,
-                       std::string* error);
+[[nodiscard]] bool setFeedbackSource(io::Document& doc, const io::ElementPath& synapse,
+                                     const std::string& source, std::string* error);
 
 // --- Feedback synapses: <Synapse Type="treevalue" Name="PATH">GAIN DELAY</Synapse> ---
 // A neuron's feedback synapses are counted in file order among its treevalue synapses (as
@@ -104,14 +109,15 @@ struct FeedbackSynapseSpec {
 // The index-th treevalue synapse of the neuron, null when there is none.
 tinyxml2::XMLElement* feedbackSynapse(io::Document& doc, const std::string& neuron, int index);
 // Adds one after the neuron's last synapse; null with a message when there is no such neuron.
-tinyxml2::XMLElement* addFeedbackSynapse(io::Document& doc, const std::string& neuron,
-                                         const FeedbackSynapseSpec& spec, std::string* error);
+[[nodiscard]] tinyxml2::XMLElement* addFeedbackSynapse(io::Document& doc, const std::string& neuron,
+                                                       const FeedbackSynapseSpec& spec,
+                                                       std::string* error);
 // Replaces the index-th one's PATH, gain and delay (its other attributes kept); removes it.
 // False with a message when there is no such neuron or synapse.
-bool setFeedbackSynapse(io::Document& doc, const std::string& neuron, int index,
-                        const FeedbackSynapseSpec& spec, std::string* error);
-bool removeFeedbackSynapse(io::Document& doc, const std::string& neuron, int index,
-                           std::string* error);
+[[nodiscard]] bool setFeedbackSynapse(io::Document& doc, const std::string& neuron, int index,
+                                      const FeedbackSynapseSpec& spec, std::string* error);
+[[nodiscard]] bool removeFeedbackSynapse(io::Document& doc, const std::string& neuron, int index,
+                                         std::string* error);
 // A neuron's index-th feedback synapse, counted as the Document holds them before an edit.
 struct FeedbackSynapseRef {
     std::string neuron;
@@ -128,12 +134,14 @@ struct FeedbackSynapseChange {
 };
 // False with a message, the Document untouched, when a synapse or a neuron `to` does not
 // exist.
-bool changeFeedbackSynapses(io::Document& doc, const std::vector<FeedbackSynapseChange>& changes,
-                            std::string* error);
+[[nodiscard]] bool changeFeedbackSynapses(io::Document& doc,
+                                          const std::vector<FeedbackSynapseChange>& changes,
+                                          std::string* error);
 // Removes them all (a synapse listed twice is removed once). False with a message, the
 // Document untouched, when any does not exist.
-bool removeFeedbackSynapses(io::Document& doc, const std::vector<FeedbackSynapseRef>& synapses,
-                            std::string* error);
+[[nodiscard]] bool removeFeedbackSynapses(io::Document& doc,
+                                          const std::vector<FeedbackSynapseRef>& synapses,
+                                          std::string* error);
 
 // --- Perturbations: <Environment><Perturbations><Perturbation Name Type Parent> ---
 // Each holds ApplicationDirection, ApplicationPoint and EqWrench (Force, Moment) or a
@@ -157,24 +165,26 @@ struct PerturbationSpec {
 tinyxml2::XMLElement* findPerturbation(io::Document& doc, const std::string& name);
 // Adds it at the end of <Environment><Perturbations> (both created when missing); null with a
 // message when the name is empty, holds spaces or is another perturbation's.
-tinyxml2::XMLElement* addPerturbation(io::Document& doc, const PerturbationSpec& spec,
+[[nodiscard]] tinyxml2::XMLElement* addPerturbation(io::Document& doc, const PerturbationSpec& spec,
+                                                    std::string* error);
+[[nodiscard]] bool removePerturbation(io::Document& doc, const std::string& name,
                                       std::string* error);
-bool removePerturbation(io::Document& doc, const std::string& name, std::string* error);
 // The index-th <ShapeParameters> of the perturbation, null when there is none.
 tinyxml2::XMLElement* perturbationShape(io::Document& doc, const std::string& name, int index);
 // Its type (a shape or a spline's name), written in Type (the original's Parent spelling
 // removed); its rows, one a line (none: a spline's own curve).
-bool setPerturbationShape(io::Document& doc, const std::string& name, int index,
-                          const std::string& type, std::string* error);
-bool setPerturbationRows(io::Document& doc, const std::string& name, int index,
-                         const std::vector<ShapeRow>& rows, std::string* error);
+[[nodiscard]] bool setPerturbationShape(io::Document& doc, const std::string& name, int index,
+                                        const std::string& type, std::string* error);
+[[nodiscard]] bool setPerturbationRows(io::Document& doc, const std::string& name, int index,
+                                       const std::vector<ShapeRow>& rows, std::string* error);
 // One more <ShapeParameters> after the last (the shapes add up); removing one is refused
 // when it is the perturbation's only shape (delete the perturbation instead).
-tinyxml2::XMLElement* addPerturbationShape(io::Document& doc, const std::string& name,
-                                           const std::string& type,
-                                           const std::vector<ShapeRow>& rows, std::string* error);
-bool removePerturbationShape(io::Document& doc, const std::string& name, int index,
-                             std::string* error);
+[[nodiscard]] tinyxml2::XMLElement* addPerturbationShape(io::Document& doc, const std::string& name,
+                                                         const std::string& type,
+                                                         const std::vector<ShapeRow>& rows,
+                                                         std::string* error);
+[[nodiscard]] bool removePerturbationShape(io::Document& doc, const std::string& name, int index,
+                                           std::string* error);
 // The rows of a <ShapeParameters> as written (three numbers each; a trailing incomplete row
 // ignored, as the compiler does), empty when its text is not numbers.
 std::vector<ShapeRow> shapeRows(const tinyxml2::XMLElement* shape);
@@ -182,8 +192,9 @@ std::vector<ShapeRow> shapeRows(const tinyxml2::XMLElement* shape);
 // "amplitude"}; a spline's name gives {"delay (s)", "time scale", "gain"}.
 std::array<std::string, 3> shapeRowMeaning(const std::string& type);
 // ApplicationDirection, ApplicationPoint or EqWrench (`tag`), created when missing.
-bool setPerturbationVector(io::Document& doc, const std::string& name, const char* tag,
-                           const std::array<double, 3>& v, std::string* error);
+[[nodiscard]] bool setPerturbationVector(io::Document& doc, const std::string& name,
+                                         const char* tag, const std::array<double, 3>& v,
+                                         std::string* error);
 
 // Shortest round-trip text for a number ("0.11", "1e-07").
 std::string formatNumber(double v);
@@ -210,7 +221,8 @@ struct BodySpec {
     std::array<double, 6> inertia{0.00034851, 0.0000268, 0.00034851,
                                   0,          0,         0};  // Ixx Iyy Izz Ixy Iyz Ixz
 };
-tinyxml2::XMLElement* addBody(io::Document& doc, const BodySpec& spec, std::string* error);
+[[nodiscard]] tinyxml2::XMLElement* addBody(io::Document& doc, const BodySpec& spec,
+                                            std::string* error);
 
 struct DofSpec {
     std::string name;
@@ -219,8 +231,8 @@ struct DofSpec {
     bool locked = false;
     double position = 0;  // radians or metres
 };
-tinyxml2::XMLElement* addDof(io::Document& doc, const std::string& body, const DofSpec& spec,
-                             std::string* error);
+[[nodiscard]] tinyxml2::XMLElement* addDof(io::Document& doc, const std::string& body,
+                                           const DofSpec& spec, std::string* error);
 
 // The tutorial's motor neuron: EqCCost 0, EqBounds 0.01 0.95, OutputBounds 0 1, a constant
 // synapse of 0.11.
@@ -230,7 +242,8 @@ struct NeuronSpec {
     double outputLower = 0, outputUpper = 1;
     double synapse = 0.11;
 };
-tinyxml2::XMLElement* addNeuron(io::Document& doc, const NeuronSpec& spec, std::string* error);
+[[nodiscard]] tinyxml2::XMLElement* addNeuron(io::Document& doc, const NeuronSpec& spec,
+                                              std::string* error);
 
 struct PathPointSpec {
     std::string body;           // "ground" or a RigidBody's name
@@ -249,16 +262,17 @@ struct MuscleSpec {
     std::vector<PathPointSpec> path;
 };
 // The muscle, its motor neuron (when the file has none of that name) and the curves it needs.
-tinyxml2::XMLElement* addMuscle(io::Document& doc, const MuscleSpec& spec, std::string* error);
+[[nodiscard]] tinyxml2::XMLElement* addMuscle(io::Document& doc, const MuscleSpec& spec,
+                                              std::string* error);
 // "MuscleLink1A" -> "NeuronLink1A"; any other name gets "Neuron" in front.
 std::string motorNeuronName(const std::string& muscle);
 
 // A muscle's path points (<MusclePath><Point Parent=...>x y z</Point>), in order: inserted
 // before `index` (-1 or past the end: appended), or replaced.
-bool insertPathPoint(io::Document& doc, const std::string& muscle, int index,
-                     const PathPointSpec& point, std::string* error);
-bool setPathPoint(io::Document& doc, const std::string& muscle, int index,
-                  const PathPointSpec& point, std::string* error);
+[[nodiscard]] bool insertPathPoint(io::Document& doc, const std::string& muscle, int index,
+                                   const PathPointSpec& point, std::string* error);
+[[nodiscard]] bool setPathPoint(io::Document& doc, const std::string& muscle, int index,
+                                const PathPointSpec& point, std::string* error);
 
 // What refers to an element by its name, one entry per reference, in words:
 // "RigidBody link3 (its FrameLocation Parent)", "Muscle MuscleLink2A (path point 2)",
@@ -266,10 +280,10 @@ bool setPathPoint(io::Document& doc, const std::string& muscle, int index,
 std::vector<std::string> referencesTo(const io::Document& doc, const tinyxml2::XMLElement* e);
 // Removes an element; refused (false, the message lists what refers to it) while anything
 // does. A muscle's motor neuron goes with it (withNeuron) when no other muscle uses it.
-bool removeElement(io::Document& doc, tinyxml2::XMLElement* e, std::string* error,
-                   bool withNeuron = true);
+[[nodiscard]] bool removeElement(io::Document& doc, tinyxml2::XMLElement* e, std::string* error,
+                                 bool withNeuron = true);
 // The same, of the element at `path` (a message when it is no longer there).
-bool removeElement(io::Document& doc, const io::ElementPath& path, std::string* error,
-                   bool withNeuron = true);
+[[nodiscard]] bool removeElement(io::Document& doc, const io::ElementPath& path, std::string* error,
+                                 bool withNeuron = true);
 
 }  // namespace sinew::model
