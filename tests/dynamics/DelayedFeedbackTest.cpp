@@ -201,7 +201,7 @@ TEST(DelayedFeedback, DenseOutputKeepsThePastAndCapsItsSteps) {
     Simulation whole(m), halves(m);
     const double once = Simulator(set).run(whole).samples.back().positions[0];
     set.duration = 0.15;
-    Simulator(set).run(halves);
+    ASSERT_EQ(Simulator(set).run(halves).status, RunStatus::Completed);
     const double twice = Simulator(set).run(halves).samples.back().positions[0];
     EXPECT_NEAR(once, twice, 1e-8);
 }
