@@ -153,13 +153,13 @@ std::vector<ElementSpec> build() {
     add({.parent = "Parameters",
          .tag = "Integrator",
          .content = Content::Choice,
-         .choices = {"RungeKuttaMerson", "RungeKutta3", "RungeKuttaFeldberg",
-                     "RungeKuttaFehlberg78", "DormandPrince54", "CPodes", "Verlet",
-                     "SemiExplicitEuler2"},
-         .defaultValue = "RungeKuttaMerson",
-         .meaning = "the integrator (ours): Simbody's, or Fehlberg 7(8) (Boost.Odeint) for "
-                    "tight accuracies, or Dormand-Prince 5(4) (Boost.Odeint, samples "
-                    "interpolated); CPodes (implicit) for stiff models"});
+         // The first is the default (integratorNames().front()).
+         .choices = {"DormandPrince54", "RungeKuttaMerson", "RungeKutta3", "RungeKuttaFeldberg",
+                     "RungeKuttaFehlberg78", "CPodes", "Verlet", "SemiExplicitEuler2"},
+         .defaultValue = "DormandPrince54",
+         .meaning = "the integrator (ours): Dormand-Prince 5(4) with samples interpolated "
+                    "(Boost.Odeint), Simbody's, or Fehlberg 7(8) (Boost.Odeint) for tight "
+                    "accuracies; CPodes (implicit) for stiff models"});
 
     // ---- Environment ----------------------------------------------------------------------
     add(numbers("Environment", "Gravity", 3, kAcceleration, "m/s^2", O::Optional, "0 -9.80665 0",

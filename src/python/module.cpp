@@ -434,7 +434,7 @@ Returns a dict:
 
 duration, interval (s), accuracy and integrator default to the file's Parameters
 (SimulationDuration, OutputInterval, IntegratorAccuracy, Integrator; else 1 s, 0.01 s,
-1e-6, RungeKuttaMerson); sinew.INTEGRATORS lists the integrators (CPodes for stiff models).
+1e-6, DormandPrince54); sinew.INTEGRATORS lists the integrators (CPodes for stiff models).
 max_steps: give up when one output interval needs more integrator steps (default 100000).
 progress: True prints the progress on sys.stderr; a function is called with the fraction
 done, at most ten times a second. Ctrl+C stops the run (KeyboardInterrupt).

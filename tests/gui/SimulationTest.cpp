@@ -110,7 +110,7 @@ private slots:
         TestWindow w = openWindow();
         QVERIFY(w->applyDofSetting("link1rz=20deg"));
         QComboBox* box = w->integratorBox();
-        QCOMPARE(box->currentText(), QStringLiteral("RungeKuttaMerson"));
+        QCOMPARE(box->currentText(), QStringLiteral("DormandPrince54"));
         const int cpodes = box->findText(QStringLiteral("CPodes"));
         QVERIFY(cpodes >= 0);
         box->setCurrentIndex(cpodes);
@@ -126,8 +126,8 @@ private slots:
                  qPrintable(w->log()->text()));
         w->action("Undo")->trigger();  // the duration
         w->action("Undo")->trigger();  // the integrator
-        QCOMPARE(box->currentText(), QStringLiteral("RungeKuttaMerson"));
-        QCOMPARE(w->session()->model()->parameters.integrator, std::string("RungeKuttaMerson"));
+        QCOMPARE(box->currentText(), QStringLiteral("DormandPrince54"));
+        QCOMPARE(w->session()->model()->parameters.integrator, std::string("DormandPrince54"));
     }
 
     void perturbedRunLogsTheResponse() {

@@ -254,7 +254,7 @@ def test_simulation_advances_and_reset_goes_back():
     assert m.time == pytest.approx(0.3) and not numpy.array_equal(m.positions, start)
     m.reset()
     assert m.time == 0 and m.position("link1rz") == 0  # the state of the load
-    assert run["integrator"] == "RungeKuttaMerson" and run["accuracy"] == 1e-6
+    assert run["integrator"] == "DormandPrince54" and run["accuracy"] == 1e-6
 
 
 def test_perturbation_values_and_response():

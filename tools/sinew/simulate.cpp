@@ -56,11 +56,12 @@ std::function<int()> setup(CLI::App& app) {
                          ->check(CLI::Range(1e-15, 0.5));
     auto* integrator =
         cmd->add_option("--integrator", o->integrator,
-                        "RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg, RungeKuttaFehlberg78 "
-                        "(8th order: fewest steps at tight accuracies), DormandPrince54 (5th "
-                        "order, samples interpolated between steps), CPodes (implicit: "
-                        "for stiff models such as long chains), Verlet or SemiExplicitEuler2 "
-                        "(default: Parameters/Integrator, else RungeKuttaMerson)")
+                        "DormandPrince54 (5th order, samples interpolated between steps), "
+                        "RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg, "
+                        "RungeKuttaFehlberg78 (8th order: fewest steps at tight accuracies), "
+                        "CPodes (implicit: for stiff models such as long chains), Verlet or "
+                        "SemiExplicitEuler2 (default: Parameters/Integrator, else "
+                        "DormandPrince54)")
             ->check(CLI::IsMember(model::integratorNames(), CLI::ignore_case));
     auto* maxSteps = cmd->add_option("--max-steps", o->maxSteps,
                                      "give up when one output interval needs more integrator "
