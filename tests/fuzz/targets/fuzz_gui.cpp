@@ -26,7 +26,7 @@ namespace {
 struct Gui {
     std::unique_ptr<QApplication> app;
     std::unique_ptr<QTemporaryDir> dir;
-    testing::TestWindow window;
+    sinew::testing::TestWindow window;
 };
 
 Gui* gui = nullptr;
@@ -47,9 +47,9 @@ extern "C" int LLVMFuzzerInitialize(int* argc, char*** argv) {
     qputenv("QT_QPA_PLATFORM", "offscreen");
     gui = new Gui;
     gui->app = std::make_unique<QApplication>(*argc, *argv);
-    testing::isolateEnvironment();
+    sinew::testing::isolateEnvironment();
     gui->dir = std::make_unique<QTemporaryDir>();
-    gui->window = testing::openWindow(QString());
+    gui->window = sinew::testing::openWindow(QString());
     // The window closes, then the application ends, when libFuzzer calls exit(): before
     // Qt's own global objects (the font database, made while the window opened) are
     // destroyed, as in sinew-gui's main(). A static Gui would be destroyed after them.
