@@ -105,9 +105,10 @@ QuadraticProgram buildProblems(const dynamics::Simulation& sim,
     result.muscles.clear();
     Eigen::VectorXd current(nm);
     Eigen::MatrixXd R(nd, nm);  // moment arms: generalised force per unit tension
+    const std::vector<dynamics::MuscleState> states = sim.muscleStates();
     for (int i = 0; i < nm; ++i) {
         const model::Muscle& mu = m.muscles[i];
-        const dynamics::MuscleState ms = sim.muscleState(i);
+        const dynamics::MuscleState& ms = states[static_cast<std::size_t>(i)];
         const physiology::ZajacState z = lawOf(m, i).evaluate(ms.length, ms.velocity);
         if (ms.momentArms.size() == nd) R.col(i) = ms.momentArms;
         MuscleEquilibrium e;
@@ -238,10 +239,11 @@ void setNeuronsForForces(dynamics::Simulation& sim, const QuadraticProgram& qp,
     std::vector<double> neuronValue(m.neurons.size(), kNaN);
     auto computeActivations = [&](bool warn) {
         std::fill(neuronValue.begin(), neuronValue.end(), kNaN);
+        const std::vector<dynamics::MuscleState> states = sim.muscleStates();
         for (int i = 0; i < nm; ++i) {
             MuscleEquilibrium& e = result.muscles[i];
             if (e.neuronIndex < 0) continue;
-            const dynamics::MuscleState ms = sim.muscleState(i);
+            const dynamics::MuscleState& ms = states[static_cast<std::size_t>(i)];
             double act = lawOf(m, i).activationForForce(ms.length, ms.velocity, e.x);
             if (!std::isfinite(act)) act = sim.neuronSynapse(e.neuronIndex);  // no active force here
             e.activation = act;

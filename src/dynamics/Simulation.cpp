@@ -142,6 +142,8 @@ struct Simulation::Impl {
         muscles->readMotions(state, out);
         return out;
     }
+    MuscleState muscleState(int muscle, const std::vector<BodyMotion>& motions,
+                            double activation) const;
 };
 
 Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
@@ -425,12 +427,12 @@ double Simulation::neuronSynapse(int neuron) const {
     return impl_->muscles->synapse(impl_->state, neuron);
 }
 
-MuscleState Simulation::muscleState(int muscle) const {
-    if (muscle < 0 || muscle >= muscleCount())
-        throw std::out_of_range("muscleState: no muscle " + std::to_string(muscle));
-    const MuscleModel& mm = impl_->muscles->muscle(muscle);
-    const auto motions = impl_->motions();
-    const auto k = impl_->muscles->kinematics(muscle, motions);
+// One muscle's state from the bodies' motions and its activation, which the callers
+// compute once for all muscles.
+MuscleState Simulation::Impl::muscleState(int muscle, const std::vector<BodyMotion>& motions,
+                                          double activation) const {
+    const MuscleModel& mm = muscles->muscle(muscle);
+    const auto k = muscles->kinematics(muscle, motions);
     const auto z = mm.law.evaluate(k.length, k.velocity);
     MuscleState out;
     out.length = k.length;
@@ -439,18 +441,36 @@ MuscleState Simulation::muscleState(int muscle) const {
     out.afl = z.afl;
     out.pfl = z.pfl;
     out.fv = z.fv;
-    out.activation = activation(muscle);
+    out.activation = activation;
     out.force = z.force(out.activation);
     // Generalised force of a unit tension = -dL/dq (one u per DOF, qdot = u).
-    SimTK::Vector_<SimTK::SpatialVec> F(impl_->matter.getNumBodies(),
-                                        SimTK::SpatialVec(Vec3(0), Vec3(0)));
-    impl_->muscles->applyTension(muscle, motions, 1.0, F);
-    const SimTK::Vector f = impl_->generalized(F);
-    const auto free = impl_->unlocked();
+    SimTK::Vector_<SimTK::SpatialVec> F(matter.getNumBodies(), SimTK::SpatialVec(Vec3(0), Vec3(0)));
+    muscles->applyTension(muscle, motions, 1.0, F);
+    const SimTK::Vector f = generalized(F);
+    const auto free = unlocked();
     out.momentArms.resize(static_cast<Eigen::Index>(free.size()));
-    const std::vector<bool>& spans = impl_->spans[muscle];
+    const std::vector<bool>& spanned = spans[muscle];
     for (size_t i = 0; i < free.size(); ++i)
-        out.momentArms[i] = spans[free[i]] ? f[impl_->dofs[free[i]].u] : 0.0;
+        out.momentArms[i] = spanned[free[i]] ? f[dofs[free[i]].u] : 0.0;
+    return out;
+}
+
+MuscleState Simulation::muscleState(int muscle) const {
+    if (muscle < 0 || muscle >= muscleCount())
+        throw std::out_of_range("muscleState: no muscle " + std::to_string(muscle));
+    return impl_->muscleState(muscle, impl_->motions(), activation(muscle));
+}
+
+std::vector<MuscleState> Simulation::muscleStates() const {
+    const int n = muscleCount();
+    std::vector<MuscleState> out;
+    out.reserve(static_cast<std::size_t>(n));
+    if (n == 0) return out;
+    impl_->realize(SimTK::Stage::Velocity);
+    std::vector<double> a;
+    impl_->muscles->activations(impl_->state, a);
+    const auto motions = impl_->motions();
+    for (int m = 0; m < n; ++m) out.push_back(impl_->muscleState(m, motions, a[m]));
     return out;
 }
 

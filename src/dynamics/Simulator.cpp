@@ -48,8 +48,9 @@ bool usable(const SimTK::State& s) {
 std::string nonFiniteMuscles(const Simulation& sim) {
     std::string out;
     try {
+        const std::vector<MuscleState> states = sim.muscleStates();
         for (int i = 0; i < sim.muscleCount(); ++i) {
-            const double f = sim.muscleState(i).force;
+            const double f = states[static_cast<std::size_t>(i)].force;
             if (!std::isfinite(f)) {
                 std::ostringstream s;
                 s << " (muscle '" << sim.model().muscles[i].name << "' has force " << f << ")";

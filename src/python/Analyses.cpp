@@ -103,10 +103,9 @@ py::dict inspect(ModelObject& m) {
         accelerations.resize(static_cast<Eigen::Index>(unlocked.size()));
         for (size_t k = 0; k < unlocked.size(); ++k) accelerations[k] = all[unlocked[k]];
         momentArms.resize(muscles, static_cast<Eigen::Index>(unlocked.size()));
-        for (int i = 0; i < muscles; ++i) {
-            states.push_back(sim.muscleState(i));
-            momentArms.row(i) = states.back().momentArms.transpose();
-        }
+        states = sim.muscleStates();
+        for (int i = 0; i < muscles; ++i)
+            momentArms.row(i) = states[static_cast<std::size_t>(i)].momentArms.transpose();
         kinetic = sim.kineticEnergy();
         potential = sim.potentialEnergy();
     }

@@ -173,7 +173,8 @@ TEST_F(Cli, AtlasWritesTheTableThePictureAndStopsOnCtrlC) {
     EXPECT_EQ(unknown.exitCode, 1);
     EXPECT_NE(unknown.out.find("closest: 'link1rz'"), std::string::npos) << unknown.out;
 
-    // Ctrl+C: a grid that takes minutes, interrupted; the table holds what was finished.
+    // Ctrl+C: a grid that takes half a minute here (160 000 postures at 0.33 ms of CPU
+    // each on 2 cores), interrupted after 2 s; the table holds what was finished.
     const std::string big = (dir_ / "big.csv").string();
     const pid_t pid = ::fork();
     ASSERT_GE(pid, 0);
@@ -181,8 +182,8 @@ TEST_F(Cli, AtlasWritesTheTableThePictureAndStopsOnCtrlC) {
         const std::string file = shippedMuscleModel();
         std::FILE* null = std::fopen("/dev/null", "w");
         if (null) ::dup2(::fileno(null), 1);
-        ::execl(SINEW_CLI, SINEW_CLI, "atlas", file.c_str(), "--sweep", "link1rz=-1:1:100",
-                "--sweep", "link2rz=-1:1:100", "--no-progress", "-o", big.c_str(), (char*)nullptr);
+        ::execl(SINEW_CLI, SINEW_CLI, "atlas", file.c_str(), "--sweep", "link1rz=-1:1:400",
+                "--sweep", "link2rz=-1:1:400", "--no-progress", "-o", big.c_str(), (char*)nullptr);
         ::_exit(127);
     }
     ::sleep(2);
@@ -195,7 +196,7 @@ TEST_F(Cli, AtlasWritesTheTableThePictureAndStopsOnCtrlC) {
     int bigRows = -1;
     while (std::getline(b, line)) ++bigRows;
     EXPECT_GE(bigRows, 0);
-    EXPECT_LT(bigRows, 10000);
+    EXPECT_LT(bigRows, 160000);
 }
 
 TEST_F(Cli, PatternsWritesTheTableAppliesTheMostStableAndRefusesNonsense) {

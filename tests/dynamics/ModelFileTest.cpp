@@ -204,3 +204,26 @@ TEST(ModelFiles, MusclesSlowTheFallOfTheSeedModel) {
               << " rad with muscles, " << without << " rad without\n";
     EXPECT_LT(with, 0.8 * without);
 }
+
+TEST(ModelFiles, AllMuscleStatesAtOnceAreEachMusclesState) {
+    // muscleStates() evaluates the network once for every muscle; each entry is what
+    // muscleState(i) gives, with feedback between the neurons too.
+    for (const char* file :
+         {"three_link_pendulum_muscles.nmcb", "three_link_pendulum_feedback.nmcb"}) {
+        Simulation sim(load(file));
+        setAll(sim, deg(20));
+        for (int d : sim.unlockedDofs()) sim.setVelocity(d, 0.3);
+        const std::vector<MuscleState> all = sim.muscleStates();
+        ASSERT_EQ(static_cast<int>(all.size()), sim.muscleCount()) << file;
+        ASSERT_GT(all.size(), 0u);
+        for (int i = 0; i < sim.muscleCount(); ++i) {
+            const MuscleState one = sim.muscleState(i);
+            const MuscleState& s = all[static_cast<std::size_t>(i)];
+            EXPECT_EQ(s.length, one.length) << file << " muscle " << i;
+            EXPECT_EQ(s.velocity, one.velocity) << file << " muscle " << i;
+            EXPECT_EQ(s.activation, one.activation) << file << " muscle " << i;
+            EXPECT_EQ(s.force, one.force) << file << " muscle " << i;
+            EXPECT_EQ(s.momentArms, one.momentArms) << file << " muscle " << i;
+        }
+    }
+}

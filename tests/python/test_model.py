@@ -419,6 +419,7 @@ def test_ctrl_c_and_a_failing_progress_function_stop_a_run(capsys):
         m.simulate(60.0, accuracy=1e-10)
     assert 0 < m.time < 60  # stopped where it was, the model still usable
     m.reset()
+    m.set("link1rz=20deg")  # at rest a minute is a few large steps, over before any progress
 
     def give_up(fraction):
         if fraction > 0:

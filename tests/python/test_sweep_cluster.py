@@ -1,5 +1,5 @@
 """A real Dask cluster on localhost: `dask scheduler` and two `dask worker` processes. A
-400-posture sweep of the tutorial model runs across them; one worker is killed midway; the
+2500-posture sweep of the tutorial model runs across them; one worker is killed midway; the
 table must still be complete and byte for byte the single-process one."""
 import json
 import os
@@ -12,7 +12,10 @@ import pytest
 
 from conftest import TUTORIAL
 
-GRID = ["--grid", "link1rz=-30deg:30deg:20", "--grid", "link2rz=-30deg:30deg:20",
+# Large enough that the kill comes early: a posture takes well under a millisecond.
+SIDE = 50
+POSTURES = SIDE * SIDE
+GRID = ["--grid", f"link1rz=-30deg:30deg:{SIDE}", "--grid", f"link2rz=-30deg:30deg:{SIDE}",
         "--set", "link3rz=10deg"]
 
 
@@ -81,7 +84,7 @@ def test_a_worker_killed_midway_loses_nothing(cluster):
     single = work / "single.csv"
     subprocess.run([sys.executable, "-m", "sinew.sweep", TUTORIAL, *GRID, "-o", str(single),
                     "--workers", "0"], check=True, capture_output=True, timeout=120)
-    assert data_rows(single) == 400
+    assert data_rows(single) == POSTURES
 
     out = work / "cluster.csv"
     log = open(work / "sweep.log", "w+")
@@ -101,8 +104,8 @@ def test_a_worker_killed_midway_loses_nothing(cluster):
         log.seek(0)
         printed = log.read()
         log.close()
-    assert killed_at < 300, f"the sweep was nearly done ({killed_at} rows) when a worker died"
+    assert killed_at < POSTURES * 3 // 4, f"the sweep was nearly done ({killed_at} rows) when a worker died"
     assert "2 workers" in printed, printed
     assert "left; the scheduler runs its chunks on the others" in printed, printed
-    assert data_rows(out) == 400
+    assert data_rows(out) == POSTURES
     assert out.read_bytes() == single.read_bytes()

@@ -49,8 +49,9 @@ nlohmann::json toJson(const dynamics::Simulation& sim) {
     for (int d : unlocked) acc.push_back(a[d]);
     j["accelerations"] = acc;
     json muscles = json::array();
+    const std::vector<dynamics::MuscleState> states = sim.muscleStates();
     for (int m = 0; m < sim.muscleCount(); ++m) {
-        const dynamics::MuscleState s = sim.muscleState(m);
+        const dynamics::MuscleState& s = states[static_cast<std::size_t>(m)];
         json arms = json::object();
         for (size_t k = 0; k < unlocked.size(); ++k) arms[sim.dofName(unlocked[k])] = s.momentArms[k];
         muscles.push_back({{"name", sim.model().muscles[m].name},
@@ -112,8 +113,9 @@ void printText(const dynamics::Simulation& sim, std::ostream& out) {
                               "force"})
             out << std::setw(12) << h;
         out << "\n";
+        const std::vector<dynamics::MuscleState> states = sim.muscleStates();
         for (int m = 0; m < sim.muscleCount(); ++m) {
-            const auto s = sim.muscleState(m);
+            const auto& s = states[static_cast<std::size_t>(m)];
             out << "  " << std::left << std::setw(MW) << sim.model().muscles[m].name << std::right;
             for (double v : {s.length, s.velocity, s.normalizedFiberLength, s.afl, s.pfl, s.fv,
                              s.activation, s.force})
@@ -126,7 +128,7 @@ void printText(const dynamics::Simulation& sim, std::ostream& out) {
             for (int d : unlocked) out << std::setw(14) << sim.dofName(d);
             out << "\n";
             for (int m = 0; m < sim.muscleCount(); ++m) {
-                const auto s = sim.muscleState(m);
+                const auto& s = states[static_cast<std::size_t>(m)];
                 out << "  " << std::left << std::setw(MW) << sim.model().muscles[m].name
                     << std::right;
                 for (Eigen::Index k = 0; k < s.momentArms.size(); ++k)

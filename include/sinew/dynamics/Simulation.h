@@ -117,6 +117,9 @@ public:
     void setDelayedInputs(const Eigen::VectorXd* values);
     Eigen::VectorXd delayedSourceValues() const;
     MuscleState muscleState(int muscle) const;
+    // Every muscle's state, in Model order: the network (and so the activations) evaluated
+    // once, where a loop over muscleState(i) evaluates it once per muscle.
+    std::vector<MuscleState> muscleStates() const;
     // Every muscle's tension (N) and activation at the current state, in Model order.
     void muscleForces(Eigen::VectorXd& forces, Eigen::VectorXd& activations) const;
 
