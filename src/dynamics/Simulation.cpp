@@ -144,6 +144,7 @@ struct Simulation::Impl {
     }
     MuscleState muscleState(int muscle, const std::vector<BodyMotion>& motions,
                             double activation) const;
+    Eigen::VectorXd momentArms(int muscle, const std::vector<BodyMotion>& motions) const;
 };
 
 Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
@@ -443,15 +444,22 @@ MuscleState Simulation::Impl::muscleState(int muscle, const std::vector<BodyMoti
     out.fv = z.fv;
     out.activation = activation;
     out.force = z.force(out.activation);
-    // Generalised force of a unit tension = -dL/dq (one u per DOF, qdot = u).
+    out.momentArms = momentArms(muscle, motions);
+    return out;
+}
+
+// Per unlocked DOF, the generalised force of a unit tension = -dL/dq (one u per DOF,
+// qdot = u); exactly 0 about the DOFs the muscle does not span.
+Eigen::VectorXd Simulation::Impl::momentArms(int muscle,
+                                             const std::vector<BodyMotion>& motions) const {
     SimTK::Vector_<SimTK::SpatialVec> F(matter.getNumBodies(), SimTK::SpatialVec(Vec3(0), Vec3(0)));
     muscles->applyTension(muscle, motions, 1.0, F);
     const SimTK::Vector f = generalized(F);
     const auto free = unlocked();
-    out.momentArms.resize(static_cast<Eigen::Index>(free.size()));
+    Eigen::VectorXd out(static_cast<Eigen::Index>(free.size()));
     const std::vector<bool>& spanned = spans[muscle];
     for (size_t i = 0; i < free.size(); ++i)
-        out.momentArms[i] = spanned[free[i]] ? f[dofs[free[i]].u] : 0.0;
+        out[static_cast<Eigen::Index>(i)] = spanned[free[i]] ? f[dofs[free[i]].u] : 0.0;
     return out;
 }
 
@@ -545,7 +553,10 @@ Eigen::MatrixXd Simulation::accelerationPerUnitForce() const {
     const auto free = impl_->unlocked();
     const auto n = static_cast<Eigen::Index>(free.size());
     Eigen::MatrixXd R(n, muscleCount());
-    for (int m = 0; m < muscleCount(); ++m) R.col(m) = muscleState(m).momentArms;
+    if (muscleCount() > 0) {
+        const auto motions = impl_->motions();
+        for (int m = 0; m < muscleCount(); ++m) R.col(m) = impl_->momentArms(m, motions);
+    }
     if (n == 0) return R;
     return massMatrix().ldlt().solve(R);
 }
