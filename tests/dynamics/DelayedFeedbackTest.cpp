@@ -112,6 +112,20 @@ private:
     std::vector<std::array<double, 3>> y_, dy_;
 };
 
+// A run continued where the last one stopped keeps its delays' past: 0.3 s in two halves
+// ends where 0.3 s in one piece does (the settings' integrator, accuracy and interval).
+void expectTwoHalvesGiveTheWhole(const model::Model& m, SimulationSettings set) {
+    Simulation whole(m), halves(m);
+    set.duration = 0.3;
+    const SimulationResult once = Simulator(set).run(whole);
+    ASSERT_EQ(once.status, RunStatus::Completed) << once.message;
+    set.duration = 0.15;
+    ASSERT_EQ(Simulator(set).run(halves).status, RunStatus::Completed);
+    const SimulationResult twice = Simulator(set).run(halves);
+    ASSERT_EQ(twice.status, RunStatus::Completed) << twice.message;
+    EXPECT_NEAR(once.samples.back().positions[0], twice.samples.back().positions[0], 1e-8);
+}
+
 }  // namespace
 
 TEST(DelayedFeedback, MatchesTheMethodOfStepsAtTwoSeconds) {
@@ -153,16 +167,9 @@ TEST(DelayedFeedback, NeuronOutputsAreRecordedAndThePastStartsConstant) {
         EXPECT_NEAR(s.outputs[0], kConstant + kGainQ * kTheta0, 1e-12) << s.time;
     }
     EXPECT_NE(r.samples.back().outputs[0], r.samples[0].outputs[0]);
-    // A run that continues from where the last one stopped keeps its past: two halves give
-    // the run in one piece.
-    Simulation whole(m), halves(m);
-    set.duration = 0.3;
+    // A run that continues from where the last one stopped keeps its past.
     set.accuracy = 1e-10;
-    const double once = Simulator(set).run(whole).samples.back().positions[0];
-    set.duration = 0.15;
-    ASSERT_EQ(Simulator(set).run(halves).status, RunStatus::Completed);
-    const double twice = Simulator(set).run(halves).samples.back().positions[0];
-    EXPECT_NEAR(once, twice, 1e-8);
+    expectTwoHalvesGiveTheWhole(m, set);
 }
 
 TEST(DelayedFeedback, DenseOutputKeepsThePastAndCapsItsSteps) {
@@ -194,16 +201,10 @@ TEST(DelayedFeedback, DenseOutputKeepsThePastAndCapsItsSteps) {
                 std::abs(r.samples.back().positions[0] - fine));
     EXPECT_GE(r.steps, static_cast<long>(std::ceil(2.0 / kDelayU)));
     // A run continued where the last one stopped keeps its past, as with the other
-    // integrators: two halves give the run in one piece.
+    // integrators.
     set.accuracy = 1e-10;
-    set.duration = 0.3;
     set.outputInterval = 0.01;
-    Simulation whole(m), halves(m);
-    const double once = Simulator(set).run(whole).samples.back().positions[0];
-    set.duration = 0.15;
-    ASSERT_EQ(Simulator(set).run(halves).status, RunStatus::Completed);
-    const double twice = Simulator(set).run(halves).samples.back().positions[0];
-    EXPECT_NEAR(once, twice, 1e-8);
+    expectTwoHalvesGiveTheWhole(m, set);
 }
 
 TEST(DelayedFeedback, AMousePushStartsDenseOutputAfreshAtTheSample) {
