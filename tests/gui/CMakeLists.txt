@@ -24,8 +24,11 @@ function(sinew_gui_test suite)
   foreach(fn ${ARGN})
     set(_home ${CMAKE_CURRENT_BINARY_DIR}/home/${suite}.${fn})
     add_test(NAME gui.${suite}.${fn} COMMAND ${suite} ${fn})
+    # QtTest's own watchdog (5 minutes a test function) follows ctest's limit, so a slow
+    # sanitized run stops on the one limit, which the sanitized build raises.
+    math(EXPR _watchdog_ms "${SINEW_TEST_TIMEOUT} * 1000")
     set_tests_properties(gui.${suite}.${fn} PROPERTIES TIMEOUT ${SINEW_TEST_TIMEOUT} ENVIRONMENT
-      "QT_QPA_PLATFORM=offscreen;SINEW_PREFERENCES=${_home}/preferences.json;XDG_CONFIG_HOME=${_home}/config")
+      "QT_QPA_PLATFORM=offscreen;SINEW_PREFERENCES=${_home}/preferences.json;XDG_CONFIG_HOME=${_home}/config;QTEST_FUNCTION_TIMEOUT=${_watchdog_ms}")
   endforeach()
 endfunction()
 
