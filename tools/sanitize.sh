@@ -40,7 +40,13 @@ case "$cxx" in
   *clang*) runtime=$("$cxx" -print-file-name=libclang_rt.asan-x86_64.so) ;;
   *) runtime=$("$cxx" -print-file-name=libasan.so) ;;
 esac
-LD_PRELOAD=$runtime ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 \
-  ctest --test-dir "$BUILD_DIR" --output-on-failure -j"${JOBS:-2}" --timeout 1200 -R '^python\.' "$@" ||
-  status=$?
+# Only the Python tests among those asked for: ctest keeps the last -R alone, so this
+# pass names them one by one (from ctest -N with the caller's arguments).
+python_tests=$(ctest --test-dir "$BUILD_DIR" -N "$@" |
+  sed -n 's/^ *Test *#[0-9]*: \(python\..*\)$/\1/p' | sed 's/\./\\./g' | paste -sd'|')
+if [ -n "$python_tests" ]; then
+  LD_PRELOAD=$runtime ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 \
+    ctest --test-dir "$BUILD_DIR" --output-on-failure -j"${JOBS:-2}" --timeout 1200 \
+    -R "^(${python_tests})\$" || status=$?
+fi
 exit $status
