@@ -474,10 +474,9 @@ std::vector<MuscleState> Simulation::muscleStates() const {
     std::vector<MuscleState> out;
     out.reserve(static_cast<std::size_t>(n));
     if (n == 0) return out;
-    impl_->realize(SimTK::Stage::Velocity);
+    const auto motions = impl_->motions();  // realises Stage::Velocity, which the network reads
     std::vector<double> a;
     impl_->muscles->activations(impl_->state, a);
-    const auto motions = impl_->motions();
     for (int m = 0; m < n; ++m) out.push_back(impl_->muscleState(m, motions, a[m]));
     return out;
 }

@@ -11,7 +11,6 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <optional>
 #include <sstream>
 
 namespace sinew::dynamics {
@@ -227,12 +226,6 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
     // from there with the values after it. Error control alone would not see a jump that
     // Fehlberg 7(8)'s estimate is blind to.
     const std::vector<double>& jumps = sim.perturbationJumps();
-    // The first jump after now and no later than t (an output time may be one), or none.
-    auto nextJump = [&](double now, double t) -> std::optional<double> {
-        const auto it = std::upper_bound(jumps.begin(), jumps.end(), now);
-        if (it != jumps.end() && *it <= t) return *it;
-        return std::nullopt;
-    };
     struct FromRight {  // the values after a jump again, however the run ends
         Simulation& sim;
         ~FromRight() { sim.setPerturbationsLeftLimitAt(kNone); }
@@ -255,17 +248,17 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
                 earlierSteps += before - integ->steps();
             }
             while (integ->time() < t) {
-                const std::optional<double> jump = nextJump(integ->time(), t);
-                const double until = jump ? *jump : t;
-                // A stepper with dense output may step past t, up to the next jump (its
-                // last step ending there reads the values from before it) or the end of
-                // the run, and interpolate the sample.
-                const auto after = std::upper_bound(jumps.begin(), jumps.end(), integ->time());
-                const bool jumpAhead = after != jumps.end() && *after <= tEnd;
-                const double horizon = jumpAhead ? *after : tEnd;
-                sim.setPerturbationsLeftLimitAt(jump ? *jump : jumpAhead ? horizon : kNone);
-                const auto status = jump ? integ->stepTo(until) : integ->advanceTo(t, horizon);
-                if (jump && integ->time() >= until) {  // on the jump: start afresh after it
+                // The next jump within the run, if any: the step that ends on it reads the
+                // values from before it. One up to this sample (an output time may be one)
+                // is stepped to; otherwise a stepper with dense output may step past t, up
+                // to the next jump or the end of the run, and interpolate the sample.
+                const auto next = std::upper_bound(jumps.begin(), jumps.end(), integ->time());
+                const bool jumpAhead = next != jumps.end() && *next <= tEnd;
+                const double horizon = jumpAhead ? *next : tEnd;
+                const bool jump = jumpAhead && horizon <= t;
+                sim.setPerturbationsLeftLimitAt(jumpAhead ? horizon : kNone);
+                const auto status = jump ? integ->stepTo(horizon) : integ->advanceTo(t, horizon);
+                if (jump && integ->time() >= horizon) {  // on the jump: start afresh after it
                     sim.setPerturbationsLeftLimitAt(kNone);
                     SimTK::State s = integ->state();
                     s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
