@@ -352,63 +352,40 @@ void registerBenchmarks(bool fullChainSimulations) {
         benchmark::RegisterBenchmark(("derivatives/" + m.name).c_str(),
                                      [&m](benchmark::State& s) { derivatives(s, m); })
             ->Unit(benchmark::kMicrosecond)->UseRealTime();
+    // One simulation benchmark: a chain's run takes seconds to minutes, one iteration each.
+    auto registerSimulate = [](const std::string& name, const BenchModel& m, double seconds,
+                               const char* integrator, double accuracy = 0) {  // 0: the model's
+        auto* b = benchmark::RegisterBenchmark(
+            name.c_str(), [&m, seconds, integrator, accuracy](benchmark::State& s) {
+                simulate(s, m, seconds, integrator, accuracy);
+            });
+        b->Unit(kMillisecond)->UseRealTime();
+        if (m.chain) b->Iterations(1);
+    };
     // One model second each, except the explicit integrator on the 100-link chain: its step
     // is bound by the chain's fastest mode (about -1.6e5 /s), so a model second takes about
-    // 5 minutes; it runs 0.01 s unless asked for the full second. The chains' runs take
-    // seconds to minutes: one iteration each.
+    // 5 minutes; it runs 0.01 s unless asked for the full second.
     for (const BenchModel& m : all) {
         const double t = (m.links >= 100 && !fullChainSimulations) ? 0.01 : 1.0;
-        auto* b = benchmark::RegisterBenchmark(
-            ("simulate/" + m.name).c_str(),
-            [&m, t](benchmark::State& s) { simulate(s, m, t, "RungeKuttaMerson"); });
-        b->Unit(kMillisecond)->UseRealTime();
-        if (m.chain) b->Iterations(1);
+        registerSimulate("simulate/" + m.name, m, t, "RungeKuttaMerson");
     }
     // The ten-muscle model at looser accuracies: how much of the cost is the 1e-6 default.
-    for (const char* accuracy : {"1e-3", "1e-4", "1e-5"}) {
-        const BenchModel& ten = all.front();
-        const double a = std::atof(accuracy);
-        benchmark::RegisterBenchmark(
-            ("simulate/ten_muscle/accuracy_" + std::string(accuracy)).c_str(),
-            [&ten, a](benchmark::State& s) { simulate(s, ten, 1.0, "RungeKuttaMerson", a); })
-            ->Unit(kMillisecond)->UseRealTime();
-    }
-    // Fehlberg 7(8) (Boost.Odeint on the same Simbody system) at the default accuracy; on
-    // the ten-muscle model and the 10-link chain (the longer chains are stiff: CPodes).
-    for (const BenchModel& m : all) {
-        if (m.chain && m.links > 10) continue;
-        auto* b = benchmark::RegisterBenchmark(
-            ("simulate_rkf78/" + m.name).c_str(),
-            [&m](benchmark::State& s) { simulate(s, m, 1.0, "RungeKuttaFehlberg78"); });
-        b->Unit(kMillisecond)->UseRealTime();
-        if (m.chain) b->Iterations(1);
-    }
-    // Dormand-Prince 5(4) with dense output (samples interpolated) on the same two models.
-    for (const BenchModel& m : all) {
-        if (m.chain && m.links > 10) continue;
-        auto* b = benchmark::RegisterBenchmark(
-            ("simulate_dopri5/" + m.name).c_str(),
-            [&m](benchmark::State& s) { simulate(s, m, 1.0, "DormandPrince54"); });
-        b->Unit(kMillisecond)->UseRealTime();
-        if (m.chain) b->Iterations(1);
-    }
-    // And looser: at 1e-4 its final state is still within 1e-7 rad of the reference.
-    for (const char* accuracy : {"1e-4", "1e-5"}) {
-        const BenchModel& ten = all.front();
-        const double a = std::atof(accuracy);
-        benchmark::RegisterBenchmark(
-            ("simulate_dopri5/ten_muscle/accuracy_" + std::string(accuracy)).c_str(),
-            [&ten, a](benchmark::State& s) { simulate(s, ten, 1.0, "DormandPrince54", a); })
-            ->Unit(kMillisecond)
-            ->UseRealTime();
-    }
-    for (const BenchModel& m : all) {
-        auto* b = benchmark::RegisterBenchmark(
-            ("simulate_cpodes/" + m.name).c_str(),
-            [&m](benchmark::State& s) { simulate(s, m, 1.0, "CPodes"); });
-        b->Unit(kMillisecond)->UseRealTime();
-        if (m.chain) b->Iterations(1);
-    }
+    for (const char* accuracy : {"1e-3", "1e-4", "1e-5"})
+        registerSimulate("simulate/ten_muscle/accuracy_" + std::string(accuracy), all.front(), 1.0,
+                         "RungeKuttaMerson", std::atof(accuracy));
+    // Fehlberg 7(8) (Boost.Odeint on the same Simbody system) and Dormand-Prince 5(4) with
+    // dense output (samples interpolated) at the model's accuracy, on the ten-muscle model
+    // and the 10-link chain (the longer chains are stiff: CPodes).
+    for (const auto& [prefix, integrator] : {std::pair{"simulate_rkf78/", "RungeKuttaFehlberg78"},
+                                             std::pair{"simulate_dopri5/", "DormandPrince54"}})
+        for (const BenchModel& m : all)
+            if (!m.chain || m.links <= 10) registerSimulate(prefix + m.name, m, 1.0, integrator);
+    // And looser: at 1e-4 Dormand-Prince's final state is still within 1e-7 rad of the
+    // reference.
+    for (const char* accuracy : {"1e-4", "1e-5"})
+        registerSimulate("simulate_dopri5/ten_muscle/accuracy_" + std::string(accuracy),
+                         all.front(), 1.0, "DormandPrince54", std::atof(accuracy));
+    for (const BenchModel& m : all) registerSimulate("simulate_cpodes/" + m.name, m, 1.0, "CPodes");
     // The studies on the ten-muscle model (one iteration: each takes from a second to tens).
     const BenchModel& tenMuscles = all.front();
     benchmark::RegisterBenchmark("atlas/ten_muscle",
