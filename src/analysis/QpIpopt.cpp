@@ -24,10 +24,16 @@ public:
         const int n = qp.variables();
         for (int k = 0; k < static_cast<int>(rows_.size()); ++k)
             for (int j = 0; j < n; ++j)
-                if (qp.Aeq(rows_[k], j) != 0.0) jac_.push_back({k, j});
+                if (qp.Aeq(rows_[k], j) != 0.0) {
+                    jac_.push_back({k, j});
+                    jacValue_.push_back(qp.Aeq(rows_[k], j));
+                }
         for (int i = 0; i < n; ++i)
             for (int j = 0; j <= i; ++j)
-                if (qp.Q(i, j) != 0.0 || qp.Q(j, i) != 0.0) hess_.push_back({i, j});
+                if (qp.Q(i, j) != 0.0 || qp.Q(j, i) != 0.0) {
+                    hess_.push_back({i, j});
+                    hessValue_.push_back(0.5 * (qp.Q(i, j) + qp.Q(j, i)));
+                }
         x0_ = qp.x0.size() ? qp.x0 : Eigen::VectorXd::Zero(n);
     }
 
@@ -69,18 +75,33 @@ public:
         return true;
     }
 
+    // The objective, its gradient and the rows from their nonzeros: the dense products
+    // were most of the callbacks' cost at a few hundred variables (the 100-link chain).
     bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
-        f = qp_.objective(Eigen::Map<const Eigen::VectorXd>(x, n));
+        const Eigen::VectorXd d = Eigen::Map<const Eigen::VectorXd>(x, n) - x0_;
+        f = qp_.c.dot(d);
+        for (size_t e = 0; e < hess_.size(); ++e) {
+            const int i = hess_[e].first, j = hess_[e].second;
+            f += (i == j ? 0.5 : 1.0) * hessValue_[e] * d[i] * d[j];
+        }
         return true;
     }
     bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
-        Eigen::Map<Eigen::VectorXd>(g, n) = qp_.gradient(Eigen::Map<const Eigen::VectorXd>(x, n));
+        const Eigen::VectorXd d = Eigen::Map<const Eigen::VectorXd>(x, n) - x0_;
+        Eigen::Map<Eigen::VectorXd> grad(g, n);
+        grad = qp_.c;
+        for (size_t e = 0; e < hess_.size(); ++e) {
+            const int i = hess_[e].first, j = hess_[e].second;
+            grad[i] += hessValue_[e] * d[j];
+            if (i != j) grad[j] += hessValue_[e] * d[i];
+        }
         return true;
     }
-    bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m,
+    bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index m,
                 Ipopt::Number* g) override {
-        Eigen::Map<const Eigen::VectorXd> xv(x, n);
-        for (int k = 0; k < m; ++k) g[k] = qp_.Aeq.row(rows_[k]).dot(xv);
+        std::fill(g, g + m, 0.0);
+        for (size_t e = 0; e < jac_.size(); ++e)
+            g[jac_[e].first] += jacValue_[e] * x[jac_[e].second];
         return true;
     }
     bool eval_jac_g(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index,
@@ -91,8 +112,7 @@ public:
                 jCol[e] = jac_[e].second;
             }
         } else {
-            for (size_t e = 0; e < jac_.size(); ++e)
-                values[e] = qp_.Aeq(rows_[jac_[e].first], jac_[e].second);
+            std::copy(jacValue_.begin(), jacValue_.end(), values);
         }
         return true;
     }
@@ -105,10 +125,7 @@ public:
                 jCol[e] = hess_[e].second;
             }
         } else {
-            for (size_t e = 0; e < hess_.size(); ++e) {
-                const int i = hess_[e].first, j = hess_[e].second;
-                values[e] = objFactor * 0.5 * (qp_.Q(i, j) + qp_.Q(j, i));
-            }
+            for (size_t e = 0; e < hess_.size(); ++e) values[e] = objFactor * hessValue_[e];
         }
         return true;
     }
@@ -136,7 +153,8 @@ private:
     const std::vector<int>& rows_;
     Eigen::VectorXd start_;
     Eigen::VectorXd x0_;
-    std::vector<std::pair<int, int>> jac_, hess_;
+    std::vector<std::pair<int, int>> jac_, hess_;  // nonzeros: Aeq's rows, Q's lower triangle
+    std::vector<double> jacValue_, hessValue_;     // their values, Q symmetrised
 };
 
 const char* ipoptStatusName(Ipopt::ApplicationReturnStatus s) {

@@ -65,6 +65,38 @@ void findShapes(StabilityReport& r, const LinearDelaySystem& sys, Eigen::Index n
     }
 }
 
+// d(udot)/d[q; u] of the unlocked DOFs (n x 2n) without the forward dynamics. M(q) udot =
+// f(q, u) holds at every state, so d udot/dx = -M^-1 dr/dx at x0 for the inverse dynamics'
+// imbalance r(x) = M(q) udot0 + c(q, u) - f(q, u) at x0's accelerations udot0. Moving one
+// DOF changes the tensions of the muscles that span it only, so each column evaluates
+// those few and Simbody's O(N) inverse dynamics, where the forward dynamics evaluates
+// every muscle and the articulated-body inertias. The activations must not depend on the
+// state: they are held at x0's.
+Eigen::MatrixXd accelerationJacobian(dynamics::Simulation& sim, const std::vector<int>& dofs,
+                                     const Eigen::VectorXd& x0, double relativeStep) {
+    const int n = static_cast<int>(dofs.size());
+    const Eigen::VectorXd udot = sim.accelerations();
+    const Eigen::MatrixXd M = sim.massMatrix();
+    Eigen::VectorXd tensions, activations;
+    sim.muscleForces(tensions, activations);
+    Eigen::MatrixXd dr(n, 2 * n);
+    for (int j = 0; j < 2 * n; ++j) {
+        const int dof = dofs[j % n];
+        const std::vector<int> muscles = sim.musclesSpanning(dof);
+        auto set = [&](double v) { j < n ? sim.setPosition(dof, v) : sim.setVelocity(dof, v); };
+        const double x = x0[j];
+        const double h = relativeStep * std::max(1.0, std::abs(x));
+        const double xp = x + h, xm = x - h;
+        set(xp);
+        const Eigen::VectorXd rp = sim.forceImbalance(udot, muscles, activations);
+        set(xm);
+        const Eigen::VectorXd rm = sim.forceImbalance(udot, muscles, activations);
+        set(x);
+        dr.col(j) = (rp - rm) / (xp - xm);
+    }
+    return -M.ldlt().solve(dr);
+}
+
 }  // namespace
 
 const char* toString(ModeType t) {
@@ -161,6 +193,10 @@ LinearDelaySystem linearize(dynamics::Simulation& sim, const StabilityOptions& o
         x0[n + k] = sim.velocity(dofs[k]);
     }
     for (int k = 0; k < nz; ++k) x0[2 * n + k] = sim.activationState(k);
+    if (options.inverseDynamics && m == 0 && nz == 0 && !sim.network().hasFeedback()) {
+        sys.A0.bottomRows(n) = accelerationJacobian(sim, dofs, x0, options.relativeStep);
+        return sys;
+    }
     auto set = [&](int j, double v) {
         if (j < n) sim.setPosition(dofs[j], v);
         else if (j < 2 * n) sim.setVelocity(dofs[j - n], v);

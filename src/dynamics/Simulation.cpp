@@ -114,6 +114,14 @@ struct Simulation::Impl {
     std::vector<double> jumps;            // of the loads' values, sorted
     Past past;                        // what delayed feedback reads during a run
     std::vector<std::vector<bool>> spans;  // per muscle, per DOF: see spannedDofs
+    // Per muscle, each unlocked DOF it spans and which of its path points that DOF moves
+    // (those on its mobilizer's body or outboard of it): where its moment arms are not 0.
+    struct SpannedDof {
+        int dof = 0;
+        std::vector<bool> moves;  // per path point
+    };
+    std::vector<std::vector<SpannedDof>> spannedBy;
+    std::vector<int> freeIndex;       // per DOF, its place among the unlocked ones (-1: locked)
     std::vector<Dof> dofs;            // state order
     std::vector<MobilizedBodyIndex> bodyMobod;        // the mobod carrying the body's mass
     std::vector<MobilizedBodyIndex> bodyParentMobod;  // where its chain starts
@@ -142,9 +150,18 @@ struct Simulation::Impl {
         muscles->readMotions(state, out);
         return out;
     }
+    // Per DOF, its mobilizer's hinge column H (about its body's origin, in Ground) and that
+    // origin; unlocked DOFs only. Realises Stage::Position.
+    struct Hinge {
+        SimTK::SpatialVec H;
+        Vec3 origin;
+    };
+    std::vector<Hinge> hinges() const;
+    Eigen::VectorXd momentArms(int muscle, const std::vector<BodyMotion>& motions,
+                               const std::vector<Hinge>& hinges) const;
     MuscleState muscleState(int muscle, const std::vector<BodyMotion>& motions,
-                            double activation) const;
-    Eigen::VectorXd momentArms(int muscle, const std::vector<BodyMotion>& motions) const;
+                            const std::vector<Hinge>& hinges, double activation) const;
+    void findSpannedDofs();
 };
 
 Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
@@ -321,6 +338,29 @@ Simulation::Impl::Impl(const model::Model& m, const Setup& setup) {
     }
     state.setTime(setup.time);
     system.prescribe(state);  // the moved DOFs' q and u at this time
+    findSpannedDofs();
+}
+
+void Simulation::Impl::findSpannedDofs() {
+    freeIndex.assign(dofs.size(), -1);
+    int k = 0;
+    for (size_t d = 0; d < dofs.size(); ++d)
+        if (!dofs[d].locked) freeIndex[d] = k++;
+    auto carries = [&](MobilizedBodyIndex joint, MobilizedBodyIndex b) {
+        for (; b != SimTK::GroundIndex;
+             b = mobod(b).getParentMobilizedBody().getMobilizedBodyIndex())
+            if (b == joint) return true;
+        return false;
+    };
+    spannedBy.assign(static_cast<size_t>(muscles->muscleCount()), {});
+    for (int m = 0; m < muscles->muscleCount(); ++m)
+        for (size_t d = 0; d < dofs.size(); ++d) {
+            if (dofs[d].locked || !spans[m][d]) continue;
+            SpannedDof sd{static_cast<int>(d), {}};
+            for (const auto& p : muscles->muscle(m).path)
+                sd.moves.push_back(carries(dofs[d].mobod, muscles->bodies()[p.slot]));
+            spannedBy[m].push_back(std::move(sd));
+        }
 }
 
 Simulation::Setup Simulation::setup() const {
@@ -431,6 +471,7 @@ double Simulation::neuronSynapse(int neuron) const {
 // One muscle's state from the bodies' motions and its activation, which the callers
 // compute once for all muscles.
 MuscleState Simulation::Impl::muscleState(int muscle, const std::vector<BodyMotion>& motions,
+                                          const std::vector<Hinge>& hinges,
                                           double activation) const {
     const MuscleModel& mm = muscles->muscle(muscle);
     const auto k = muscles->kinematics(muscle, motions);
@@ -444,29 +485,57 @@ MuscleState Simulation::Impl::muscleState(int muscle, const std::vector<BodyMoti
     out.fv = z.fv;
     out.activation = activation;
     out.force = z.force(out.activation);
-    out.momentArms = momentArms(muscle, motions);
+    out.momentArms = momentArms(muscle, motions, hinges);
+    return out;
+}
+
+std::vector<Simulation::Impl::Hinge> Simulation::Impl::hinges() const {
+    realize(SimTK::Stage::Position);
+    std::vector<Hinge> out(dofs.size());
+    for (size_t d = 0; d < dofs.size(); ++d)
+        if (!dofs[d].locked) {
+            const MobilizedBody& b = mobod(dofs[d].mobod);
+            out[d] = {b.getHCol(state, SimTK::MobilizerUIndex(0)), b.getBodyOriginLocation(state)};
+        }
     return out;
 }
 
 // Per unlocked DOF, the generalised force of a unit tension = -dL/dq (one u per DOF,
-// qdot = u); exactly 0 about the DOFs the muscle does not span.
-Eigen::VectorXd Simulation::Impl::momentArms(int muscle,
-                                             const std::vector<BodyMotion>& motions) const {
-    SimTK::Vector_<SimTK::SpatialVec> F(matter.getNumBodies(), SimTK::SpatialVec(Vec3(0), Vec3(0)));
-    muscles->applyTension(muscle, motions, 1.0, F);
-    const SimTK::Vector f = generalized(F);
-    const auto free = unlocked();
-    Eigen::VectorXd out(static_cast<Eigen::Index>(free.size()));
-    const std::vector<bool>& spanned = spans[muscle];
-    for (size_t i = 0; i < free.size(); ++i)
-        out[static_cast<Eigen::Index>(i)] = spanned[free[i]] ? f[dofs[free[i]].u] : 0.0;
+// qdot = u); exactly 0 about the DOFs the muscle does not span. Each spanned DOF's is
+// H' times the wrench of the path forces it moves, about its body's origin: as J' F, but
+// in the muscle's path points times the DOFs it spans rather than in the whole tree.
+Eigen::VectorXd Simulation::Impl::momentArms(int muscle, const std::vector<BodyMotion>& motions,
+                                             const std::vector<Hinge>& hinges) const {
+    const auto& path = muscles->muscle(muscle).path;
+    thread_local std::vector<Vec3> at, pull;  // each path point in Ground, the force on it
+    at.resize(path.size());
+    pull.assign(path.size(), Vec3(0));
+    for (size_t i = 0; i < path.size(); ++i) {
+        const BodyMotion& b = motions[static_cast<size_t>(path[i].slot)];
+        at[i] = b.X_GB.p() + b.X_GB.R() * path[i].point;
+        if (i == 0) continue;
+        const Vec3 d = at[i] - at[i - 1];
+        const double len = d.norm();
+        if (len > 0) {  // pulls the earlier point toward this one, and this one back
+            pull[i - 1] += d / len;
+            pull[i] -= d / len;
+        }
+    }
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(unlocked().size()));
+    for (const SpannedDof& sd : spannedBy[muscle]) {
+        const Hinge& h = hinges[static_cast<size_t>(sd.dof)];
+        double f = 0;
+        for (size_t i = 0; i < path.size(); ++i)
+            if (sd.moves[i]) f += ~h.H[0] * ((at[i] - h.origin) % pull[i]) + ~h.H[1] * pull[i];
+        out[freeIndex[static_cast<size_t>(sd.dof)]] = f;
+    }
     return out;
 }
 
 MuscleState Simulation::muscleState(int muscle) const {
     if (muscle < 0 || muscle >= muscleCount())
         throw std::out_of_range("muscleState: no muscle " + std::to_string(muscle));
-    return impl_->muscleState(muscle, impl_->motions(), activation(muscle));
+    return impl_->muscleState(muscle, impl_->motions(), impl_->hinges(), activation(muscle));
 }
 
 std::vector<MuscleState> Simulation::muscleStates() const {
@@ -477,7 +546,8 @@ std::vector<MuscleState> Simulation::muscleStates() const {
     const auto motions = impl_->motions();  // realises Stage::Velocity, which the network reads
     std::vector<double> a;
     impl_->muscles->activations(impl_->state, a);
-    for (int m = 0; m < n; ++m) out.push_back(impl_->muscleState(m, motions, a[m]));
+    const auto hinges = impl_->hinges();
+    for (int m = 0; m < n; ++m) out.push_back(impl_->muscleState(m, motions, hinges, a[m]));
     return out;
 }
 
@@ -554,10 +624,46 @@ Eigen::MatrixXd Simulation::accelerationPerUnitForce() const {
     Eigen::MatrixXd R(n, muscleCount());
     if (muscleCount() > 0) {
         const auto motions = impl_->motions();
-        for (int m = 0; m < muscleCount(); ++m) R.col(m) = impl_->momentArms(m, motions);
+        const auto hinges = impl_->hinges();
+        for (int m = 0; m < muscleCount(); ++m) R.col(m) = impl_->momentArms(m, motions, hinges);
     }
     if (n == 0) return R;
     return massMatrix().ldlt().solve(R);
+}
+
+std::vector<int> Simulation::musclesSpanning(int dof) const {
+    std::vector<int> out;
+    for (int m = 0; m < muscleCount(); ++m)
+        if (impl_->spans[m].at(dof)) out.push_back(m);
+    return out;
+}
+
+Eigen::VectorXd Simulation::forceImbalance(const Eigen::VectorXd& udot,
+                                           const std::vector<int>& muscles,
+                                           const Eigen::VectorXd& activations) const {
+    const Impl& I = *impl_;
+    const auto motions = I.motions();  // realises Stage::Velocity
+    const State& s = I.state;
+    SimTK::Vector_<SimTK::SpatialVec> F = I.gravity.getBodyForces(s);
+    SimTK::Vector_<Vec3> particles;
+    SimTK::Vector mobility(s.getNU(), 0.0);
+    I.loads->calcForce(s, F, particles, mobility);
+    I.push->calcForce(s, F, particles, mobility);
+    for (int m : muscles) {
+        const auto k = I.muscles->kinematics(m, motions);
+        const double tension = I.muscles->muscle(m).law.force(k.length, k.velocity, activations[m]);
+        I.muscles->applyTension(m, motions, tension, F);
+    }
+    SimTK::Vector known(s.getNU(), 0.0);
+    for (int i = 0; i < dofCount(); ++i)
+        if (I.dofs[i].mobilized()) known[I.dofs[i].u] = udot[i];
+    SimTK::Vector residual;
+    I.matter.calcResidualForceIgnoringConstraints(s, mobility, F, known, residual);
+    const auto free = I.unlocked();
+    Eigen::VectorXd out(static_cast<Eigen::Index>(free.size()));
+    for (size_t i = 0; i < free.size(); ++i)
+        out[static_cast<Eigen::Index>(i)] = residual[I.dofs[free[i]].u];
+    return out;
 }
 
 double Simulation::kineticEnergy() const {

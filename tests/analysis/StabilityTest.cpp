@@ -222,3 +222,40 @@ TEST(StabilityLinearisation, LockedModelHasNoModes) {
     EXPECT_EQ(r.A.rows(), 0);
     ASSERT_FALSE(r.warnings.empty());
 }
+
+TEST(StabilityLinearisation, InverseDynamicsColumnsAreTheForwardDynamicsDifferences) {
+    // Without feedback the accelerations' columns come from the inverse dynamics with the
+    // muscles that span the moved DOF only. They must be the forward dynamics' central
+    // differences (every muscle, every column): away from equilibrium and moving (so the
+    // Coriolis terms and M'(q) udot count), with a locked DOF, a force fixed in a moving
+    // body, and a body with a rotation and a translation.
+    auto compare = [](dynamics::Simulation& sim, const std::string& what) {
+        for (int d : sim.unlockedDofs()) sim.setVelocity(d, 0.4 + 0.1 * d);
+        StabilityOptions full;
+        full.inverseDynamics = false;
+        const Eigen::MatrixXd a = analyzeStability(sim).A, b = analyzeStability(sim, full).A;
+        ASSERT_EQ(a.rows(), b.rows()) << what;
+        ASSERT_GT(a.rows(), 0) << what;
+        const double scale = b.cwiseAbs().maxCoeff();
+        EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-7 * scale) << what;
+        RecordProperty(what + "_relative_difference", sci((a - b).cwiseAbs().maxCoeff() / scale));
+    };
+    {
+        dynamics::Simulation sim(shippedAt(20));
+        compare(sim, "shipped");
+    }
+    {
+        model::Model m = muscleChain(5, 12, 200);
+        m.bodies[2].dofs[0].locked = true;
+        model::Perturbation push;
+        push.name = "Push";
+        push.body = push.frame = 3;
+        push.point = {0, 0.05, 0};
+        push.eqWrench = {0.3, -0.2, 0};
+        m.perturbations.push_back(push);
+        m.bodies[1].dofs.push_back(trans("link2tx", {1, 0.5, 0}, 0.01));
+        dynamics::Simulation sim(m);
+        ASSERT_EQ(sim.unlockedDofs().size(), 5u);
+        compare(sim, "chain");
+    }
+}

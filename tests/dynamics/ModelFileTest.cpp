@@ -227,3 +227,33 @@ TEST(ModelFiles, AllMuscleStatesAtOnceAreEachMusclesState) {
         }
     }
 }
+
+TEST(ModelFiles, ForceImbalanceIsZeroAtTheForwardDynamicsAccelerations) {
+    // The inverse dynamics at the accelerations the forward dynamics gives balances: with
+    // every muscle it is zero; without a muscle, it is short by that muscle's generalised
+    // force (moment arms times tension), and a muscle that spans no moved DOF is listed
+    // by no DOF.
+    Simulation sim(load("three_link_pendulum_muscles.nmcb"));
+    setAll(sim, deg(20));
+    for (int d : sim.unlockedDofs()) sim.setVelocity(d, 0.7);
+    Eigen::VectorXd tension, activation;
+    sim.muscleForces(tension, activation);
+    std::vector<int> all(static_cast<std::size_t>(sim.muscleCount()));
+    for (int m = 0; m < sim.muscleCount(); ++m) all[static_cast<std::size_t>(m)] = m;
+    const Eigen::VectorXd udot = sim.accelerations();  // the six locked base DOFs first
+    const Eigen::VectorXd balanced = sim.forceImbalance(udot, all, activation);
+    const Eigen::VectorXd inertial = sim.massMatrix() * udot(Eigen::seqN(6, 3));
+    ASSERT_EQ(balanced.size(), 3);
+    EXPECT_LT(balanced.cwiseAbs().maxCoeff(), 1e-12 * (1 + inertial.cwiseAbs().maxCoeff()));
+    const Eigen::VectorXd none = sim.forceImbalance(udot, {}, activation);
+    Eigen::VectorXd muscles = Eigen::VectorXd::Zero(3);
+    for (int m = 0; m < sim.muscleCount(); ++m)
+        muscles += sim.muscleState(m).momentArms * tension[m];
+    EXPECT_LT((none - balanced - muscles).cwiseAbs().maxCoeff(), 1e-12 * muscles.norm());
+    for (int d : sim.unlockedDofs())
+        for (int m : sim.musclesSpanning(d))
+            EXPECT_NE(sim.muscleState(m).momentArms[d - 6], 0.0) << sim.dofName(d);
+    int spanning = 0;
+    for (int d : sim.unlockedDofs()) spanning += static_cast<int>(sim.musclesSpanning(d).size());
+    EXPECT_EQ(spanning, 6 * 1 + 4 * 2);  // the shipped model: 6 mono- and 4 bi-articular
+}

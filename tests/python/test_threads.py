@@ -53,8 +53,9 @@ def test_another_thread_runs_during_renders_and_equilibrations():
     n, seconds, image = ticks_during(lambda: m.render(1280, 720))
     assert image.shape == (720, 1280, 3) and n >= 10, (n, seconds)
 
+    # Many F6 runs: one takes about 0.2 ms, and the ticker sleeps 1 ms a tick.
     def many():
-        for _ in range(40):
+        for _ in range(400):
             m.reset()
             m.set("link1rz=20deg", "link2rz=20deg", "link3rz=20deg")
             m.equilibrate()

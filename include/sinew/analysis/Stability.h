@@ -58,6 +58,11 @@ struct StabilityOptions {
     // Also find each mode's shape (Mode::shape): one eigenvector solve without delays, a
     // null vector of the characteristic matrix per root with them.
     bool modeShapes = false;
+    // Where the activations do not depend on the state (no feedback, no activation
+    // states), the accelerations' columns from the inverse dynamics with the muscles that
+    // span each moved DOF only (linearize); off: from the whole forward dynamics, as with
+    // feedback. Both are central differences with the same steps.
+    bool inverseDynamics = true;
     // With delays: which roots (DelayEigenOptions: the 20 rightmost and every one with
     // Re > -1 / the longest delay).
     DelayEigenOptions delay;

@@ -141,6 +141,17 @@ public:
     // Accelerations of the unlocked DOFs per unit tension of each muscle
     // (unlocked x muscles): M_uu^-1 * moment arms.
     Eigen::MatrixXd accelerationPerUnitForce() const;
+    // The muscles whose path spans the DOF (whose length it changes), in Model order.
+    std::vector<int> musclesSpanning(int dof) const;
+    // Per unlocked DOF, the inverse dynamics' imbalance at the current state for the given
+    // accelerations (all DOFs, as accelerations() gives them): M udot + Coriolis and
+    // gyroscopic terms - gravity - the perturbations' and the push's loads - the tensions
+    // of the listed muscles only, each at the given activation (per muscle, Model order).
+    // Realises Stage::Velocity, not the forward dynamics. With every muscle listed and
+    // udot = accelerations() it is zero; a linearisation differentiates it with only the
+    // muscles that span the moved DOF, as the others' forces do not change.
+    Eigen::VectorXd forceImbalance(const Eigen::VectorXd& udot, const std::vector<int>& muscles,
+                                   const Eigen::VectorXd& activations) const;
     double kineticEnergy() const;
     double potentialEnergy() const;  // gravity only
     double time() const;
