@@ -1,5 +1,6 @@
 #include "sinew/analysis/EquilibrationReport.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -18,18 +19,22 @@ std::string printf1(const char* fmt, double v) {
     return buf;
 }
 
-// Fixed-point with no "-0.000": a value that prints as zero prints as +0.
-std::string fixed(double v, int width, int digits) {
-    char fmt[16];
-    std::snprintf(fmt, sizeof fmt, "%%%d.%df", width, digits);
-    std::string s = printf1(fmt, v);
-    if (s.find('-') != std::string::npos && std::abs(v) < 0.5 * std::pow(10.0, -digits))
-        s = printf1(fmt, 0.0);
-    return s;
-}
-
 std::string padLeft(const std::string& s, size_t width) {
     return s.size() >= width ? s : std::string(width - s.size(), ' ') + s;
+}
+
+// printf's "%width.digitsf" with no "-0.000": a value that prints as zero prints as +0.
+// By std::to_chars (the same correctly rounded digits): a large QP's log has tens of
+// thousands of numbers, and snprintf was most of `sinew equilibrate`'s time on them.
+std::string fixed(double v, int width, int digits) {
+    char buf[400];  // the largest double has 309 digits before the point
+    const auto [end, ec] =
+        std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, digits);
+    if (ec != std::errc()) return padLeft("?", static_cast<size_t>(width));
+    std::string s(buf, end);
+    if (std::isfinite(v) && s[0] == '-' && s.find_first_of("123456789") == std::string::npos)
+        s.erase(0, 1);
+    return padLeft(s, static_cast<size_t>(width));
 }
 
 std::string padRight(const std::string& s, size_t width) {

@@ -1,7 +1,10 @@
 // The log's text layout against the seed's lines, and the JSON's keys.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <random>
 #include <sstream>
 
 #include "AnalysisModels.h"
@@ -150,6 +153,39 @@ TEST(Report, AeqIsPrintedTransposedOneRowPerMuscle) {
     EXPECT_EQ(got[19], "      0.00000      0.00000      0.00000");
     EXPECT_EQ(got[28], "      9.00000     -9.00000      4.50000");
     EXPECT_EQ(got[29], "------------  BEQ ------------");
+}
+
+TEST(Report, AeqNumbersAreWhatPrintfPrints) {
+    // The QP block's numbers are printf's "%13.5f" (written by std::to_chars, which is
+    // faster): every magnitude, halfway cases, and a negative value that rounds to zero
+    // printed as +0.
+    EquilibrationResult r = seedResult();
+    std::mt19937 random(17);
+    std::uniform_real_distribution<double> mantissa(-1, 1);
+    std::uniform_int_distribution<int> exponent(-8, 12);
+    const int n = 400;
+    r.Aeq = Eigen::MatrixXd(3, n);
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < 3; ++i)
+            r.Aeq(i, j) = mantissa(random) * std::pow(10.0, exponent(random));
+    r.Aeq.col(0) << 0.125, 2.5e-6, -2.5e-6;  // exact halves: printf rounds them to even
+    r.Aeq.col(1) << -4e-6, -6e-6, 1e300;
+    const auto got = lines(formatQuadraticProgram(r));
+    ASSERT_EQ(got[18], "------------ AEQ' ------------");
+    for (int j = 0; j < n; ++j) {
+        std::string want;
+        for (int i = 0; i < 3; ++i) {
+            std::vector<char> b(400);
+            std::snprintf(b.data(), b.size(), "%13.5f", r.Aeq(i, j));
+            std::string one = b.data();
+            if (one.find_first_of("123456789") == std::string::npos &&
+                one.find('-') != std::string::npos)
+                std::snprintf(b.data(), b.size(), "%13.5f", 0.0), one = b.data();
+            want += one;
+        }
+        EXPECT_EQ(got[19 + static_cast<size_t>(j)], want) << "column " << j;
+    }
+    EXPECT_EQ(got[20].substr(0, 26), "      0.00000     -0.00001");
 }
 
 TEST(Report, StabilityBlockMatchesTheSeed) {
