@@ -72,6 +72,11 @@ void findShapes(StabilityReport& r, const LinearDelaySystem& sys, Eigen::Index n
 // those few and Simbody's O(N) inverse dynamics, where the forward dynamics evaluates
 // every muscle and the articulated-body inertias. The activations must not depend on the
 // state: they are held at x0's.
+//
+// At rest (every velocity 0, no push) a velocity column needs no dynamics at all: the
+// Coriolis and gyroscopic terms are quadratic in u, so their central difference about
+// u = 0 is exactly 0, and the forces that depend on u are the spanning muscles' tensions,
+// whose lengthening velocities are -r_m' u at the rest posture's moment arms r_m.
 Eigen::MatrixXd accelerationJacobian(dynamics::Simulation& sim, const std::vector<int>& dofs,
                                      const Eigen::VectorXd& x0, double relativeStep) {
     const int n = static_cast<int>(dofs.size());
@@ -79,6 +84,10 @@ Eigen::MatrixXd accelerationJacobian(dynamics::Simulation& sim, const std::vecto
     const Eigen::MatrixXd M = sim.massMatrix();
     Eigen::VectorXd tensions, activations;
     sim.muscleForces(tensions, activations);
+    Eigen::Vector3d pushForce, pushPoint;
+    const bool atRest = x0.segment(n, n).isZero(0) && !sim.pushLoad(pushForce, pushPoint);
+    const std::vector<dynamics::MuscleState> rest =
+        atRest ? sim.muscleStates() : std::vector<dynamics::MuscleState>();
     Eigen::MatrixXd dr(n, 2 * n);
     for (int j = 0; j < 2 * n; ++j) {
         const int dof = dofs[j % n];
@@ -87,6 +96,17 @@ Eigen::MatrixXd accelerationJacobian(dynamics::Simulation& sim, const std::vecto
         const double x = x0[j];
         const double h = relativeStep * std::max(1.0, std::abs(x));
         const double xp = x + h, xm = x - h;
+        if (atRest && j >= n) {
+            dr.col(j).setZero();
+            for (int m : muscles) {
+                const dynamics::MuscleState& s = rest[static_cast<size_t>(m)];
+                const double r = s.momentArms[j - n];
+                const double up = sim.muscleTension(m, s.length, -r * xp, activations[m]);
+                const double down = sim.muscleTension(m, s.length, -r * xm, activations[m]);
+                dr.col(j) -= s.momentArms * ((up - down) / (xp - xm));
+            }
+            continue;
+        }
         set(xp);
         const Eigen::VectorXd rp = sim.forceImbalance(udot, muscles, activations);
         set(xm);

@@ -631,6 +631,13 @@ Eigen::MatrixXd Simulation::accelerationPerUnitForce() const {
     return massMatrix().ldlt().solve(R);
 }
 
+double Simulation::muscleTension(int muscle, double length, double velocity,
+                                 double activation) const {
+    if (muscle < 0 || muscle >= muscleCount())
+        throw std::out_of_range("muscleTension: no muscle " + std::to_string(muscle));
+    return impl_->muscles->muscle(muscle).law.force(length, velocity, activation);
+}
+
 std::vector<int> Simulation::musclesSpanning(int dof) const {
     std::vector<int> out;
     for (int m = 0; m < muscleCount(); ++m)

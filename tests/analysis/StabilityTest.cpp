@@ -225,20 +225,27 @@ TEST(StabilityLinearisation, LockedModelHasNoModes) {
 
 TEST(StabilityLinearisation, InverseDynamicsColumnsAreTheForwardDynamicsDifferences) {
     // Without feedback the accelerations' columns come from the inverse dynamics with the
-    // muscles that span the moved DOF only. They must be the forward dynamics' central
-    // differences (every muscle, every column): away from equilibrium and moving (so the
+    // muscles that span the moved DOF only, and at rest the velocity columns from those
+    // muscles' tensions alone. They must be the forward dynamics' central differences
+    // (every muscle, every column): away from equilibrium, at rest and moving (so the
     // Coriolis terms and M'(q) udot count), with a locked DOF, a force fixed in a moving
     // body, and a body with a rotation and a translation.
-    auto compare = [](dynamics::Simulation& sim, const std::string& what) {
-        for (int d : sim.unlockedDofs()) sim.setVelocity(d, 0.4 + 0.1 * d);
-        StabilityOptions full;
-        full.inverseDynamics = false;
-        const Eigen::MatrixXd a = analyzeStability(sim).A, b = analyzeStability(sim, full).A;
-        ASSERT_EQ(a.rows(), b.rows()) << what;
-        ASSERT_GT(a.rows(), 0) << what;
-        const double scale = b.cwiseAbs().maxCoeff();
-        EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-7 * scale) << what;
-        RecordProperty(what + "_relative_difference", sci((a - b).cwiseAbs().maxCoeff() / scale));
+    auto compare = [](dynamics::Simulation& sim, const std::string& name) {
+        for (const bool moving : {false, true}) {
+            const std::string what = name + (moving ? "_moving" : "_at_rest");
+            for (int d : sim.unlockedDofs()) sim.setVelocity(d, moving ? 0.4 + 0.1 * d : 0.0);
+            StabilityOptions full;
+            full.inverseDynamics = false;
+            const Eigen::MatrixXd a = analyzeStability(sim).A, b = analyzeStability(sim, full).A;
+            ASSERT_EQ(a.rows(), b.rows()) << what;
+            ASSERT_GT(a.rows(), 0) << what;
+            const double scale = b.cwiseAbs().maxCoeff();
+            EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-7 * scale) << what;
+            const auto n = a.rows() / 2;  // the muscles' damping is in the velocity columns
+            EXPECT_GT(b.bottomRightCorner(n, n).cwiseAbs().maxCoeff(), 1e-4 * scale) << what;
+            RecordProperty(what + "_relative_difference",
+                           sci((a - b).cwiseAbs().maxCoeff() / scale));
+        }
     };
     {
         dynamics::Simulation sim(shippedAt(20));

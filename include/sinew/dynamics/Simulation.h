@@ -141,6 +141,9 @@ public:
     // Accelerations of the unlocked DOFs per unit tension of each muscle
     // (unlocked x muscles): M_uu^-1 * moment arms.
     Eigen::MatrixXd accelerationPerUnitForce() const;
+    // The muscle's tension (N) by its law at the given path length (m), lengthening
+    // velocity (m/s) and activation: what it pulls with in any state that has them.
+    double muscleTension(int muscle, double length, double velocity, double activation) const;
     // The muscles whose path spans the DOF (whose length it changes), in Model order.
     std::vector<int> musclesSpanning(int dof) const;
     // Per unlocked DOF, the inverse dynamics' imbalance at the current state for the given
