@@ -19,9 +19,17 @@ struct Target {
 };
 const std::map<std::string, Target>& targets() {
     static const std::map<std::string, Target> t = {
-        {"equilibrate_stability/ten_muscle", {Target::MaxMs, 5}},
-        {"equilibrate_stability/chain_100", {Target::MaxMs, 200}},
+        // Issue 17: F6 under 1 ms and 20 ms; the default integrator (Dormand-Prince) at
+        // 100x real time on the tutorial's model, 50x on the 10-link chain (CPodes, the
+        // integrator for stiff models); start-up as whole processes.
+        {"equilibrate_stability/ten_muscle", {Target::MaxMs, 1}},
+        {"equilibrate_stability/chain_100", {Target::MaxMs, 20}},
         {"simulate/ten_muscle", {Target::MinRtf, 200}},
+        {"simulate_dopri5/ten_muscle", {Target::MinRtf, 100}},
+        {"simulate_cpodes/chain_10", {Target::MinRtf, 50}},
+        {"process_check/ten_muscle", {Target::MaxMs, 20}},
+        {"process_equilibrate/ten_muscle", {Target::MaxMs, 40}},
+        {"process_gui_screenshot/ten_muscle", {Target::MaxMs, 1000}},
         // 441 postures at 1000 per second; 10 000 patterns in 20 s (issue 16).
         {"atlas/ten_muscle", {Target::MaxMs, 441}},
         {"patterns/ten_muscle", {Target::MaxMs, 20000}},
