@@ -84,8 +84,11 @@ Eigen::MatrixXd accelerationJacobian(dynamics::Simulation& sim, const std::vecto
     const Eigen::MatrixXd M = sim.massMatrix();
     Eigen::VectorXd tensions, activations;
     sim.muscleForces(tensions, activations);
+    // Locked DOFs count too: one a Motion moves has its prescribed velocity.
+    bool atRest = true;
+    for (int d = 0; d < sim.dofCount(); ++d) atRest = atRest && sim.velocity(d) == 0;
     Eigen::Vector3d pushForce, pushPoint;
-    const bool atRest = x0.segment(n, n).isZero(0) && !sim.pushLoad(pushForce, pushPoint);
+    atRest = atRest && !sim.pushLoad(pushForce, pushPoint);
     const std::vector<dynamics::MuscleState> rest =
         atRest ? sim.muscleStates() : std::vector<dynamics::MuscleState>();
     Eigen::MatrixXd dr(n, 2 * n);

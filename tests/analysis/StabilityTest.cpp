@@ -264,5 +264,19 @@ TEST(StabilityLinearisation, InverseDynamicsColumnsAreTheForwardDynamicsDifferen
         dynamics::Simulation sim(m);
         ASSERT_EQ(sim.unlockedDofs().size(), 5u);
         compare(sim, "chain");
+        // The locked DOF moved by a Motion: never "at rest", as it has a velocity.
+        model::Perturbation sway;
+        sway.name = "Sway";
+        sway.type = model::PerturbationType::Motion;
+        sway.dof = 3;  // link3rz: link1rz, link2rz, link2tx come first
+        model::PerturbationShape sine;
+        sine.type = model::ShapeType::SineWave;
+        sine.rows = {{1.0, 0.0, 0.05}};  // 1 Hz from phase 0: moving at t = 0
+        sway.shapes.push_back(sine);
+        m.perturbations.push_back(sway);
+        dynamics::Simulation swaying(m);
+        ASSERT_EQ(swaying.dofName(3), "link3rz");
+        EXPECT_GT(std::abs(swaying.velocity(3)), 0.1);
+        compare(swaying, "swaying_chain");
     }
 }
