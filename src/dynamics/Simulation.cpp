@@ -143,6 +143,14 @@ struct Simulation::Impl {
         matter.multiplyBySystemJacobianTranspose(state, F, f);
         return f;
     }
+    // The entries of a per-mobility vector (one per u) for the unlocked DOFs, state order.
+    Eigen::VectorXd unlockedEntries(const SimTK::Vector& perU) const {
+        const auto free = unlocked();
+        Eigen::VectorXd out(static_cast<Eigen::Index>(free.size()));
+        for (size_t i = 0; i < free.size(); ++i)
+            out[static_cast<Eigen::Index>(i)] = perU[dofs[free[i]].u];
+        return out;
+    }
     // Every muscle body's motion; realises Stage::Velocity.
     std::vector<BodyMotion> motions() const {
         realize(SimTK::Stage::Velocity);
@@ -611,11 +619,7 @@ Eigen::MatrixXd Simulation::massMatrix() const {
 
 Eigen::VectorXd Simulation::gravityForces() const {
     impl_->realize(SimTK::Stage::Position);
-    const SimTK::Vector f = impl_->generalized(impl_->gravity.getBodyForces(impl_->state));
-    const auto free = impl_->unlocked();
-    Eigen::VectorXd out(static_cast<Eigen::Index>(free.size()));
-    for (size_t i = 0; i < free.size(); ++i) out[i] = f[impl_->dofs[free[i]].u];
-    return out;
+    return impl_->unlockedEntries(impl_->generalized(impl_->gravity.getBodyForces(impl_->state)));
 }
 
 Eigen::MatrixXd Simulation::accelerationPerUnitForce() const {
@@ -666,11 +670,7 @@ Eigen::VectorXd Simulation::forceImbalance(const Eigen::VectorXd& udot,
         if (I.dofs[i].mobilized()) known[I.dofs[i].u] = udot[i];
     SimTK::Vector residual;
     I.matter.calcResidualForceIgnoringConstraints(s, mobility, F, known, residual);
-    const auto free = I.unlocked();
-    Eigen::VectorXd out(static_cast<Eigen::Index>(free.size()));
-    for (size_t i = 0; i < free.size(); ++i)
-        out[static_cast<Eigen::Index>(i)] = residual[I.dofs[free[i]].u];
-    return out;
+    return I.unlockedEntries(residual);
 }
 
 double Simulation::kineticEnergy() const {
