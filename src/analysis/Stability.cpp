@@ -91,10 +91,12 @@ Eigen::MatrixXd accelerationJacobian(dynamics::Simulation& sim, const std::vecto
     atRest = atRest && !sim.pushLoad(pushForce, pushPoint);
     const std::vector<dynamics::MuscleState> rest =
         atRest ? sim.muscleStates() : std::vector<dynamics::MuscleState>();
+    std::vector<std::vector<int>> spanning;  // per unlocked DOF: its position and velocity columns
+    for (int dof : dofs) spanning.push_back(sim.musclesSpanning(dof));
     Eigen::MatrixXd dr(n, 2 * n);
     for (int j = 0; j < 2 * n; ++j) {
         const int dof = dofs[j % n];
-        const std::vector<int> muscles = sim.musclesSpanning(dof);
+        const std::vector<int>& muscles = spanning[static_cast<size_t>(j % n)];
         auto set = [&](double v) { j < n ? sim.setPosition(dof, v) : sim.setVelocity(dof, v); };
         const double x = x0[j];
         const double h = relativeStep * std::max(1.0, std::abs(x));
