@@ -21,14 +21,21 @@ public:
         t = work_.getTime();
     }
     void evaluate(const std::vector<double>& y, std::vector<double>& dydt, double t) {
+        dydt.resize(y.size());
+        evaluate(y.data(), dydt.data(), t);
+    }
+    // The same on arrays as long as the State's Y.
+    void evaluate(const double* y, double* dydt, double t) {
         load(y, t);
         system_.realize(work_, SimTK::Stage::Acceleration);
         const SimTK::Vector& yd = work_.getYDot();
-        dydt.resize(static_cast<size_t>(yd.size()));
-        for (int i = 0; i < yd.size(); ++i) dydt[static_cast<size_t>(i)] = yd[i];
+        for (int i = 0; i < yd.size(); ++i) dydt[i] = yd[i];
     }
     // The working State at (y, t), realised through velocities (what a sample reads).
     const SimTK::State& stateAt(const std::vector<double>& y, double t) {
+        return stateAt(y.data(), t);
+    }
+    const SimTK::State& stateAt(const double* y, double t) {
         load(y, t);
         system_.realize(work_, SimTK::Stage::Velocity);
         return work_;
@@ -37,10 +44,10 @@ public:
     const SimTK::State& state() const { return work_; }
 
 private:
-    void load(const std::vector<double>& y, double t) {
+    void load(const double* y, double t) {
         work_.setTime(t);
         SimTK::Vector& Y = work_.updY();
-        for (int i = 0; i < Y.size(); ++i) Y[i] = y[static_cast<size_t>(i)];
+        for (int i = 0; i < Y.size(); ++i) Y[i] = y[i];
         system_.prescribe(work_);  // prescribed motions: their q and u at t, exactly
     }
 

@@ -1,6 +1,7 @@
 #include "Stepper.h"
 
 #include "DormandPrince54.h"
+#include "Radau5.h"
 #include "SimbodyOde.h"
 
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
@@ -141,6 +142,7 @@ std::unique_ptr<Stepper> makeStepper(const std::string& name, const SimTK::Syste
     auto is = [&](const char* n) { return name == n; };
     if (is("DormandPrince54"))
         return makeDormandPrince54(system, accuracy, internalStepLimit, minimumStep);
+    if (is("Radau5")) return makeRadau5(system, accuracy, internalStepLimit, minimumStep);
     if (is("RungeKuttaFehlberg78"))
         return std::make_unique<Fehlberg78Stepper>(system, accuracy, internalStepLimit,
                                                    minimumStep);
