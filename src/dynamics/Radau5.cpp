@@ -78,8 +78,8 @@ const RadauIIA& radau() {
 
 // Tolerances are Hairer and Wanner's transformation of the one asked (RADAU5's
 // rtol' = 0.1 rtol^(2/3)), so that the global error comes out near it; absolute and relative
-// alike, Simbody's sense of an accuracy. Steps end on every horizon given, samples inside a
-// step come from the collocation polynomial through the step's start, stages and end.
+// alike, Simbody's sense of an accuracy. A step ends on every time asked; the collocation
+// polynomial of the last step gives the next step's first guess of its stages.
 class Radau5Stepper : public Stepper {
 public:
     Radau5Stepper(const SimTK::System& system, double accuracy, int stepLimit, double minimumStep)
@@ -98,8 +98,6 @@ public:
         evaluate(y_, t_, f0_);
         z_ = VectorXd::Zero(3 * n_);
         dense_ = VectorXd::Zero(4 * n_);
-        yOut_ = y_;
-        tOld_ = tOut_ = t_;
         h_ = std::min(1e-3, maximumStep_ > 0 ? maximumStep_ : 1e-3);
         hOld_ = hAccepted_ = 0;
         errorAccepted_ = 1;
@@ -110,7 +108,8 @@ public:
         theta_ = kTheta;
         pending_ = false;
         jacobian();
-        ode_.stateAt(y_.data(), t_);
+        atEnd_ = false;
+        endState();
         // A fresh start inside a step taken before (a push, a jump): that step's end is
         // dropped, and the delayed feedback's past goes on from here.
         if (onStep_) onStep_(ode_.state());
@@ -121,34 +120,20 @@ public:
         onStep_ = std::move(onStep);
     }
 
-    Status stepTo(double t) override { return advanceTo(t, t); }
-
-    Status advanceTo(double target, double horizon) override {
-        horizon = std::max(horizon, target);
+    // Ends a step on t: the samples are points of the trajectory, as accurate as the step
+    // ends. (The collocation polynomial between them is of order 3 only: on the tutorial's
+    // model it misses by 3e-6 rad where the step ends are within 5e-8 rad.)
+    Status stepTo(double target) override {
         int taken = 0;
         while (t_ < target) {
-            if (taken >= stepLimit_) {
-                tOut_ = t_;  // stop on the step's end: an exact state, not interpolated
-                flush();
-                ode_.stateAt(y_.data(), t_);
-                return Status::StepLimit;
-            }
-            if (tryStep(horizon)) ++taken;
+            if (taken >= stepLimit_) return sync(Status::StepLimit);
+            if (tryStep(target)) ++taken;
         }
-        tOut_ = target;
-        if (target == t_) {
-            flush();  // no step beyond the sample to drop: the delays may record it now
-            ode_.stateAt(y_.data(), t_);
-        } else {
-            // tOld_ <= target < t_: the last try succeeded (a rejected one leaves t_ where
-            // it was), so the polynomial is this step's.
-            interpolate((target - t_) / hOld_, yOut_);
-            ode_.stateAt(yOut_.data(), target);
-        }
-        return Status::Reached;
+        flush();
+        return sync(Status::Reached);
     }
 
-    double time() const override { return tOut_; }
+    double time() const override { return t_; }
     const SimTK::State& state() const override { return ode_.state(); }
     // After a step limit the state is at the step's end: the same as state().
     const SimTK::State& advancedState() const override { return ode_.state(); }
@@ -157,7 +142,10 @@ public:
     double previousStepSize() const override { return previous_; }
 
 private:
-    void evaluate(const VectorXd& y, double t, VectorXd& f) { ode_.evaluate(y.data(), f.data(), t); }
+    void evaluate(const VectorXd& y, double t, VectorXd& f) {
+        ode_.evaluate(y.data(), f.data(), t);
+        atEnd_ = false;
+    }
 
     // Forward differences about (y_, t_), RADAU5's increments.
     void jacobian() {
@@ -171,6 +159,7 @@ private:
             y[j] = y_[j];
         }
         jacobianCurrent_ = true;
+        jacobianDue_ = false;
         factoredStep_ = 0;
     }
 
@@ -192,15 +181,6 @@ private:
             sum += q * q;
         }
         return std::sqrt(sum / static_cast<double>(v.size()));
-    }
-
-    // The collocation polynomial of the last accepted step at s in [-1, 0] (its start at -1,
-    // its end at 0), in Newton's form through s = 0, c2 - 1, c1 - 1, -1.
-    void interpolate(double s, VectorXd& y) const {
-        const RadauIIA& m = radau();
-        y = dense_.segment(0, n_) +
-            s * (dense_.segment(n_, n_) +
-                 (s - (m.c2 - 1)) * (dense_.segment(2 * n_, n_) + (s - (m.c1 - 1)) * dense_.segment(3 * n_, n_)));
     }
 
     // The stages' first guess: the last step's polynomial carried on, or nothing to carry.
@@ -300,6 +280,7 @@ private:
     // reach it. True when accepted.
     bool tryStep(double horizon) {
         flush();  // the step's start, before any stage reads the past through it
+        if (jacobianDue_) jacobian();
         const RadauIIA& m = radau();
         if (maximumStep_ > 0) h_ = std::min(h_, maximumStep_);
         const double wanted = h_;
@@ -341,9 +322,8 @@ private:
         }
         hAccepted_ = h;
         errorAccepted_ = std::max(1e-2, error);
-        tOld_ = t_;
         t_ = last ? horizon : t_ + h;
-        previous_ = t_ - tOld_;
+        previous_ = h;
         hOld_ = h;
         for (int i = 0; i < n_; ++i) {
             const double z1 = z_[i], z2 = z_[n_ + i], z3 = z_[2 * n_ + i];
@@ -363,11 +343,25 @@ private:
         // iterations converge fast).
         const double ratio = hNew / h;
         if (theta_ <= kTheta && ratio >= 1 && ratio <= 1.2) hNew = h;
-        if (theta_ > kTheta) jacobian();
+        // Evaluated when the next step starts: until then the working State is the step's
+        // end, realised (by f0_'s evaluation) for the samples and the delays to read.
+        jacobianDue_ = theta_ > kTheta;
+        atEnd_ = true;
         h_ = last ? std::max(hNew, wanted) : hNew;  // the clipped step does not shrink it
         ++steps_;
         pending_ = onStep_ != nullptr;
         return true;
+    }
+
+    Status sync(Status s) {
+        endState();
+        return s;
+    }
+    // The working State at (y_, t_): as left by the last accepted step, or loaded again.
+    const SimTK::State& endState() {
+        if (!atEnd_) ode_.stateAt(y_.data(), t_);
+        atEnd_ = true;
+        return ode_.state();
     }
 
     // Hands the last step's end to onStep, once. Deferred until the next step starts (or a
@@ -376,7 +370,7 @@ private:
     void flush() {
         if (!pending_) return;
         pending_ = false;
-        onStep_(ode_.stateAt(y_.data(), t_));
+        onStep_(endState());
     }
 
     SimbodyOde ode_;
@@ -384,13 +378,14 @@ private:
     int stepLimit_;
     double minimumStep_;
     int n_ = 0;
-    VectorXd y_, f0_, z_, dense_, yOut_, scale_;
+    VectorXd y_, f0_, z_, dense_, scale_;
     MatrixXd J_;
     Eigen::PartialPivLU<MatrixXd> real_;
     Eigen::PartialPivLU<MatrixXcd> complex_;
     double factoredStep_ = 0;  // the h of real_ and complex_, 0 when they are stale
-    bool jacobianCurrent_ = false, rejected_ = false, pending_ = false;
-    double t_ = 0, tOld_ = 0, tOut_ = 0, h_ = 1e-3, hOld_ = 0, previous_ = 0, maximumStep_ = 0;
+    bool jacobianCurrent_ = false, jacobianDue_ = false, rejected_ = false, pending_ = false;
+    bool atEnd_ = false;  // the working State is at (y_, t_), realised
+    double t_ = 0, h_ = 1e-3, hOld_ = 0, previous_ = 0, maximumStep_ = 0;
     double hAccepted_ = 0, errorAccepted_ = 1, faccon_ = 1, theta_ = kTheta;
     long steps_ = 0;
     std::function<void(const SimTK::State&)> onStep_;

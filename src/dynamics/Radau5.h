@@ -4,8 +4,8 @@
 // For models whose muscles make them stiff (the tutorial's has a -500 s^-1 mode while it
 // falls): an explicit method's step is bound there by that mode, this one's only by the
 // accuracy. The Jacobian of the equations of motion (forward differences, one evaluation
-// per state) is kept over steps while the Newton iterations converge fast, and output
-// samples are interpolated inside a step by the collocation polynomial.
+// per state) is kept over steps while the Newton iterations converge fast. Steps end on
+// every output sample, as with Simbody's integrators.
 #include <memory>
 
 #include "Stepper.h"

@@ -12,6 +12,7 @@
 //                          default integrator and accuracy; counter rtf = model s / wall s
 //   simulate_rkf78         the same with Fehlberg 7(8) (Boost.Odeint driving Simbody)
 //   simulate_cpodes        the same with Simbody's implicit CPodes integrator
+//   simulate_radau5        the same with Radau IIA 5 (implicit, src/dynamics/Radau5.cpp)
 //   atlas                  the stability atlas over a 21 x 21 grid of two joints (F6 and the
 //                          stability analysis at 441 postures, every core); counter postures/s
 //   patterns               the activation-pattern study: 10 000 sampled patterns, each one's
@@ -386,6 +387,7 @@ void registerBenchmarks(bool fullChainSimulations) {
         registerSimulate("simulate_dopri5/ten_muscle/accuracy_" + std::string(accuracy),
                          all.front(), 1.0, "DormandPrince54", std::atof(accuracy));
     for (const BenchModel& m : all) registerSimulate("simulate_cpodes/" + m.name, m, 1.0, "CPodes");
+    for (const BenchModel& m : all) registerSimulate("simulate_radau5/" + m.name, m, 1.0, "Radau5");
     // The studies on the ten-muscle model (one iteration: each takes from a second to tens).
     const BenchModel& tenMuscles = all.front();
     benchmark::RegisterBenchmark("atlas/ten_muscle",

@@ -19,14 +19,14 @@ struct Target {
 };
 const std::map<std::string, Target>& targets() {
     static const std::map<std::string, Target> t = {
-        // Issue 17: F6 under 1 ms and 20 ms; the default integrator (Dormand-Prince) at
-        // 100x real time on the tutorial's model, 50x on the 10-link chain (CPodes, the
-        // integrator for stiff models); start-up as whole processes.
+        // Issue 17: F6 under 1 ms and 20 ms; 100x real time on the tutorial's model and
+        // 50x on the 10-link chain, with the integrator docs/simulating.md chooses for
+        // models with muscles (Radau IIA 5); start-up as whole processes.
         {"equilibrate_stability/ten_muscle", {Target::MaxMs, 1}},
         {"equilibrate_stability/chain_100", {Target::MaxMs, 20}},
         {"simulate/ten_muscle", {Target::MinRtf, 200}},
-        {"simulate_dopri5/ten_muscle", {Target::MinRtf, 100}},
-        {"simulate_cpodes/chain_10", {Target::MinRtf, 50}},
+        {"simulate_radau5/ten_muscle", {Target::MinRtf, 100}},
+        {"simulate_radau5/chain_10", {Target::MinRtf, 50}},
         {"process_check/ten_muscle", {Target::MaxMs, 20}},
         {"process_equilibrate/ten_muscle", {Target::MaxMs, 40}},
         {"process_gui_screenshot/ten_muscle", {Target::MaxMs, 1000}},

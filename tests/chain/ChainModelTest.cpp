@@ -11,6 +11,7 @@
 #include "ChainModel.h"
 #include "sinew/analysis/Equilibrator.h"
 #include "sinew/dynamics/Simulation.h"
+#include "sinew/dynamics/Simulator.h"
 #include "sinew/model/Compiler.h"
 
 namespace {
@@ -192,6 +193,41 @@ TEST(ChainModel, LongChainsEquilibrateAtFiveDegreesPerJoint) {
         EXPECT_LT(result.maxAccelerationAfter, 1e-6);
         EXPECT_LT(sim.accelerations().cwiseAbs().maxCoeff(), 1e-6);
     }
+}
+
+// The 10-link chain is stiff (eigenvalues near -2000 s^-1): both implicit integrators
+// follow a tight explicit reference there, Radau IIA 5 in far fewer steps than CPodes.
+TEST(ChainModel, TheImplicitIntegratorsFollowTheStiffTenLinkChain) {
+    const LoadedModel loaded = loadChain(10, 5 * kDeg);
+    ASSERT_TRUE(loaded.compiled.ok());
+    auto run = [&](const char* integrator, double accuracy) {
+        sinew::dynamics::Simulation sim(*loaded.compiled.model);
+        sinew::dynamics::SimulationSettings set;
+        set.duration = 1.0;
+        set.integrator = integrator;
+        set.accuracy = accuracy;
+        auto r = sinew::dynamics::Simulator(set).run(sim);
+        EXPECT_EQ(r.status, sinew::dynamics::RunStatus::Completed) << integrator << ": " << r.message;
+        return r;
+    };
+    const auto reference = run("RungeKuttaFehlberg78", 1e-11);
+    ASSERT_FALSE(reference.samples.empty());
+    long steps[2] = {0, 0};
+    int k = 0;
+    for (const char* integrator : {"Radau5", "CPodes"}) {
+        const auto r = run(integrator, 1e-6);
+        ASSERT_EQ(r.samples.size(), reference.samples.size()) << integrator;
+        double worst = 0;
+        for (size_t i = 0; i < r.samples.size(); ++i)
+            worst = std::max(worst, (r.samples[i].positions - reference.samples[i].positions)
+                                        .cwiseAbs()
+                                        .maxCoeff());
+        std::printf("[measured] 10-link chain, %s at 1e-6: %ld steps, worst sample %.2e rad off\n",
+                    integrator, r.steps, worst);
+        EXPECT_LT(worst, 1e-5) << integrator;
+        steps[k++] = r.steps;
+    }
+    EXPECT_LT(4 * steps[0], steps[1]);
 }
 
 }  // namespace

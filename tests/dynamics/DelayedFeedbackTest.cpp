@@ -173,38 +173,40 @@ TEST(DelayedFeedback, NeuronOutputsAreRecordedAndThePastStartsConstant) {
 }
 
 TEST(DelayedFeedback, DenseOutputKeepsThePastAndCapsItsSteps) {
-    // Dormand-Prince 5(4) steps beyond its samples; the delays still see every step it
-    // keeps, and no step is longer than the shortest delay (30 ms): 2 s need at least 67
-    // steps even at an accuracy where the motion alone would take far fewer.
+    // Dormand-Prince 5(4) and Radau IIA 5 step beyond their samples; the delays still see
+    // every step they keep, and no step is longer than the shortest delay (30 ms): 2 s need
+    // at least 67 steps even at an accuracy where the motion alone would take far fewer.
     const model::Model m = feedbackPendulum();
     MethodOfSteps ref(m);
     const double fine = ref.run(2.0, 2.5e-4);
-    SimulationSettings set;
-    set.duration = 2.0;
-    set.outputInterval = 0.1;
-    set.integrator = "DormandPrince54";
-    set.accuracy = 1e-10;
-    Simulation sim(m);
-    auto r = Simulator(set).run(sim);
-    ASSERT_EQ(r.status, RunStatus::Completed) << r.message;
-    const double theta = r.samples.back().positions[0];
-    std::printf(
-        "[measured] delayed-feedback pendulum at 2 s, DormandPrince54 at 1e-10: "
-        "%.12f rad, %ld steps, difference %.2e rad\n",
-        theta, r.steps, std::abs(theta - fine));
-    EXPECT_LT(std::abs(theta - fine), 1e-6);
-    set.accuracy = 1e-3;
-    Simulation loose(m);
-    r = Simulator(set).run(loose);
-    ASSERT_EQ(r.status, RunStatus::Completed) << r.message;
-    std::printf("[measured] the same at 1e-3: %ld steps, difference %.2e rad\n", r.steps,
-                std::abs(r.samples.back().positions[0] - fine));
-    EXPECT_GE(r.steps, static_cast<long>(std::ceil(2.0 / kDelayU)));
-    // A run continued where the last one stopped keeps its past, as with the other
-    // integrators.
-    set.accuracy = 1e-10;
-    set.outputInterval = 0.01;
-    expectTwoHalvesGiveTheWhole(m, set);
+    for (const char* integrator : {"DormandPrince54", "Radau5"}) {
+        SimulationSettings set;
+        set.duration = 2.0;
+        set.outputInterval = 0.1;
+        set.integrator = integrator;
+        set.accuracy = 1e-10;
+        Simulation sim(m);
+        auto r = Simulator(set).run(sim);
+        ASSERT_EQ(r.status, RunStatus::Completed) << integrator << ": " << r.message;
+        const double theta = r.samples.back().positions[0];
+        std::printf(
+            "[measured] delayed-feedback pendulum at 2 s, %s at 1e-10: "
+            "%.12f rad, %ld steps, difference %.2e rad\n",
+            integrator, theta, r.steps, std::abs(theta - fine));
+        EXPECT_LT(std::abs(theta - fine), 1e-6) << integrator;
+        set.accuracy = 1e-3;
+        Simulation loose(m);
+        r = Simulator(set).run(loose);
+        ASSERT_EQ(r.status, RunStatus::Completed) << integrator << ": " << r.message;
+        std::printf("[measured] the same at 1e-3: %ld steps, difference %.2e rad\n", r.steps,
+                    std::abs(r.samples.back().positions[0] - fine));
+        EXPECT_GE(r.steps, static_cast<long>(std::ceil(2.0 / kDelayU))) << integrator;
+        // A run continued where the last one stopped keeps its past, as with the other
+        // integrators.
+        set.accuracy = 1e-10;
+        set.outputInterval = 0.01;
+        expectTwoHalvesGiveTheWhole(m, set);
+    }
 }
 
 TEST(DelayedFeedback, AMousePushStartsDenseOutputAfreshAtTheSample) {
@@ -234,7 +236,9 @@ TEST(DelayedFeedback, AMousePushStartsDenseOutputAfreshAtTheSample) {
         EXPECT_EQ(r.status, RunStatus::Completed) << integrator << ": " << r.message;
         return r;
     };
-    const auto dense = run("DormandPrince54"), merson = run("RungeKuttaMerson");
+    const auto merson = run("RungeKuttaMerson");
+    for (const char* integrator : {"DormandPrince54", "Radau5"}) {
+    const auto dense = run(integrator);
     ASSERT_EQ(dense.samples.size(), merson.samples.size());
     double worst = 0;
     for (size_t i = 0; i < dense.samples.size(); ++i)
@@ -247,10 +251,12 @@ TEST(DelayedFeedback, AMousePushStartsDenseOutputAfreshAtTheSample) {
     set.accuracy = 1e-11;
     const double unpushed = Simulator(set).run(still).samples.back().positions[0];
     std::printf(
-        "[measured] pushed delayed-feedback pendulum: Dormand-Prince 5(4) and "
+        "[measured] pushed delayed-feedback pendulum: %s and "
         "Runge-Kutta-Merson differ by at most %.2e rad (%ld and %ld steps); the push "
         "moved it by %.2e rad\n",
-        worst, dense.steps, merson.steps, std::abs(dense.samples.back().positions[0] - unpushed));
-    EXPECT_GT(std::abs(dense.samples.back().positions[0] - unpushed), 1e-3);
-    EXPECT_LT(worst, 1e-6);
+        integrator, worst, dense.steps, merson.steps,
+        std::abs(dense.samples.back().positions[0] - unpushed));
+    EXPECT_GT(std::abs(dense.samples.back().positions[0] - unpushed), 1e-3) << integrator;
+    EXPECT_LT(worst, 1e-6) << integrator;
+    }
 }

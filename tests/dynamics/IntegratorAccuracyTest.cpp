@@ -1,7 +1,8 @@
-// Every error-controlled explicit integrator offered against reference trajectories: at the
-// default accuracy (1e-6) the final state after 1 s is within 1e-6 rad of a run at accuracy
-// 1e-10 on the three-link pendulum with its ten muscles (the tutorial's model, falling from
-// 20 degrees per joint with the file's activations), and at 1e-9 without them.
+// Every error-controlled integrator offered except CPodes (Simbody's own, tested in
+// SimulatorTest) against reference trajectories: at the default accuracy (1e-6) the final
+// state after 1 s is within 1e-6 rad of a run at accuracy 1e-10 on the three-link pendulum
+// with its ten muscles (the tutorial's model, falling from 20 degrees per joint with the
+// file's activations), and at 1e-9 without them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,7 +23,10 @@ namespace {
 
 constexpr double kDeg = M_PI / 180;
 const char* const kIntegrators[] = {"RungeKuttaMerson", "RungeKuttaFeldberg",
-                                    "RungeKuttaFehlberg78", "DormandPrince54"};
+                                    "RungeKuttaFehlberg78", "DormandPrince54", "Radau5"};
+// The integrators whose samples are interpolated inside their steps (the others end a step
+// on each).
+const char* const kDenseOutput[] = {"DormandPrince54"};
 
 SimulationResult simulate(const model::Model& m, const std::string& integrator, double accuracy,
                           double outputInterval = 0.01) {
@@ -91,36 +95,57 @@ TEST(IntegratorAccuracy, ThreeLinkPendulumWithoutMuscles) {
 
 TEST(IntegratorAccuracy, InterpolatedSamplesBetweenStepsAreOnTheTrajectory) {
     // Dormand-Prince 5(4) interpolates the samples inside its steps (here about 2 ms
-    // long): every sample, not only the last, is held to the same 1e-6 rad of a tight
-    // reference that ends a step on each sample. Interpolating linearly between the step
-    // ends would miss by about |q''| h^2 / 8, 1e-5 rad or more.
+    // long): every sample, not only the last, is held to the same 1e-6
+    // rad of a tight reference that ends a step on each sample. Interpolating linearly
+    // between the step ends would miss by about |q''| h^2 / 8, 1e-5 rad or more.
     const model::Model m = threeLinkMuscles(20 * kDeg, 20 * kDeg, 20 * kDeg);
     for (const double interval : {0.01, 0.001}) {
         const SimulationResult reference = simulate(m, "RungeKuttaMerson", 1e-10, interval);
-        const SimulationResult dense = simulate(m, "DormandPrince54", 1e-6, interval);
-        const auto [dq, du] = worstDifference(dense, reference);
-        std::printf(
-            "[measured] DormandPrince54 at 1e-6, a sample every %g s: %ld steps for "
-            "%zu samples, worst sample %.2e rad, %.2e rad/s off the reference\n",
-            interval, dense.steps, dense.samples.size() - 1, dq, du);
-        // With a sample every millisecond most samples fall inside a step (interpolated),
-        // not on a step's end.
-        if (interval == 0.001) {
-            EXPECT_LT(static_cast<double>(dense.steps), 0.6 * (dense.samples.size() - 1));
+        for (const char* name : kDenseOutput) {
+            const SimulationResult dense = simulate(m, name, 1e-6, interval);
+            const auto [dq, du] = worstDifference(dense, reference);
+            std::printf(
+                "[measured] %s at 1e-6, a sample every %g s: %ld steps for "
+                "%zu samples, worst sample %.2e rad, %.2e rad/s off the reference\n",
+                name, interval, dense.steps, dense.samples.size() - 1, dq, du);
+            // With a sample every millisecond most samples fall inside a step
+            // (interpolated), not on a step's end.
+            if (interval == 0.001) {
+                EXPECT_LT(static_cast<double>(dense.steps), 0.6 * (dense.samples.size() - 1))
+                    << name;
+            }
+            EXPECT_LT(dq, 1e-6) << name << ", " << interval;
+            EXPECT_LT(du, 1e-5) << name << ", " << interval;
+            // The samples are the same whether 100 or 1000 of them are asked for: the
+            // steps do not depend on the output times.
+            if (interval == 0.001) {
+                const SimulationResult coarse = simulate(m, name, 1e-6, 0.01);
+                EXPECT_EQ(coarse.steps, dense.steps) << name;
+                for (size_t i = 0; i < coarse.samples.size(); ++i)
+                    EXPECT_NEAR((coarse.samples[i].positions - dense.samples[10 * i].positions)
+                                    .cwiseAbs()
+                                    .maxCoeff(),
+                                0, 1e-12)
+                        << name << ", " << coarse.samples[i].time;
+            }
         }
-        EXPECT_LT(dq, 1e-6) << interval;
-        EXPECT_LT(du, 1e-5) << interval;
-        // The samples are the same whether 100 or 1000 of them are asked for: the steps do
-        // not depend on the output times.
-        if (interval == 0.001) {
-            const SimulationResult coarse = simulate(m, "DormandPrince54", 1e-6, 0.01);
-            EXPECT_EQ(coarse.steps, dense.steps);
-            for (size_t i = 0; i < coarse.samples.size(); ++i)
-                EXPECT_NEAR((coarse.samples[i].positions - dense.samples[10 * i].positions)
-                                .cwiseAbs()
-                                .maxCoeff(),
-                            0, 1e-12)
-                    << coarse.samples[i].time;
-        }
+    }
+}
+
+TEST(IntegratorAccuracy, TheImplicitStepIsNotBoundByTheMusclesFastestMode) {
+    // Falling from 20 degrees per joint the tutorial's model has a mode near -500 s^-1 (the
+    // muscles' force-velocity damping): an explicit method's step is bound there by
+    // stability (Dormand-Prince's region reaches about -3.3 / h), whatever the accuracy.
+    // Radau IIA 5 is L-stable: its steps follow the motion only, several times longer.
+    // (A sample every 0.1 s, so that the samples do not cut the steps.)
+    const model::Model m = threeLinkMuscles(20 * kDeg, 20 * kDeg, 20 * kDeg);
+    for (const double accuracy : {1e-3, 1e-6}) {
+        const long explicitSteps = simulate(m, "DormandPrince54", accuracy, 0.1).steps;
+        const long implicitSteps = simulate(m, "Radau5", accuracy, 0.1).steps;
+        std::printf("[measured] at %g: Dormand-Prince %ld steps, Radau IIA 5 %ld\n", accuracy,
+                    explicitSteps, implicitSteps);
+        EXPECT_GE(explicitSteps, 4 * implicitSteps) << accuracy;
+        // Even at 1e-3 the explicit steps stay near that bound, 3.3 / 500 s^-1 = 6.6 ms.
+        if (accuracy == 1e-3) EXPECT_GT(explicitSteps, 120);
     }
 }

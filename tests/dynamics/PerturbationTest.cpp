@@ -173,7 +173,7 @@ TEST(Perturbation, DenseOutputStepsNeitherAcrossNorOntoAPulsesEdge) {
 TEST(Perturbation, AStepThatStartsOnAnEdgeReadsTheValueAfterIt) {
     // Pulses as long as one output interval, and shorter, between samples: the step from
     // the first edge to the second reads the pulse on at its start and off only at its end.
-    for (const char* integrator : {"RungeKuttaFehlberg78", "DormandPrince54"}) {
+    for (const char* integrator : {"RungeKuttaFehlberg78", "DormandPrince54", "Radau5"}) {
         expectMomentPulseResponse("0.1", integrator, "0.01");
         expectMomentPulseResponse("0.105", integrator, "0.002");
     }

@@ -121,7 +121,7 @@ TEST(Simulator, BadSettingsFail) {
 
 TEST(Simulator, OtherIntegratorsRun) {
     for (const char* name : {"RungeKutta3", "RungeKuttaFeldberg", "RungeKuttaFehlberg78",
-                             "DormandPrince54", "CPodes", "Verlet"}) {
+                             "DormandPrince54", "Radau5", "CPodes", "Verlet"}) {
         Simulation sim(pendulum(0.3));
         SimulationSettings set;
         set.duration = 0.2;
