@@ -26,6 +26,12 @@ constexpr double kRound = 1e-16;
 constexpr int kNewtonMax = 7;
 constexpr double kSafe = 0.9;
 constexpr double kGrowMost = 8, kShrinkMost = 5;  // a new step is within [h/5, 8h]
+// The Newton iterations stop when their estimated distance to the solution is below this
+// fraction of the error a step may make: Hairer and Wanner find 0.01 to 0.1 works well (IV.8).
+// RADAU5's default is min(0.03, sqrt(rtol)), 0.003 at the default accuracy: 0.03 takes 18 %
+// fewer evaluations on the tutorial's model, with the same error (its tests hold it as
+// they hold every integrator); 0.1 misses those tests.
+constexpr double kNewtonTolerance = 0.03;
 // The Jacobian is evaluated again after a step whose Newton iterations contracted slower
 // than this. RADAU5's default is 0.001; Hairer and Wanner advise 0.1 when a Jacobian is
 // costly next to an evaluation, as here: it takes one evaluation per state.
@@ -85,7 +91,6 @@ public:
     Radau5Stepper(const SimTK::System& system, double accuracy, int stepLimit, double minimumStep)
         : ode_(system),
           tolerance_(0.1 * std::pow(accuracy, 2.0 / 3.0)),
-          newtonTolerance_(std::max(10 * kRound / tolerance_, std::min(0.03, std::sqrt(tolerance_)))),
           stepLimit_(stepLimit),
           minimumStep_(minimumStep) {}
 
@@ -260,7 +265,7 @@ private:
                 faccon_ = theta_ / (1 - theta_);
                 // Would the iterations left reach the tolerance at this rate?
                 const double predicted =
-                    faccon_ * change * std::pow(theta_, kNewtonMax - 1 - iteration) / newtonTolerance_;
+                    faccon_ * change * std::pow(theta_, kNewtonMax - 1 - iteration) / kNewtonTolerance;
                 if (predicted >= 1) {
                     const double q = std::clamp(predicted, 1e-4, 20.0);
                     return rejectNewton(h, 0.8 * std::pow(q, -1.0 / (4 + kNewtonMax - 1 - iteration)));
@@ -268,7 +273,7 @@ private:
             }
             previousChange = std::max(change, kRound);
             z_ += dz;
-            if (faccon_ * change <= newtonTolerance_) return iteration;
+            if (faccon_ * change <= kNewtonTolerance) return iteration;
         }
     }
     int rejectNewton(double h, double factor) {
@@ -374,7 +379,7 @@ private:
     }
 
     SimbodyOde ode_;
-    double tolerance_, newtonTolerance_;
+    double tolerance_;
     int stepLimit_;
     double minimumStep_;
     int n_ = 0;
