@@ -25,13 +25,20 @@ double realTimeFactor(const SimulationResult& r) {
     return r.wallSeconds > 0 ? simulatedSeconds(r) / r.wallSeconds : 0.0;
 }
 
+std::string integratorLabel(const SimulationResult& result, const SimulationSettings& settings) {
+    const std::string ran = result.integrator.empty() ? settings.integrator : result.integrator;
+    return model::canonicalIntegratorName(settings.integrator) == "Automatic" && ran != "Automatic"
+               ? ran + " (automatic)"
+               : ran;
+}
+
 std::string formatRunSummary(const std::string& file, const SimulationResult& result,
                              const SimulationSettings& settings, const Simulation& sim) {
     std::ostringstream s;
     s << file << ": " << toString(result.status) << ", " << simulatedSeconds(result)
       << " s simulated in " << result.samples.size() << " samples (" << result.steps
-      << " integrator steps, " << settings.integrator << ", accuracy " << settings.accuracy
-      << ")\n";
+      << " integrator steps, " << integratorLabel(result, settings) << ", accuracy "
+      << settings.accuracy << ")\n";
     s << "final state at t = " << sim.time() << " s:\n";
     const std::vector<int> unlocked = sim.unlockedDofs();
     size_t width = 4;
@@ -49,10 +56,11 @@ std::string formatRunSummary(const std::string& file, const SimulationResult& re
     // the implicit one handles with a few hundred steps per second.
     const double simulated = simulatedSeconds(result);
     const double rate = simulated > 0 ? static_cast<double>(result.steps) / simulated : 0.0;
-    if (rate > kStiffStepsPerSecond && !io::equalsIgnoreCase(settings.integrator, "CPodes"))
+    const bool implicit = result.integrator == "Radau5" || result.integrator == "CPodes";
+    if (rate > kStiffStepsPerSecond && !implicit)
         s << "\nhint: " << static_cast<long>(rate)
           << " integrator steps per simulated second: the model is probably stiff; the implicit "
-             "CPodes integrator usually needs far fewer (--integrator CPodes, or "
+             "Radau5 integrator usually needs far fewer (--integrator Radau5, or "
              "Parameters/Integrator)";
     return s.str();
 }

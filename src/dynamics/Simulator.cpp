@@ -135,6 +135,17 @@ SimulationSettings settingsFrom(const model::Parameters& p) {
     return s;
 }
 
+std::string chooseIntegrator(const SimulationSettings& settings, const Simulation& sim) {
+    const std::string name = settings.integrator.empty()
+                                 ? model::integratorNames().front()
+                                 : model::canonicalIntegratorName(settings.integrator);
+    if (name != "Automatic") return name;
+    // The rule docs/simulating.md gives (Choosing an integrator): an explicit method's step
+    // is bound by the muscles' fastest mode (-500 s^-1 on the tutorial's model), which the
+    // implicit one steps over; without muscles the explicit one needs fewer evaluations.
+    return sim.muscleCount() > 0 ? "Radau5" : "DormandPrince54";
+}
+
 Sample Simulator::sample(const Simulation& sim) {
     Sample s;
     s.time = sim.time();
@@ -164,11 +175,10 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         return result;
     };
     const SimulationSettings& set = settings_;
+    const std::string canonical = chooseIntegrator(set, sim);
+    result.integrator = canonical;
     if (std::string problem = checkSettings(sim); !problem.empty())
         return finish(RunStatus::Failed, problem);
-    const std::string canonical = set.integrator.empty()
-                                      ? model::integratorNames().front()
-                                      : model::canonicalIntegratorName(set.integrator);
     auto integ = makeStepper(
         canonical, sim.system(), set.accuracy,
         static_cast<int>(std::max<long>(1, std::min<long>(kStepLimit, set.maxStepsPerInterval))),

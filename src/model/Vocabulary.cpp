@@ -154,13 +154,14 @@ std::vector<ElementSpec> build() {
          .tag = "Integrator",
          .content = Content::Choice,
          // The first is the default (integratorNames().front()).
-         .choices = {"DormandPrince54", "Radau5", "RungeKuttaMerson", "RungeKutta3", "RungeKuttaFeldberg",
+         .choices = {"Automatic", "DormandPrince54", "Radau5", "RungeKuttaMerson", "RungeKutta3", "RungeKuttaFeldberg",
                      "RungeKuttaFehlberg78", "CPodes", "Verlet", "SemiExplicitEuler2"},
-         .defaultValue = "DormandPrince54",
-         .meaning = "the integrator (ours): Dormand-Prince 5(4) with samples interpolated "
-                    "(Boost.Odeint); Radau IIA 5 (implicit) for models the muscles make "
-                    "stiff; Simbody's, or Fehlberg 7(8) (Boost.Odeint) for tight "
-                    "accuracies; CPodes (implicit) for long chains"});
+         .defaultValue = "Automatic",
+         .meaning = "the integrator (ours): Automatic is Radau5 for a model with muscles "
+                    "and DormandPrince54 for one without; Dormand-Prince 5(4) with samples "
+                    "interpolated (Boost.Odeint); Radau IIA 5 (implicit) for models the "
+                    "muscles make stiff; Simbody's, or Fehlberg 7(8) (Boost.Odeint) for "
+                    "tight accuracies; CPodes (implicit)"});
 
     // ---- Environment ----------------------------------------------------------------------
     add(numbers("Environment", "Gravity", 3, kAcceleration, "m/s^2", O::Optional, "0 -9.80665 0",

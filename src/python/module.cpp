@@ -434,14 +434,16 @@ Returns a dict:
 
 duration, interval (s), accuracy and integrator default to the file's Parameters
 (SimulationDuration, OutputInterval, IntegratorAccuracy, Integrator; else 1 s, 0.01 s,
-1e-6, DormandPrince54); sinew.INTEGRATORS lists the integrators (CPodes for stiff models).
+1e-6, Automatic: Radau5 for a model with muscles, DormandPrince54 for one without);
+sinew.INTEGRATORS lists the integrators.
 max_steps: give up when one output interval needs more integrator steps (default 100000).
 progress: True prints the progress on sys.stderr; a function is called with the fraction
 done, at most ten times a second. Ctrl+C stops the run (KeyboardInterrupt).
 
 The model is left at the last sample (reset() goes back). Returns a dict:
   status ('completed', 'stopped' or 'failed'), message, duration, interval, accuracy,
-  integrator, samples, steps, final_time, wall_seconds, real_time_factor
+  integrator (the one that ran), integrator_requested (Automatic, or the same), samples,
+  steps, final_time, wall_seconds, real_time_factor
   dofs, muscles             the names of the columns of the blocks below
   table                     samples x columns, the numbers of `sinew simulate -o run.csv`
   columns                   {column name: 1-D view of table}, in the CSV's order

@@ -35,8 +35,10 @@ int main(int argc, char** argv) {
     benchmark::Initialize(&count, args.data());
     if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 2;
 
+    // Radau5 too, although the rule runs Dormand-Prince on this model without muscles: what
+    // the implicit method costs where nothing is stiff.
     const std::vector<std::string> integrators = {"RungeKuttaMerson", "RungeKuttaFehlberg78",
-                                                  "DormandPrince54"};
+                                                  "DormandPrince54", "Radau5"};
     if (mujoco) {
         sinew::bench::compareWithMujoco(std::cout, integrators);
         return 0;

@@ -95,7 +95,9 @@ TEST(SimulateCli, JsonSummary) {
     EXPECT_DOUBLE_EQ(j["duration"].get<double>(), 0.5);
     EXPECT_DOUBLE_EQ(j["interval"].get<double>(), 0.05);
     EXPECT_DOUBLE_EQ(j["accuracy"].get<double>(), 1e-7);
-    EXPECT_EQ(j["integrator"], "DormandPrince54");
+    // The file names none: the rule's choice for a model with muscles.
+    EXPECT_EQ(j["integrator"], "Radau5");
+    EXPECT_EQ(j["integrator_requested"], "Automatic");
     EXPECT_NEAR(j["final_time"].get<double>(), 0.5, 1e-12);
     EXPECT_GT(j["steps"].get<long>(), 10);
     EXPECT_GT(j["real_time_factor"].get<double>(), 0);

@@ -143,7 +143,7 @@ TEST(Simulator, TheModelsIntegratorParameterIsUsed) {
     EXPECT_NE(formatRunSummary("p.nmcb", r, set, sim).find("CPodes"), std::string::npos);
 }
 
-TEST(Simulator, RunSummaryHintsAtCPodesForStiffRuns) {
+TEST(Simulator, RunSummaryHintsAtAnImplicitIntegratorForStiffRuns) {
     Simulation sim(pendulum(0.5));
     SimulationSettings set;
     set.duration = 1;
@@ -156,7 +156,9 @@ TEST(Simulator, RunSummaryHintsAtCPodesForStiffRuns) {
     r.steps = 50000;  // as a stiff model makes an explicit integrator do
     const std::string stiff = formatRunSummary("p.nmcb", r, set, sim);
     EXPECT_NE(stiff.find("hint: 50000 integrator steps per simulated second"), std::string::npos) << stiff;
-    EXPECT_NE(stiff.find("--integrator CPodes"), std::string::npos);
-    set.integrator = "CPodes";  // already implicit: nothing to suggest
-    EXPECT_EQ(formatRunSummary("p.nmcb", r, set, sim).find("hint:"), std::string::npos);
+    EXPECT_NE(stiff.find("--integrator Radau5"), std::string::npos);
+    for (const char* implicit : {"Radau5", "CPodes"}) {  // nothing to suggest
+        r.integrator = implicit;
+        EXPECT_EQ(formatRunSummary("p.nmcb", r, set, sim).find("hint:"), std::string::npos);
+    }
 }

@@ -110,7 +110,7 @@ private slots:
         TestWindow w = openWindow();
         QVERIFY(w->applyDofSetting("link1rz=20deg"));
         QComboBox* box = w->integratorBox();
-        QCOMPARE(box->currentText(), QStringLiteral("DormandPrince54"));
+        QCOMPARE(box->currentText(), QStringLiteral("Automatic"));
         const int cpodes = box->findText(QStringLiteral("CPodes"));
         QVERIFY(cpodes >= 0);
         box->setCurrentIndex(cpodes);
@@ -126,8 +126,8 @@ private slots:
                  qPrintable(w->log()->text()));
         w->action("Undo")->trigger();  // the duration
         w->action("Undo")->trigger();  // the integrator
-        QCOMPARE(box->currentText(), QStringLiteral("DormandPrince54"));
-        QCOMPARE(w->session()->model()->parameters.integrator, std::string("DormandPrince54"));
+        QCOMPARE(box->currentText(), QStringLiteral("Automatic"));
+        QCOMPARE(w->session()->model()->parameters.integrator, std::string("Automatic"));
     }
 
     void perturbedRunLogsTheResponse() {

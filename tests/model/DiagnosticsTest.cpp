@@ -224,14 +224,14 @@ TEST(Diagnostics, BadEnumerationsAndBooleans) {
                 "'maybe' is not a boolean");
     expectError(replaced(kBase, "<Functions>",
                          "<Parameters><Integrator>CPode</Integrator></Parameters><Functions>"),
-                "unknown Integrator 'CPode' (expected DormandPrince54, RungeKuttaMerson, "
-                "RungeKutta3, RungeKuttaFeldberg, RungeKuttaFehlberg78, CPodes, Verlet or "
-                "SemiExplicitEuler2); "
+                "unknown Integrator 'CPode' (expected Automatic, DormandPrince54, Radau5, "
+                "RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg, RungeKuttaFehlberg78, "
+                "CPodes, Verlet or SemiExplicitEuler2); "
                 "did you mean 'CPodes'?");
 }
 
 TEST(Diagnostics, IntegratorParameterIsReadIgnoringCase) {
-    EXPECT_EQ(compileText(kBase).model->parameters.integrator, "DormandPrince54");
+    EXPECT_EQ(compileText(kBase).model->parameters.integrator, "Automatic");
     const auto r = compileText(replaced(kBase, "<Functions>",
                                         "<Parameters><Integrator> cpodes </Integrator></Parameters><Functions>"));
     ASSERT_TRUE(r.ok()) << r.diagnostics.format();

@@ -180,7 +180,7 @@ TEST(Vocabulary, RangesDescribeThemselves) {
 }
 
 TEST(Vocabulary, NamesOfEnumerationsComeFromTheTable) {
-    EXPECT_EQ(integratorNames().front(), "DormandPrince54");  // the default
+    EXPECT_EQ(integratorNames().front(), "Automatic");  // the default
     EXPECT_EQ(integratorNames().size(), element("Parameters", "Integrator").choices.size());
     EXPECT_STREQ(toString(EquilibrationType::UserDefined), "UserDefined");
     EXPECT_EQ(parseEquilibrationType("minimumFORCE"), EquilibrationType::MinimumForce);

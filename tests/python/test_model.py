@@ -254,7 +254,8 @@ def test_simulation_advances_and_reset_goes_back():
     assert m.time == pytest.approx(0.3) and not numpy.array_equal(m.positions, start)
     m.reset()
     assert m.time == 0 and m.position("link1rz") == 0  # the state of the load
-    assert run["integrator"] == "DormandPrince54" and run["accuracy"] == 1e-6
+    assert run["integrator"] == "Radau5" and run["accuracy"] == 1e-6  # a model with muscles
+    assert run["integrator_requested"] == "Automatic"
 
 
 def test_perturbation_values_and_response():
@@ -415,8 +416,8 @@ def test_ctrl_c_and_a_failing_progress_function_stop_a_run(capsys):
     m = sinew.load(TUTORIAL)
     m.set("link1rz=20deg")
     threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
-    with pytest.raises(KeyboardInterrupt):
-        m.simulate(60.0, accuracy=1e-10)
+    with pytest.raises(KeyboardInterrupt):  # seconds of work, interrupted after 0.3 s
+        m.simulate(60.0, accuracy=1e-10, integrator="DormandPrince54")
     assert 0 < m.time < 60  # stopped where it was, the model still usable
     m.reset()
     m.set("link1rz=20deg")  # at rest a minute is a few large steps, over before any progress

@@ -38,9 +38,10 @@ def ticks_during(call):
 def test_another_thread_runs_during_a_long_simulation():
     m = sinew.load(TUTORIAL)
     m.set("link1rz=20deg", "link2rz=20deg", "link3rz=20deg")
-    # Seconds of work: twenty seconds simulated at accuracy 1e-9 (six took 0.48 s on a
-    # quiet 2-core machine, under the 0.5 s this test needs to say anything).
-    n, seconds, run = ticks_during(lambda: m.simulate(20.0, accuracy=1e-9))
+    # Seconds of work: twenty seconds simulated by Dormand-Prince at accuracy 1e-9 (six took
+    # 0.48 s on a quiet 2-core machine, under the 0.5 s this test needs to say anything).
+    n, seconds, run = ticks_during(
+        lambda: m.simulate(20.0, accuracy=1e-9, integrator="DormandPrince54"))
     assert run["status"] == "completed"
     assert seconds > 0.5, f"the simulation took only {seconds:.2f} s; lengthen it"
     # With the GIL held the ticker would not run at all (at most one tick, at a switch).
@@ -94,7 +95,7 @@ def test_one_model_in_two_threads_is_refused_not_raced():
 
     def long_run():  # over a second of work, so that the call below comes during it
         started.set()
-        m.simulate(20.0, accuracy=1e-9)
+        m.simulate(20.0, accuracy=1e-9, integrator="DormandPrince54")
 
     t = threading.Thread(target=long_run)
     t.start()

@@ -56,12 +56,13 @@ std::function<int()> setup(CLI::App& app) {
                          ->check(CLI::Range(1e-15, 0.5));
     auto* integrator =
         cmd->add_option("--integrator", o->integrator,
-                        "DormandPrince54 (5th order, samples interpolated between steps), "
-                        "RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg, "
-                        "RungeKuttaFehlberg78 (8th order: fewest steps at tight accuracies), "
-                        "CPodes (implicit: for stiff models such as long chains), Verlet or "
-                        "SemiExplicitEuler2 (default: Parameters/Integrator, else "
-                        "DormandPrince54)")
+                        "Automatic (Radau5 for a model with muscles, DormandPrince54 for one "
+                        "without), DormandPrince54 (5th order, samples interpolated between "
+                        "steps: smooth models), Radau5 (implicit, 5th order: models the muscles "
+                        "make stiff, long chains), RungeKuttaMerson, RungeKutta3, "
+                        "RungeKuttaFeldberg, RungeKuttaFehlberg78 (8th order: fewest steps at "
+                        "tight accuracies), CPodes (implicit), Verlet or SemiExplicitEuler2 "
+                        "(default: Parameters/Integrator, else Automatic)")
             ->check(CLI::IsMember(model::integratorNames(), CLI::ignore_case));
     auto* maxSteps = cmd->add_option("--max-steps", o->maxSteps,
                                      "give up when one output interval needs more integrator "
@@ -157,7 +158,9 @@ std::function<int()> setup(CLI::App& app) {
             j["duration"] = settings.duration;
             j["interval"] = settings.outputInterval;
             j["accuracy"] = settings.accuracy;
-            j["integrator"] = settings.integrator;
+            // The one that ran, and the one asked for (Automatic, or the same).
+            j["integrator"] = result.integrator.empty() ? settings.integrator : result.integrator;
+            j["integrator_requested"] = settings.integrator;
             j["samples"] = result.samples.size();
             j["steps"] = result.steps;
             j["final_time"] = sim->time();

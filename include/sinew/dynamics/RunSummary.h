@@ -18,8 +18,11 @@ inline constexpr double kStiffStepsPerSecond = 10000;
 
 // "FILE: completed, 1 s simulated in 101 samples (416 integrator steps, ...)", the final
 // position and velocity of every unlocked DOF of sim, the wall time and the real-time
-// factor, and a hint to use CPodes when an explicit integrator needed more than
+// factor, and a hint to use Radau5 when an explicit integrator needed more than
 // kStiffStepsPerSecond; one line each, the last without a newline.
+// The integrator that ran, "Radau5 (automatic)" when settings left the choice to the rule.
+std::string integratorLabel(const SimulationResult& result, const SimulationSettings& settings);
+
 std::string formatRunSummary(const std::string& file, const SimulationResult& result,
                              const SimulationSettings& settings, const Simulation& sim);
 

@@ -54,8 +54,15 @@ struct [[nodiscard]] SimulationResult {
     std::string message;           // why it failed or stopped
     std::vector<Sample> samples;   // first sample is the initial state
     long steps = 0;                // integrator steps taken
+    std::string integrator;        // the one that ran (Automatic resolved), canonical
     double wallSeconds = 0;
 };
+
+// The integrator a run with these settings uses on sim: the canonical spelling of
+// settings.integrator, and for Automatic (or none) Radau5 when sim has muscles (their
+// force-velocity damping makes the model stiff), else DormandPrince54. Empty when the name
+// is none of integratorNames().
+std::string chooseIntegrator(const SimulationSettings& settings, const Simulation& sim);
 
 class Simulator {
 public:
