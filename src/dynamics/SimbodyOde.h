@@ -17,7 +17,8 @@ public:
         work_ = s;
         system_.realize(work_, SimTK::Stage::Acceleration);
         const SimTK::Vector& Y = work_.getY();
-        y.assign(&Y[0], &Y[0] + Y.size());
+        y.resize(static_cast<size_t>(Y.size()));  // none when every DOF is locked
+        for (int i = 0; i < Y.size(); ++i) y[static_cast<size_t>(i)] = Y[i];
         t = work_.getTime();
     }
     void evaluate(const std::vector<double>& y, std::vector<double>& dydt, double t) {

@@ -132,6 +132,24 @@ TEST(Simulator, OtherIntegratorsRun) {
     }
 }
 
+TEST(Simulator, EveryIntegratorRunsAModelWhoseEveryDofIsLocked) {
+    // No state to integrate at all: the run still samples the (fixed) pose.
+    model::Model m = pendulum(0.3);
+    for (auto& body : m.bodies)
+        for (auto& dof : body.dofs) dof.locked = true;
+    for (const std::string& name : model::integratorNames()) {
+        Simulation sim(m);
+        ASSERT_TRUE(sim.unlockedDofs().empty());
+        SimulationSettings set;
+        set.duration = 0.1;
+        set.integrator = name;
+        const auto r = Simulator(set).run(sim);
+        EXPECT_EQ(r.status, RunStatus::Completed) << name << ": " << r.message;
+        EXPECT_EQ(r.samples.size(), 11u) << name;
+        EXPECT_EQ(sim.position(0), 0.3) << name;
+    }
+}
+
 TEST(Simulator, TheModelsIntegratorParameterIsUsed) {
     model::Model m = pendulum(0.5);
     m.parameters.integrator = "CPodes";
