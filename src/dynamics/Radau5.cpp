@@ -172,7 +172,8 @@ private:
         if (h == factoredStep_) return;
         const RadauIIA& m = radau();
         real_.compute(MatrixXd::Identity(n_, n_) * (m.gamma / h) - J_);
-        complex_.compute(MatrixXcd::Identity(n_, n_) * std::complex<double>(m.alpha / h, -m.beta / h) -
+        complex_.compute(MatrixXcd::Identity(n_, n_) *
+                             std::complex<double>(m.alpha / h, -m.beta / h) -
                          J_.cast<std::complex<double>>());
         factoredStep_ = h;
     }
@@ -201,7 +202,8 @@ private:
             const double s = at[i];
             z_.segment(i * n_, n_) =
                 s * (dense_.segment(n_, n_) +
-                     (s - (m.c2 - 1)) * (dense_.segment(2 * n_, n_) + (s - (m.c1 - 1)) * dense_.segment(3 * n_, n_)));
+                     (s - (m.c2 - 1)) * (dense_.segment(2 * n_, n_) +
+                                         (s - (m.c1 - 1)) * dense_.segment(3 * n_, n_)));
         }
     }
 
@@ -242,7 +244,8 @@ private:
             }
             for (int i = 0; i < 3; ++i) {
                 w.segment(i * n_, n_).setZero();
-                for (int j = 0; j < 3; ++j) w.segment(i * n_, n_) += m.inverseT(i, j) * residual.segment(j * n_, n_);
+                for (int j = 0; j < 3; ++j)
+                    w.segment(i * n_, n_) += m.inverseT(i, j) * residual.segment(j * n_, n_);
             }
             w.segment(0, n_) = real_.solve(w.segment(0, n_));
             VectorXcd pairRhs(n_);
@@ -253,7 +256,8 @@ private:
             w.segment(2 * n_, n_) = pair.imag();
             for (int i = 0; i < 3; ++i) {
                 dz.segment(i * n_, n_).setZero();
-                for (int j = 0; j < 3; ++j) dz.segment(i * n_, n_) += m.T(i, j) * w.segment(j * n_, n_);
+                for (int j = 0; j < 3; ++j)
+                    dz.segment(i * n_, n_) += m.T(i, j) * w.segment(j * n_, n_);
             }
             const double change = norm(dz);
             if (!std::isfinite(change)) return rejectNewton(h, 0.5);
@@ -264,11 +268,13 @@ private:
                 if (!(theta_ < 0.99)) return rejectNewton(h, 0.5);
                 faccon_ = theta_ / (1 - theta_);
                 // Would the iterations left reach the tolerance at this rate?
-                const double predicted =
-                    faccon_ * change * std::pow(theta_, kNewtonMax - 1 - iteration) / kNewtonTolerance;
+                const double predicted = faccon_ * change *
+                                         std::pow(theta_, kNewtonMax - 1 - iteration) /
+                                         kNewtonTolerance;
                 if (predicted >= 1) {
                     const double q = std::clamp(predicted, 1e-4, 20.0);
-                    return rejectNewton(h, 0.8 * std::pow(q, -1.0 / (4 + kNewtonMax - 1 - iteration)));
+                    return rejectNewton(h,
+                                        0.8 * std::pow(q, -1.0 / (4 + kNewtonMax - 1 - iteration)));
                 }
             }
             previousChange = std::max(change, kRound);
@@ -299,7 +305,8 @@ private:
 
         // The embedded error estimate, filtered through ((g/h) I - J)^-1 (RADAU5's ESTRAD).
         const VectorXd f2 =
-            (m.e1 * z_.segment(0, n_) + m.e2 * z_.segment(n_, n_) + m.e3 * z_.segment(2 * n_, n_)) / h;
+            (m.e1 * z_.segment(0, n_) + m.e2 * z_.segment(n_, n_) + m.e3 * z_.segment(2 * n_, n_)) /
+            h;
         VectorXd e = real_.solve(f0_ + f2);
         double error = std::max(norm(e), 1e-10);
         if (error >= 1 && (steps_ == 0 || rejected_)) {
@@ -308,7 +315,8 @@ private:
             e = real_.solve(f + f2);
             error = std::max(norm(e), 1e-10);
         }
-        const double fac = std::min(kSafe, kSafe * (1 + 2 * kNewtonMax) / (iterations + 2 * kNewtonMax));
+        const double fac =
+            std::min(kSafe, kSafe * (1 + 2 * kNewtonMax) / (iterations + 2 * kNewtonMax));
         double quotient = std::clamp(std::pow(error, 0.25) / fac, 1 / kGrowMost, kShrinkMost);
         double hNew = h / quotient;
         if (!(error < 1)) {
@@ -319,9 +327,9 @@ private:
 
         // Accepted. Gustafsson's predictive control from the previous accepted step.
         if (steps_ > 0) {
-            const double predictive = std::clamp(
-                hAccepted_ / h * std::pow(error * error / errorAccepted_, 0.25) / kSafe,
-                1 / kGrowMost, kShrinkMost);
+            const double predictive =
+                std::clamp(hAccepted_ / h * std::pow(error * error / errorAccepted_, 0.25) / kSafe,
+                           1 / kGrowMost, kShrinkMost);
             quotient = std::max(quotient, predictive);
             hNew = h / quotient;
         }

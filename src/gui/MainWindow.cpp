@@ -534,9 +534,10 @@ void MainWindow::createToolBar() {
     integrator_ = new QComboBox(bar);
     integrator_->setObjectName(QStringLiteral("Integrator"));
     for (const auto& name : model::integratorNames()) integrator_->addItem(QString::fromStdString(name));
-    integrator_->setToolTip(tr("Parameters/Integrator: Automatic is Radau5 (implicit) for a "
-                               "model with muscles, which they make stiff, and DormandPrince54 "
-                               "for one without"));
+    integrator_->setToolTip(
+        tr("Parameters/Integrator: Automatic is Radau5 (implicit) for a "
+           "model with muscles, which they make stiff, and DormandPrince54 "
+           "for one without"));
     bar->addWidget(integrator_);
     connect(integrator_, &QComboBox::activated, this, &MainWindow::integratorEdited);
     bar->addSeparator();

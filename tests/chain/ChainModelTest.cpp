@@ -207,7 +207,8 @@ TEST(ChainModel, TheImplicitIntegratorsFollowTheStiffTenLinkChain) {
         set.integrator = integrator;
         set.accuracy = accuracy;
         auto r = sinew::dynamics::Simulator(set).run(sim);
-        EXPECT_EQ(r.status, sinew::dynamics::RunStatus::Completed) << integrator << ": " << r.message;
+        EXPECT_EQ(r.status, sinew::dynamics::RunStatus::Completed)
+            << integrator << ": " << r.message;
         return r;
     };
     const auto reference = run("RungeKuttaFehlberg78", 1e-11);
@@ -219,9 +220,9 @@ TEST(ChainModel, TheImplicitIntegratorsFollowTheStiffTenLinkChain) {
         ASSERT_EQ(r.samples.size(), reference.samples.size()) << integrator;
         double worst = 0;
         for (size_t i = 0; i < r.samples.size(); ++i)
-            worst = std::max(worst, (r.samples[i].positions - reference.samples[i].positions)
-                                        .cwiseAbs()
-                                        .maxCoeff());
+            worst = std::max(
+                worst,
+                (r.samples[i].positions - reference.samples[i].positions).cwiseAbs().maxCoeff());
         std::printf("[measured] 10-link chain, %s at 1e-6: %ld steps, worst sample %.2e rad off\n",
                     integrator, r.steps, worst);
         EXPECT_LT(worst, 1e-5) << integrator;

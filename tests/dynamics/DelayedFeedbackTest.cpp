@@ -238,25 +238,25 @@ TEST(DelayedFeedback, AMousePushStartsDenseOutputAfreshAtTheSample) {
     };
     const auto merson = run("RungeKuttaMerson");
     for (const char* integrator : {"DormandPrince54", "Radau5"}) {
-    const auto dense = run(integrator);
-    ASSERT_EQ(dense.samples.size(), merson.samples.size());
-    double worst = 0;
-    for (size_t i = 0; i < dense.samples.size(); ++i)
-        worst = std::max(worst,
-                         std::abs(dense.samples[i].positions[0] - merson.samples[i].positions[0]));
-    // The push moved the pendulum.
-    Simulation still(m);
-    SimulationSettings set;
-    set.duration = 0.6;
-    set.accuracy = 1e-11;
-    const double unpushed = Simulator(set).run(still).samples.back().positions[0];
-    std::printf(
-        "[measured] pushed delayed-feedback pendulum: %s and "
-        "Runge-Kutta-Merson differ by at most %.2e rad (%ld and %ld steps); the push "
-        "moved it by %.2e rad\n",
-        integrator, worst, dense.steps, merson.steps,
-        std::abs(dense.samples.back().positions[0] - unpushed));
-    EXPECT_GT(std::abs(dense.samples.back().positions[0] - unpushed), 1e-3) << integrator;
-    EXPECT_LT(worst, 1e-6) << integrator;
+        const auto dense = run(integrator);
+        ASSERT_EQ(dense.samples.size(), merson.samples.size());
+        double worst = 0;
+        for (size_t i = 0; i < dense.samples.size(); ++i)
+            worst = std::max(
+                worst, std::abs(dense.samples[i].positions[0] - merson.samples[i].positions[0]));
+        // The push moved the pendulum.
+        Simulation still(m);
+        SimulationSettings set;
+        set.duration = 0.6;
+        set.accuracy = 1e-11;
+        const double unpushed = Simulator(set).run(still).samples.back().positions[0];
+        std::printf(
+            "[measured] pushed delayed-feedback pendulum: %s and "
+            "Runge-Kutta-Merson differ by at most %.2e rad (%ld and %ld steps); the push "
+            "moved it by %.2e rad\n",
+            integrator, worst, dense.steps, merson.steps,
+            std::abs(dense.samples.back().positions[0] - unpushed));
+        EXPECT_GT(std::abs(dense.samples.back().positions[0] - unpushed), 1e-3) << integrator;
+        EXPECT_LT(worst, 1e-6) << integrator;
     }
 }

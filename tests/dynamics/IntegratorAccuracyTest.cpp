@@ -71,8 +71,8 @@ void expectWithinOfReference(const model::Model& m, double accuracy, double tigh
         const Sample s = finalSample(m, name, accuracy, &steps);
         ASSERT_EQ(s.positions.size(), reference.positions.size()) << name;
         const double dq = (s.positions - reference.positions).cwiseAbs().maxCoeff();
-        std::printf("[measured] %s, %s at %g: %ld steps, final state %.2e rad off\n",
-                    what.c_str(), name, accuracy, steps, dq);
+        std::printf("[measured] %s, %s at %g: %ld steps, final state %.2e rad off\n", what.c_str(),
+                    name, accuracy, steps, dq);
         EXPECT_LT(dq, 1e-6) << what << ", " << name << " (" << steps << " steps)";
         // The tight runs of two integrators agree with each other far below that.
         const Sample tight = finalSample(m, name, 1e-10);
