@@ -102,7 +102,7 @@ public:
         f0_.resize(n_);
         evaluate(y_, t_, f0_);
         z_ = VectorXd::Zero(3 * n_);
-        dense_ = VectorXd::Zero(4 * n_);
+        polynomial_ = VectorXd::Zero(4 * n_);
         h_ = std::min(1e-3, maximumStep_ > 0 ? maximumStep_ : 1e-3);
         hOld_ = hAccepted_ = 0;
         errorAccepted_ = 1;
@@ -115,8 +115,7 @@ public:
         jacobian();
         atEnd_ = false;
         endState();
-        // A fresh start inside a step taken before (a push, a jump): that step's end is
-        // dropped, and the delayed feedback's past goes on from here.
+        // A fresh start (a push, a jump): the delayed feedback's past goes on from here.
         if (onStep_) onStep_(ode_.state());
     }
 
@@ -201,9 +200,9 @@ private:
         for (int i = 0; i < 3; ++i) {
             const double s = at[i];
             z_.segment(i * n_, n_) =
-                s * (dense_.segment(n_, n_) +
-                     (s - (m.c2 - 1)) * (dense_.segment(2 * n_, n_) +
-                                         (s - (m.c1 - 1)) * dense_.segment(3 * n_, n_)));
+                s * (polynomial_.segment(n_, n_) +
+                     (s - (m.c2 - 1)) * (polynomial_.segment(2 * n_, n_) +
+                                         (s - (m.c1 - 1)) * polynomial_.segment(3 * n_, n_)));
         }
     }
 
@@ -340,14 +339,14 @@ private:
         hOld_ = h;
         for (int i = 0; i < n_; ++i) {
             const double z1 = z_[i], z2 = z_[n_ + i], z3 = z_[2 * n_ + i];
-            dense_[i] = y_[i] + z3;
-            dense_[n_ + i] = (z2 - z3) / (m.c2 - 1);
+            polynomial_[i] = y_[i] + z3;
+            polynomial_[n_ + i] = (z2 - z3) / (m.c2 - 1);
             const double ak = (z1 - z2) / (m.c1 - m.c2);
             const double a3 = (ak - z1 / m.c1) / m.c2;
-            dense_[2 * n_ + i] = (ak - dense_[n_ + i]) / (m.c1 - 1);
-            dense_[3 * n_ + i] = dense_[2 * n_ + i] - a3;
+            polynomial_[2 * n_ + i] = (ak - polynomial_[n_ + i]) / (m.c1 - 1);
+            polynomial_[3 * n_ + i] = polynomial_[2 * n_ + i] - a3;
         }
-        y_ = dense_.segment(0, n_);
+        y_ = polynomial_.segment(0, n_);
         evaluate(y_, t_, f0_);
         if (rejected_) hNew = std::min(hNew, h);
         rejected_ = false;
@@ -391,7 +390,12 @@ private:
     int stepLimit_;
     double minimumStep_;
     int n_ = 0;
-    VectorXd y_, f0_, z_, dense_, scale_;
+    VectorXd y_, f0_;  // the state at t_, and its derivative
+    VectorXd z_;       // the stages, each y's change from the step's start
+    // The last step's collocation polynomial in Newton's form through s = 0 (the step's
+    // end), c2 - 1, c1 - 1 and -1 (its start): the end, then three coefficients.
+    VectorXd polynomial_;
+    VectorXd scale_;  // tolerance * (1 + |y|): the weights of the error norms
     MatrixXd J_;
     Eigen::PartialPivLU<MatrixXd> real_;
     Eigen::PartialPivLU<MatrixXcd> complex_;
