@@ -1,6 +1,6 @@
 #include "DormandPrince54.h"
 
-#include "SimbodyOde.h"
+#include "OdeStepper.h"
 
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/generation.hpp>
@@ -26,11 +26,11 @@ using Dopri5 = odeint::runge_kutta_dopri5<Vec>;
 // those is part of the Stepper's contract. The error control is Odeint's default, as for
 // Fehlberg 7(8): per entry against accuracy * (1 + |y_i| + h |y'_i|), Simbody's sense of a
 // relative-and-absolute accuracy.
-class DormandPrince54Stepper : public Stepper {
+class DormandPrince54Stepper : public OdeStepper {
 public:
     DormandPrince54Stepper(const SimTK::System& system, double accuracy, int stepLimit,
                            double minimumStep)
-        : ode_(system),
+        : OdeStepper(system),
           controlled_(odeint::make_controlled(accuracy, accuracy, Dopri5())),
           stepLimit_(stepLimit),
           minimumStep_(minimumStep) {}
@@ -49,11 +49,6 @@ public:
         // A fresh start inside a step taken before (a push, a jump): that step's end is
         // dropped, and the delayed feedback's past goes on from here.
         if (onStep_) onStep_(ode_.state());
-    }
-
-    void everyStep(double maximumStep, std::function<void(const SimTK::State&)> onStep) override {
-        maximumStep_ = maximumStep;
-        onStep_ = std::move(onStep);
     }
 
     Status stepTo(double t) override { return advanceTo(t, t); }
@@ -83,13 +78,8 @@ public:
         return Status::Reached;
     }
 
+    // The sample's time, inside the last step when it was interpolated (the State too).
     double time() const override { return tOut_; }
-    const SimTK::State& state() const override { return ode_.state(); }
-    // After a step limit the state is at the step's end: the same as state().
-    const SimTK::State& advancedState() const override { return ode_.state(); }
-    double advancedTime() const override { return t_; }
-    long steps() const override { return steps_; }
-    double previousStepSize() const override { return previous_; }
 
 private:
     // One try from t_, no longer than the largest step and ending on horizon if it would
@@ -130,15 +120,12 @@ private:
         onStep_(ode_.stateAt(y_, t_));
     }
 
-    SimbodyOde ode_;
     odeint::result_of::make_controlled<Dopri5>::type controlled_;
     int stepLimit_;
     double minimumStep_;
     Vec y_, dydt_, yOld_, dydtOld_, yNew_, dydtNew_, yOut_;
-    double t_ = 0, tOld_ = 0, tOut_ = 0, h_ = 1e-3, previous_ = 0, maximumStep_ = 0;
+    double tOld_ = 0, tOut_ = 0, h_ = 1e-3;
     bool pending_ = false;
-    std::function<void(const SimTK::State&)> onStep_;
-    long steps_ = 0;
 };
 
 }  // namespace

@@ -1,6 +1,6 @@
 #include "Radau5.h"
 
-#include "SimbodyOde.h"
+#include "OdeStepper.h"
 
 #include <Eigen/Dense>
 
@@ -86,10 +86,10 @@ const RadauIIA& radau() {
 // rtol' = 0.1 rtol^(2/3)), so that the global error comes out near it; absolute and relative
 // alike, Simbody's sense of an accuracy. A step ends on every time asked; the collocation
 // polynomial of the last step gives the next step's first guess of its stages.
-class Radau5Stepper : public Stepper {
+class Radau5Stepper : public OdeStepper {
 public:
     Radau5Stepper(const SimTK::System& system, double accuracy, int stepLimit, double minimumStep)
-        : ode_(system),
+        : OdeStepper(system),
           tolerance_(0.1 * std::pow(accuracy, 2.0 / 3.0)),
           stepLimit_(stepLimit),
           minimumStep_(minimumStep) {}
@@ -119,11 +119,6 @@ public:
         if (onStep_) onStep_(ode_.state());
     }
 
-    void everyStep(double maximumStep, std::function<void(const SimTK::State&)> onStep) override {
-        maximumStep_ = maximumStep;
-        onStep_ = std::move(onStep);
-    }
-
     // Ends a step on t: the samples are points of the trajectory, as accurate as the step
     // ends. (The collocation polynomial between them is of order 3 only: on the tutorial's
     // model it misses by 3e-6 rad where the step ends are within 5e-8 rad.)
@@ -136,14 +131,6 @@ public:
         flush();
         return sync(Status::Reached);
     }
-
-    double time() const override { return t_; }
-    const SimTK::State& state() const override { return ode_.state(); }
-    // After a step limit the state is at the step's end: the same as state().
-    const SimTK::State& advancedState() const override { return ode_.state(); }
-    double advancedTime() const override { return t_; }
-    long steps() const override { return steps_; }
-    double previousStepSize() const override { return previous_; }
 
 private:
     void evaluate(const VectorXd& y, double t, VectorXd& f) {
@@ -385,7 +372,6 @@ private:
         onStep_(endState());
     }
 
-    SimbodyOde ode_;
     double tolerance_;
     int stepLimit_;
     double minimumStep_;
@@ -402,10 +388,8 @@ private:
     double factoredStep_ = 0;  // the h of real_ and complex_, 0 when they are stale
     bool jacobianCurrent_ = false, jacobianDue_ = false, rejected_ = false, pending_ = false;
     bool atEnd_ = false;  // the working State is at (y_, t_), realised
-    double t_ = 0, h_ = 1e-3, hOld_ = 0, previous_ = 0, maximumStep_ = 0;
+    double h_ = 1e-3, hOld_ = 0;
     double hAccepted_ = 0, errorAccepted_ = 1, faccon_ = 1, theta_ = kTheta;
-    long steps_ = 0;
-    std::function<void(const SimTK::State&)> onStep_;
 };
 
 }  // namespace

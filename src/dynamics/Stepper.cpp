@@ -2,7 +2,7 @@
 
 #include "DormandPrince54.h"
 #include "Radau5.h"
-#include "SimbodyOde.h"
+#include "OdeStepper.h"
 
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/generation.hpp>
@@ -57,22 +57,20 @@ private:
 // accelerations (Simbody's YDot). The error of a step, per entry, is measured against
 // accuracy * (1 + |y_i| + h |y'_i|), the same relative-and-absolute sense as Simbody's.
 // Steps end exactly on every time asked (no interpolation), so samples carry the accuracy.
-class Fehlberg78Stepper : public Stepper {
+class Fehlberg78Stepper : public OdeStepper {
 public:
     Fehlberg78Stepper(const SimTK::System& system, double accuracy, int stepLimit,
                       double minimumStep)
-        : ode_(system), accuracy_(accuracy), stepLimit_(stepLimit), minimumStep_(minimumStep) {}
+        : OdeStepper(system),
+          accuracy_(accuracy),
+          stepLimit_(stepLimit),
+          minimumStep_(minimumStep) {}
 
     void initialize(const SimTK::State& s) override {
         ode_.start(s, y_, t_);
         // A first step the error control shrinks or grows within a few tries.
         h_ = 1e-3;
         steps_ = 0;
-    }
-
-    void everyStep(double maximumStep, std::function<void(const SimTK::State&)> onStep) override {
-        maximumStep_ = maximumStep;
-        onStep_ = std::move(onStep);
     }
 
     Status stepTo(double target) override {
@@ -109,13 +107,6 @@ public:
         return sync(Status::Reached);
     }
 
-    double time() const override { return t_; }
-    const SimTK::State& state() const override { return ode_.state(); }
-    const SimTK::State& advancedState() const override { return ode_.state(); }
-    double advancedTime() const override { return t_; }
-    long steps() const override { return steps_; }
-    double previousStepSize() const override { return previous_; }
-
 private:
     using Rk78 = boost::numeric::odeint::runge_kutta_fehlberg78<std::vector<double>>;
 
@@ -125,14 +116,11 @@ private:
         return s;
     }
 
-    SimbodyOde ode_;
     double accuracy_;
     int stepLimit_;
     double minimumStep_;
     std::vector<double> y_;
-    double t_ = 0, h_ = 1e-3, previous_ = 0, maximumStep_ = 0;
-    std::function<void(const SimTK::State&)> onStep_;
-    long steps_ = 0;
+    double h_ = 1e-3;
 };
 
 }  // namespace
