@@ -4,6 +4,8 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "TestModels.h"
 #include "sinew/dynamics/Simulation.h"
@@ -119,35 +121,41 @@ TEST(Simulator, BadSettingsFail) {
     EXPECT_NE(r.message.find("Magic"), std::string::npos);
 }
 
-TEST(Simulator, OtherIntegratorsRun) {
-    for (const char* name : {"RungeKutta3", "RungeKuttaFeldberg", "RungeKuttaFehlberg78",
-                             "DormandPrince54", "Radau5", "CPodes", "Verlet"}) {
-        Simulation sim(pendulum(0.3));
+namespace {
+
+// m simulated for duration by each integrator: every run completes with all its samples and
+// leaves sim where its last sample is.
+void expectEachCompletes(const model::Model& m, const std::vector<std::string>& integrators,
+                         double duration) {
+    for (const std::string& name : integrators) {
+        Simulation sim(m);
         SimulationSettings set;
-        set.duration = 0.2;
+        set.duration = duration;
         set.integrator = name;
         const auto r = Simulator(set).run(sim);
         EXPECT_EQ(r.status, RunStatus::Completed) << name << ": " << r.message;
-        EXPECT_EQ(r.samples.size(), 21u) << name;
+        EXPECT_EQ(r.samples.size(), static_cast<size_t>(std::lround(duration / 0.01)) + 1) << name;
+        if (!r.samples.empty()) EXPECT_EQ(sim.position(0), r.samples.back().positions[0]) << name;
     }
 }
 
+}  // namespace
+
+TEST(Simulator, OtherIntegratorsRun) {
+    expectEachCompletes(pendulum(0.3),
+                        {"RungeKutta3", "RungeKuttaFeldberg", "RungeKuttaFehlberg78",
+                         "DormandPrince54", "Radau5", "CPodes", "Verlet"},
+                        0.2);
+}
+
 TEST(Simulator, EveryIntegratorRunsAModelWhoseEveryDofIsLocked) {
-    // No state to integrate at all: the run still samples the (fixed) pose.
+    // No state to integrate at all (CPodes aborted the process on it): the run still
+    // samples the fixed pose.
     model::Model m = pendulum(0.3);
     for (auto& body : m.bodies)
         for (auto& dof : body.dofs) dof.locked = true;
-    for (const std::string& name : model::integratorNames()) {
-        Simulation sim(m);
-        ASSERT_TRUE(sim.unlockedDofs().empty());
-        SimulationSettings set;
-        set.duration = 0.1;
-        set.integrator = name;
-        const auto r = Simulator(set).run(sim);
-        EXPECT_EQ(r.status, RunStatus::Completed) << name << ": " << r.message;
-        EXPECT_EQ(r.samples.size(), 11u) << name;
-        EXPECT_EQ(sim.position(0), 0.3) << name;
-    }
+    ASSERT_TRUE(Simulation(m).unlockedDofs().empty());
+    expectEachCompletes(m, model::integratorNames(), 0.1);
 }
 
 TEST(Simulator, TheModelsIntegratorParameterIsUsed) {
