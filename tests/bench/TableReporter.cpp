@@ -1,5 +1,7 @@
 #include "TableReporter.h"
 
+#include "sinew/io/AtomicFile.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -93,6 +95,31 @@ std::string readFirst(const char* path, const std::string& key) {
     return "";
 }
 
+// The figures of earlier runs: name -> {ms, rtf (-1: none)}.
+using History = std::map<std::string, std::pair<double, double>>;
+
+History readHistory(const std::string& path) {
+    History h;
+    std::ifstream in(path);
+    for (std::string line; std::getline(in, line);) {
+        std::istringstream fields(line);
+        std::string name;
+        double ms = 0, rtf = -1;
+        if (std::getline(fields, name, '\t') && fields >> ms >> rtf && ms > 0) h[name] = {ms, rtf};
+    }
+    return h;
+}
+
+// The previous run's figure where this one differs by more than 5 %: its RTF for a
+// simulation, else its time.
+std::string previousFigure(const History& h, const std::string& name, double ms, double rtf) {
+    const auto it = h.find(name);
+    if (it == h.end()) return "";
+    const auto [oldMs, oldRtf] = it->second;
+    if (std::abs(ms / oldMs - 1) <= 0.05) return "";
+    return rtf >= 0 && oldRtf >= 0 ? sig3(oldRtf) + "x" : sig3(oldMs) + " ms";
+}
+
 }  // namespace
 
 std::string cpuModel() {
@@ -153,9 +180,10 @@ void TableReporter::Finalize() {
         << ", " << memoryTotal() << " RAM; load average " << loadBefore_ << " before, "
         << loadAverage() << " after\n\n";
     const size_t w = 36;
+    History history = history_.empty() ? History{} : readHistory(history_);
     out << pad("benchmark", w) << padLeft("time", 12) << padLeft("iters", 7) << padLeft("RTF", 10)
-        << padLeft("fps", 8) << "  target\n";
-    out << std::string(w + 12 + 7 + 10 + 8 + 24, '-') << "\n";
+        << padLeft("fps", 8) << padLeft("previous", 11) << "  target\n";
+    out << std::string(w + 12 + 7 + 10 + 8 + 11 + 24, '-') << "\n";
     for (const Row& r : rows_) {
         out << pad(r.name, w);
         if (!r.error.empty()) {
@@ -163,7 +191,9 @@ void TableReporter::Finalize() {
             continue;
         }
         out << padLeft(sig3(r.ms) + " ms", 12) << padLeft(std::to_string(r.iterations), 7)
-            << padLeft(r.rtf >= 0 ? sig3(r.rtf) : "", 10) << padLeft(r.fps >= 0 ? sig3(r.fps) : "", 8);
+            << padLeft(r.rtf >= 0 ? sig3(r.rtf) : "", 10)
+            << padLeft(r.fps >= 0 ? sig3(r.fps) : "", 8)
+            << padLeft(previousFigure(history, r.name, r.ms, r.rtf), 11);
         if (auto it = targets().find(r.name); it != targets().end()) {
             const Target& t = it->second;
             const bool met = t.kind == Target::MaxMs ? r.ms < t.value : r.rtf >= t.value;
@@ -172,6 +202,22 @@ void TableReporter::Finalize() {
         }
         if (r.modelSeconds > 0 && r.modelSeconds != 1.0) out << "  (" << r.modelSeconds << " model s)";
         out << "\n";
+    }
+    if (!history_.empty()) {
+        // This run's figures replace the ones they measured again; the others stay.
+        for (const Row& r : rows_)
+            if (r.error.empty() && r.ms > 0) history[r.name] = {r.ms, r.rtf};
+        std::ostringstream text;
+        text.precision(6);
+        for (const auto& [name, figures] : history)
+            text << name << '\t' << figures.first << '\t' << figures.second << '\n';
+        std::string error;
+        if (!io::writeFileAtomically(history_, text.str(), &error))
+            std::cerr << "sinew_bench: could not keep the figures for the next run: " << error
+                      << "\n";
+        else
+            out << "\n(previous: the figure of the last run on this machine, " << history_
+                << ", where this one differs by more than 5 %)\n";
     }
 
     // Growth with N: least-squares slope of log(time) on log(N) over the chains; for

@@ -1,6 +1,8 @@
 // sinew_bench: the Sinew benchmarks (Google Benchmark). Every Google Benchmark flag works
 // (--benchmark_filter=..., --benchmark_format=json); besides those:
 //   --table        print one plain-text table at the end (tools/bench.sh uses this)
+//   --history=FILE with --table: show each figure of the last run kept in FILE where it
+//                  changed, and keep this run's there (tools/bench.sh: build/bench-history.tsv)
 //   --full-chains  simulate the 100-link chain a whole model second with the explicit
 //                  integrator too (about 5 minutes) instead of 0.01 s
 //   --mujoco       only the MuJoCo-beside-Sinew comparison (MujocoComparison.h); --table
@@ -21,9 +23,11 @@
 
 int main(int argc, char** argv) {
     bool table = false, fullChains = false, mujoco = false, filtered = false;
+    std::string history;
     std::vector<char*> args;
     for (int i = 0; i < argc; ++i) {
         if (std::strcmp(argv[i], "--table") == 0) table = true;
+        else if (std::strncmp(argv[i], "--history=", 10) == 0) history = argv[i] + 10;
         else if (std::strcmp(argv[i], "--full-chains") == 0) fullChains = true;
         else if (std::strcmp(argv[i], "--mujoco") == 0) mujoco = true;
         else {
@@ -52,7 +56,7 @@ int main(int argc, char** argv) {
     sinew::bench::registerBenchmarks(fullChains);
     sinew::bench::registerProcessBenchmarks();
     if (table) {
-        sinew::bench::TableReporter reporter;
+        sinew::bench::TableReporter reporter(history);
         benchmark::RunSpecifiedBenchmarks(&reporter);
         if (!filtered) sinew::bench::compareWithMujoco(std::cout, integrators);
     } else {
