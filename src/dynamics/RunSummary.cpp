@@ -25,8 +25,12 @@ double realTimeFactor(const SimulationResult& r) {
     return r.wallSeconds > 0 ? simulatedSeconds(r) / r.wallSeconds : 0.0;
 }
 
+std::string integratorThatRan(const SimulationResult& result, const SimulationSettings& settings) {
+    return result.integrator.empty() ? settings.integrator : result.integrator;
+}
+
 std::string integratorLabel(const SimulationResult& result, const SimulationSettings& settings) {
-    const std::string ran = result.integrator.empty() ? settings.integrator : result.integrator;
+    const std::string ran = integratorThatRan(result, settings);
     return model::canonicalIntegratorName(settings.integrator) == "Automatic" && ran != "Automatic"
                ? ran + " (automatic)"
                : ran;

@@ -257,7 +257,7 @@ py::dict simulate(ModelObject& m, const SimulateArgs& args) {
     d["duration"] = s.duration;
     d["interval"] = s.outputInterval;
     d["accuracy"] = s.accuracy;
-    d["integrator"] = result.integrator.empty() ? s.integrator : result.integrator;
+    d["integrator"] = dynamics::integratorThatRan(result, s);
     d["integrator_requested"] = s.integrator;
     d["samples"] = rows;
     d["steps"] = result.steps;

@@ -159,7 +159,7 @@ std::function<int()> setup(CLI::App& app) {
             j["interval"] = settings.outputInterval;
             j["accuracy"] = settings.accuracy;
             // The one that ran, and the one asked for (Automatic, or the same).
-            j["integrator"] = result.integrator.empty() ? settings.integrator : result.integrator;
+            j["integrator"] = dynamics::integratorThatRan(result, settings);
             j["integrator_requested"] = settings.integrator;
             j["samples"] = result.samples.size();
             j["steps"] = result.steps;
