@@ -104,14 +104,12 @@ public:
         z_ = VectorXd::Zero(3 * n_);
         polynomial_ = VectorXd::Zero(4 * n_);
         h_ = std::min(1e-3, maximumStep_ > 0 ? maximumStep_ : 1e-3);
-        hOld_ = hAccepted_ = 0;
         errorAccepted_ = 1;
         steps_ = 0;
         previous_ = 0;
         rejected_ = false;
         faccon_ = 1;
         theta_ = kTheta;
-        pending_ = false;
         jacobian();
         atEnd_ = false;
         endState();
@@ -128,7 +126,6 @@ public:
             if (taken >= stepLimit_) return sync(Status::StepLimit);
             if (tryStep(target)) ++taken;
         }
-        flush();
         return sync(Status::Reached);
     }
 
@@ -182,7 +179,7 @@ private:
             return;
         }
         const RadauIIA& m = radau();
-        const double ratio = h / hOld_;
+        const double ratio = h / previous_;
         const double at[3] = {m.c1 * ratio, m.c2 * ratio, ratio};
         for (int i = 0; i < 3; ++i) {
             const double s = at[i];
@@ -276,7 +273,6 @@ private:
     // One try from t_, no longer than the largest step and ending on horizon if it would
     // reach it. True when accepted.
     bool tryStep(double horizon) {
-        flush();  // the step's start, before any stage reads the past through it
         if (jacobianDue_) jacobian();
         const RadauIIA& m = radau();
         if (maximumStep_ > 0) h_ = std::min(h_, maximumStep_);
@@ -314,16 +310,14 @@ private:
         // Accepted. Gustafsson's predictive control from the previous accepted step.
         if (steps_ > 0) {
             const double predictive =
-                std::clamp(hAccepted_ / h * std::pow(error * error / errorAccepted_, 0.25) / kSafe,
+                std::clamp(previous_ / h * std::pow(error * error / errorAccepted_, 0.25) / kSafe,
                            1 / kGrowMost, kShrinkMost);
             quotient = std::max(quotient, predictive);
             hNew = h / quotient;
         }
-        hAccepted_ = h;
         errorAccepted_ = std::max(1e-2, error);
         t_ = last ? horizon : t_ + h;
         previous_ = h;
-        hOld_ = h;
         for (int i = 0; i < n_; ++i) {
             const double z1 = z_[i], z2 = z_[n_ + i], z3 = z_[2 * n_ + i];
             polynomial_[i] = y_[i] + z3;
@@ -348,7 +342,9 @@ private:
         atEnd_ = true;
         h_ = last ? std::max(hNew, wanted) : hNew;  // the clipped step does not shrink it
         ++steps_;
-        pending_ = onStep_ != nullptr;
+        // No step goes beyond a time asked, so no step end is ever abandoned: the delays
+        // get each one at once.
+        if (onStep_) onStep_(endState());
         return true;
     }
 
@@ -361,15 +357,6 @@ private:
         if (!atEnd_) ode_.stateAt(y_.data(), t_);
         atEnd_ = true;
         return ode_.state();
-    }
-
-    // Hands the last step's end to onStep, once. Deferred until the next step starts (or a
-    // sample falls on it) so that a fresh start at a sample inside the step leaves no
-    // state of the abandoned trajectory in the delays' past.
-    void flush() {
-        if (!pending_) return;
-        pending_ = false;
-        onStep_(endState());
     }
 
     double tolerance_;
@@ -386,10 +373,10 @@ private:
     Eigen::PartialPivLU<MatrixXd> real_;
     Eigen::PartialPivLU<MatrixXcd> complex_;
     double factoredStep_ = 0;  // the h of real_ and complex_, 0 when they are stale
-    bool jacobianCurrent_ = false, jacobianDue_ = false, rejected_ = false, pending_ = false;
+    bool jacobianCurrent_ = false, jacobianDue_ = false, rejected_ = false;
     bool atEnd_ = false;  // the working State is at (y_, t_), realised
-    double h_ = 1e-3, hOld_ = 0;
-    double hAccepted_ = 0, errorAccepted_ = 1, faccon_ = 1, theta_ = kTheta;
+    double h_ = 1e-3;
+    double errorAccepted_ = 1, faccon_ = 1, theta_ = kTheta;
 };
 
 }  // namespace
