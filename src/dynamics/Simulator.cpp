@@ -179,13 +179,8 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
     result.integrator = canonical;
     if (std::string problem = checkSettings(sim); !problem.empty())
         return finish(RunStatus::Failed, problem);
-    // CPodes cannot start on a model without a continuous state (every DOF locked, nothing
-    // prescribed: Simbody's CPodes asserts, aborting the process); with nothing to
-    // integrate every integrator takes the same samples, so an explicit one takes them.
-    const bool stateless = sim.state().getNY() == 0;
     auto integ = makeStepper(
-        stateless && canonical == "CPodes" ? "RungeKuttaMerson" : canonical, sim.system(),
-        set.accuracy,
+        canonical, sim.system(), set.accuracy,
         static_cast<int>(std::max<long>(1, std::min<long>(kStepLimit, set.maxStepsPerInterval))),
         kMinimumStep);
     if (!integ) {

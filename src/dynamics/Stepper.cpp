@@ -1,8 +1,8 @@
 #include "Stepper.h"
 
 #include "DormandPrince54.h"
-#include "Radau5.h"
 #include "OdeStepper.h"
+#include "Radau5.h"
 
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/generation.hpp>
@@ -139,6 +139,11 @@ std::unique_ptr<Stepper> makeStepper(const std::string& name, const SimTK::Syste
     else if (is("RungeKutta3")) integ = std::make_unique<SimTK::RungeKutta3Integrator>(system);
     else if (is("RungeKuttaFeldberg"))
         integ = std::make_unique<SimTK::RungeKuttaFeldbergIntegrator>(system);
+    // CPodes cannot start on a system without a continuous state (every DOF locked, nothing
+    // prescribed: Simbody's CPodes asserts, aborting the process); with nothing to
+    // integrate every integrator takes the same samples, so an explicit one takes them.
+    else if (is("CPodes") && system.getDefaultState().getNY() == 0)
+        integ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
     else if (is("CPodes")) integ = std::make_unique<SimTK::CPodesIntegrator>(system);
     else if (is("Verlet")) integ = std::make_unique<SimTK::VerletIntegrator>(system);
     else if (is("SemiExplicitEuler2"))
