@@ -3,7 +3,8 @@
 # printing one table: name, wall time per run, real-time factor of simulations, frame rate
 # of renders, the figure of the last run on this machine where it changed (kept in
 # $BUILD_DIR/bench-history.tsv), the targets of docs/performance.md, and how each cost
-# grows with the number of links N. Takes about two minutes. Extra arguments go to the benchmark program, e.g.
+# grows with the number of links N. Takes about two minutes. Extra arguments go to the
+# benchmark program, e.g.
 #   tools/bench.sh --benchmark_filter=ten_muscle     only the ten-muscle model
 #   tools/bench.sh --full-chains                     the 100-link chain's whole second too
 #   BUILD_DIR=build-bench tools/bench.sh             another build folder
