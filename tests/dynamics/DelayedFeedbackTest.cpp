@@ -173,9 +173,10 @@ TEST(DelayedFeedback, NeuronOutputsAreRecordedAndThePastStartsConstant) {
 }
 
 TEST(DelayedFeedback, DenseOutputKeepsThePastAndCapsItsSteps) {
-    // Dormand-Prince 5(4) and Radau IIA 5 step beyond their samples; the delays still see
-    // every step they keep, and no step is longer than the shortest delay (30 ms): 2 s need
-    // at least 67 steps even at an accuracy where the motion alone would take far fewer.
+    // Dormand-Prince 5(4) steps beyond its samples, Radau IIA 5 ends a step on each; the
+    // delays still see every step each keeps, and no step is longer than the shortest
+    // delay (30 ms): 2 s need at least 67 steps even at an accuracy where the motion alone
+    // would take far fewer.
     const model::Model m = feedbackPendulum();
     MethodOfSteps ref(m);
     const double fine = ref.run(2.0, 2.5e-4);
@@ -216,7 +217,8 @@ TEST(DelayedFeedback, AMousePushStartsDenseOutputAfreshAtTheSample) {
     // Runge-Kutta-Merson, which ends a step on every sample. Not closer than ~1e-7 rad:
     // the push's onset and end are kinks the delays carry 30 and 50 ms on, which no error
     // control sees (Runge-Kutta-Merson at 1e-11 and 1e-12 differ by 8e-8 rad); with the
-    // dropped step's end left in the past the difference is 2.8e-6 rad.
+    // dropped step's end left in the past the difference is 2.8e-6 rad. Radau IIA 5 ends a
+    // step on every sample, so it has no step to drop; it is held to the same agreement.
     const model::Model m = feedbackPendulum();
     auto run = [&](const char* integrator) {
         Simulation sim(m);
