@@ -206,6 +206,10 @@ IpoptRun runIpopt(const QuadraticProgram& qp, const std::vector<int>& rows,
     const bool fresh = Ipopt::IsNull(app);
     if (fresh) app = new Ipopt::IpoptApplication(false, false);
     auto opts = app->Options();
+    // The application is kept, and with it its options: each solve starts from none, so
+    // that one solve's expert options (a time limit, an unknown name) do not stay set for
+    // every later solve on this thread.
+    opts->clear();
     opts->SetIntegerValue("print_level", 0);
     opts->SetStringValue("sb", "yes");
     opts->SetStringValue("print_timing_statistics", "no");

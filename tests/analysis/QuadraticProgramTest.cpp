@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string>
+#include <utility>
 
 #include "sinew/analysis/QuadraticProgram.h"
 
@@ -275,4 +277,36 @@ TEST(QuadraticProgram, RandomProblemsMatchActiveSetEnumeration) {
     char text[32];
     std::snprintf(text, sizeof text, "%.3e", worst);
     RecordProperty("worst_relative_objective_error", text);
+}
+
+// Ipopt's application is kept from solve to solve (it registers every option when made):
+// an expert option given to one solve must not stay set for the next ones. Before the
+// options were cleared, the time limit below stopped every later Ipopt solve on the thread
+// at once, and the linear solver Debian's Ipopt does not have made them all fail.
+TEST(QuadraticProgram, IpoptOptionsOfOneSolveDoNotStayForTheNext) {
+    QuadraticProgram qp = make(3, 1);
+    qp.Aeq << 1, 1, 1;
+    qp.beq << 1;
+    qp.lb.setZero();
+    QpOptions ipopt;
+    ipopt.method = QpMethod::Ipopt;
+    ipopt.polish = false;
+    const QpSolution plain = solveQuadraticProgram(qp, ipopt);
+    ASSERT_EQ(plain.status, QpStatus::Solved) << plain.message;
+
+    for (const std::pair<std::string, std::string>& option :
+         {std::pair<std::string, std::string>{"max_cpu_time", "1e-12"},
+          std::pair<std::string, std::string>{"linear_solver", "ma27"}}) {  // not in Debian
+        QpOptions expert = ipopt;
+        expert.ipoptOptions = {option};
+        const QpSolution limited = solveQuadraticProgram(qp, expert);
+        EXPECT_NE(limited.ipoptStatus, "Solve_Succeeded") << option.first;
+
+        const QpSolution after = solveQuadraticProgram(qp, ipopt);
+        ASSERT_EQ(after.status, QpStatus::Solved)
+            << "after " << option.first << ": " << after.message;
+        EXPECT_EQ(after.ipoptStatus, "Solve_Succeeded") << option.first;
+        EXPECT_EQ(after.iterations, plain.iterations) << option.first;
+        for (int i = 0; i < 3; ++i) EXPECT_NEAR(after.x[i], 1.0 / 3, 1e-7);
+    }
 }
