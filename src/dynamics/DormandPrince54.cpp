@@ -94,9 +94,7 @@ private:
         auto rhs = [this](const Vec& y, Vec& dydt, double at) { ode_.evaluate(y, dydt, at); };
         if (controlled_.try_step(rhs, y_, dydt_, t, yNew_, dydtNew_, h) != odeint::success) {
             h_ = h;  // the smaller step the controller suggests
-            if (!(h_ >= minimumStep_))
-                throw std::runtime_error("Dormand-Prince 5(4) would need a step below " +
-                                         std::to_string(minimumStep_) + " s");
+            if (!(h_ >= minimumStep_)) throwStepTooSmall("Dormand-Prince 5(4)", minimumStep_);
             return false;
         }
         tOld_ = t_;

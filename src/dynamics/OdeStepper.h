@@ -2,7 +2,10 @@
 // What the steppers that drive a SimbodyOde share (Fehlberg 7(8), Dormand-Prince 5(4),
 // Radau IIA 5): the working State they report, at the time t_ they reached, the largest
 // step and the every-step callback of Stepper::everyStep, and the step counts.
+#include <cstdio>
 #include <functional>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "SimbodyOde.h"
@@ -27,6 +30,14 @@ public:
     double previousStepSize() const override { return previous_; }
 
 protected:
+    // What ends a run whose steps would shrink below the smallest allowed (the message names
+    // it as "1e-12 s", not std::to_string's "0.000000 s").
+    [[noreturn]] static void throwStepTooSmall(const char* method, double minimumStep) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%g", minimumStep);
+        throw std::runtime_error(std::string(method) + " would need a step below " + text + " s");
+    }
+
     SimbodyOde ode_;
     double t_ = 0, previous_ = 0, maximumStep_ = 0;
     long steps_ = 0;  // accepted since initialize()

@@ -196,9 +196,7 @@ private:
         rejected_ = true;
         h_ = h * factor;
         if (!jacobianCurrent_) jacobian();
-        if (!(h_ >= minimumStep_))
-            throw std::runtime_error("Radau IIA 5 would need a step below " +
-                                     std::to_string(minimumStep_) + " s");
+        if (!(h_ >= minimumStep_)) throwStepTooSmall("Radau IIA 5", minimumStep_);
         return false;
     }
 

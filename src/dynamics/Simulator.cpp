@@ -186,7 +186,10 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
     if (!integ) {
         std::string known;
         for (const auto& n : model::integratorNames()) known += (known.empty() ? "" : ", ") + n;
-        return finish(RunStatus::Failed, "unknown integrator '" + set.integrator + "' (" + known + ")");
+        const std::string retired = model::retiredIntegratorReason(set.integrator);
+        return finish(RunStatus::Failed,
+                      (retired.empty() ? "unknown integrator '" + set.integrator + "'" : retired) +
+                          " (" + known + ")");
     }
 
     // Empty, or why the sample could not be taken or handed on (an exception of Simbody's

@@ -652,8 +652,15 @@ private:
         const bool duration = optionalScalar(section, "SimulationDuration", p.simulationDuration);
         optionalScalar(section, "IntegratorAccuracy", p.integratorAccuracy);
         const bool interval = optionalScalar(section, "OutputInterval", p.outputInterval);
-        if (const XMLElement* e = single(section, "Integrator"))
-            if (auto t = choice(e)) p.integrator = std::string(*t);
+        if (const XMLElement* e = single(section, "Integrator")) {
+            // A file saved when the integrator was offered still loads, and runs the default.
+            const std::string retired = retiredIntegratorReason(trimmed(io::textOf(e)));
+            if (!retired.empty())
+                warning(e, where(e) + ": " + retired + "; this model runs " +
+                               integratorNames().front() + " (choose one of " +
+                               listChoices(specOf(e).choices) + ")");
+            else if (auto t = choice(e)) p.integrator = std::string(*t);
+        }
         // A run records duration / interval + 1 samples: refuse what no memory holds.
         const double samples = p.simulationDuration / p.outputInterval + 1;
         if (duration && interval && samples > kMaxSamples) {

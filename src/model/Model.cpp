@@ -93,4 +93,28 @@ std::string canonicalIntegratorName(const std::string& name) {
     return {};
 }
 
+// Every integrator offered passes the accuracy tests (IntegratorAccuracyTest); these two
+// failed them by far, measured when they were retired (22 December 2026), and no accuracy
+// setting brought them there at a usable cost.
+std::string retiredIntegratorReason(const std::string& name) {
+    struct Retired {
+        const char* name;
+        const char* why;
+    };
+    static const Retired retired[] = {
+        {"Verlet",
+         "Simbody's Verlet integrator (2nd order) misses the accuracy asked: on the tutorial's "
+         "model its final state after 1 s was 7e-6 rad off at accuracy 1e-6, and on the "
+         "pendulum without muscles 2e-5 rad off even at 1e-11 (67 000 steps)"},
+        {"SemiExplicitEuler2",
+         "Simbody's semi-explicit Euler integrator (1st order) misses the accuracy asked: on "
+         "the tutorial's model its final state after 1 s was 7e-4 rad off at accuracy 1e-6, "
+         "and on the pendulum without muscles 2e-3 rad off at 1e-9 (555 000 steps)"},
+    };
+    for (const Retired& r : retired)
+        if (io::equalsIgnoreCase(r.name, name))
+            return std::string("'") + r.name + "' is no longer offered: " + r.why;
+    return {};
+}
+
 }  // namespace sinew::model

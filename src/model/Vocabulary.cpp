@@ -155,8 +155,7 @@ std::vector<ElementSpec> build() {
          .content = Content::Choice,
          // The first is the default (integratorNames().front()).
          .choices = {"Automatic", "DormandPrince54", "Radau5", "RungeKuttaMerson", "RungeKutta3",
-                     "RungeKuttaFeldberg", "RungeKuttaFehlberg78", "CPodes", "Verlet",
-                     "SemiExplicitEuler2"},
+                     "RungeKuttaFeldberg", "RungeKuttaFehlberg78", "CPodes"},
          .defaultValue = "Automatic",
          .meaning = "the integrator (ours): Automatic is Radau5 for a model with muscles "
                     "and DormandPrince54 for one without; Dormand-Prince 5(4) with samples "

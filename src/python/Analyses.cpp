@@ -166,8 +166,10 @@ py::dict simulate(ModelObject& m, const SimulateArgs& args) {
         if (s.integrator.empty()) {
             std::string known;
             for (const auto& n : model::integratorNames()) known += (known.empty() ? "" : ", ") + n;
-            throw std::invalid_argument("unknown integrator '" + *args.integrator +
-                                        "'; the integrators are " + known);
+            const std::string retired = model::retiredIntegratorReason(*args.integrator);
+            throw std::invalid_argument(
+                (retired.empty() ? "unknown integrator '" + *args.integrator + "'" : retired) +
+                "; the integrators are " + known);
         }
     }
     const double samples = std::ceil(s.duration / s.outputInterval - 1e-9) + 1;

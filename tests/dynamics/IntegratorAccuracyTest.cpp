@@ -1,8 +1,9 @@
-// Every error-controlled integrator offered except CPodes (Simbody's own, tested in
-// SimulatorTest) against reference trajectories: at the default accuracy (1e-6) the final
-// state after 1 s is within 1e-6 rad of a run at accuracy 1e-10 on the three-link pendulum
-// with its ten muscles (the tutorial's model, falling from 20 degrees per joint with the
-// file's activations), and at 1e-9 without them.
+// Every integrator offered (model::integratorNames(): the GUI's drop-down, --integrator,
+// Python's sinew.INTEGRATORS) against reference trajectories: at the default accuracy (1e-6)
+// the final state after 1 s is within 1e-6 rad of a run at accuracy 1e-10 on the
+// three-link pendulum with its ten muscles (the tutorial's model, falling from 20 degrees
+// per joint with the file's activations), and at 1e-9 without them. A name added to the
+// vocabulary is held to these at once.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,8 +23,6 @@ using namespace sinew::testing;
 namespace {
 
 constexpr double kDeg = M_PI / 180;
-const char* const kIntegrators[] = {"RungeKuttaMerson", "RungeKuttaFeldberg",
-                                    "RungeKuttaFehlberg78", "DormandPrince54", "Radau5"};
 // The integrators whose samples are interpolated inside their steps (the others end a step
 // on each).
 const char* const kDenseOutput[] = {"DormandPrince54"};
@@ -66,13 +65,14 @@ void expectWithinOfReference(const model::Model& m, double accuracy, double tigh
                              const std::string& what) {
     const Sample reference = finalSample(m, "RungeKuttaMerson", 1e-10);
     ASSERT_GT(reference.positions.size(), 0);
-    for (const char* name : kIntegrators) {
+    ASSERT_GE(model::integratorNames().size(), 8u);  // the list itself, not an empty loop
+    for (const std::string& name : model::integratorNames()) {
         long steps = 0;
         const Sample s = finalSample(m, name, accuracy, &steps);
         ASSERT_EQ(s.positions.size(), reference.positions.size()) << name;
         const double dq = (s.positions - reference.positions).cwiseAbs().maxCoeff();
         std::printf("[measured] %s, %s at %g: %ld steps, final state %.2e rad off\n", what.c_str(),
-                    name, accuracy, steps, dq);
+                    name.c_str(), accuracy, steps, dq);
         EXPECT_LT(dq, 1e-6) << what << ", " << name << " (" << steps << " steps)";
         // The tight runs of two integrators agree with each other far below that.
         const Sample tight = finalSample(m, name, 1e-10);
@@ -148,6 +148,8 @@ TEST(IntegratorAccuracy, TheImplicitStepIsNotBoundByTheMusclesFastestMode) {
                     explicitSteps, implicitSteps);
         EXPECT_GE(explicitSteps, 4 * implicitSteps) << accuracy;
         // Even at 1e-3 the explicit steps stay near that bound, 3.3 / 500 s^-1 = 6.6 ms.
-        if (accuracy == 1e-3) EXPECT_GT(explicitSteps, 120);
+        if (accuracy == 1e-3) {
+            EXPECT_GT(explicitSteps, 120);
+        }
     }
 }

@@ -76,6 +76,8 @@ TEST(Simulator, NanForceFailsWithAMessageAndKeepsSamples) {
     EXPECT_EQ(r.status, RunStatus::Failed);
     EXPECT_NE(r.message.find("blew up"), std::string::npos) << r.message;
     EXPECT_NE(r.message.find("muscle 'bad' has force nan"), std::string::npos) << r.message;
+    // The smallest step in a form a person reads (std::to_string had said "0.000000 s").
+    EXPECT_NE(r.message.find("a step below 1e-12 s"), std::string::npos) << r.message;
     std::cout << "[measured] NaN force message: " << r.message << "\n";
     // Nothing good to keep but the (finite) initial state itself.
     ASSERT_GE(r.samples.size(), 1u);
@@ -135,7 +137,9 @@ void expectEachCompletes(const model::Model& m, const std::vector<std::string>& 
         const auto r = Simulator(set).run(sim);
         EXPECT_EQ(r.status, RunStatus::Completed) << name << ": " << r.message;
         EXPECT_EQ(r.samples.size(), static_cast<size_t>(std::lround(duration / 0.01)) + 1) << name;
-        if (!r.samples.empty()) EXPECT_EQ(sim.position(0), r.samples.back().positions[0]) << name;
+        if (!r.samples.empty()) {
+            EXPECT_EQ(sim.position(0), r.samples.back().positions[0]) << name;
+        }
     }
 }
 
@@ -144,7 +148,7 @@ void expectEachCompletes(const model::Model& m, const std::vector<std::string>& 
 TEST(Simulator, OtherIntegratorsRun) {
     expectEachCompletes(pendulum(0.3),
                         {"RungeKutta3", "RungeKuttaFeldberg", "RungeKuttaFehlberg78",
-                         "DormandPrince54", "Radau5", "CPodes", "Verlet"},
+                         "DormandPrince54", "Radau5", "CPodes"},
                         0.2);
 }
 
@@ -187,4 +191,18 @@ TEST(Simulator, RunSummaryHintsAtAnImplicitIntegratorForStiffRuns) {
         r.integrator = implicit;
         EXPECT_EQ(formatRunSummary("p.nmcb", r, set, sim).find("hint:"), std::string::npos);
     }
+}
+
+TEST(Simulator, ARetiredIntegratorIsRefusedWithTheReason) {
+    // Through the API (the file's reader warns and runs the default instead).
+    Simulation sim(pendulum(0.3));
+    SimulationSettings set;
+    set.duration = 0.1;
+    set.integrator = "Verlet";
+    const SimulationResult r = Simulator(set).run(sim);
+    EXPECT_EQ(r.status, RunStatus::Failed);
+    EXPECT_NE(r.message.find("'Verlet' is no longer offered: Simbody's Verlet integrator"),
+              std::string::npos)
+        << r.message;
+    EXPECT_NE(r.message.find("Radau5"), std::string::npos) << r.message;  // what to use
 }

@@ -225,8 +225,8 @@ TEST(Diagnostics, BadEnumerationsAndBooleans) {
     expectError(replaced(kBase, "<Functions>",
                          "<Parameters><Integrator>CPode</Integrator></Parameters><Functions>"),
                 "unknown Integrator 'CPode' (expected Automatic, DormandPrince54, Radau5, "
-                "RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg, RungeKuttaFehlberg78, "
-                "CPodes, Verlet or SemiExplicitEuler2); "
+                "RungeKuttaMerson, RungeKutta3, RungeKuttaFeldberg, RungeKuttaFehlberg78 or "
+                "CPodes); "
                 "did you mean 'CPodes'?");
 }
 
@@ -236,6 +236,33 @@ TEST(Diagnostics, IntegratorParameterIsReadIgnoringCase) {
                                         "<Parameters><Integrator> cpodes </Integrator></Parameters><Functions>"));
     ASSERT_TRUE(r.ok()) << r.diagnostics.format();
     EXPECT_EQ(r.model->parameters.integrator, "CPodes");  // the canonical spelling
+}
+
+TEST(Diagnostics, ARetiredIntegratorLoadsWithAWarningAndRunsTheDefault) {
+    // Verlet and SemiExplicitEuler2 were offered once; files that name them still load.
+    for (const char* name : {"Verlet", "semiexpliciteuler2"}) {
+        const auto r = compileText(replaced(kBase, "<Functions>",
+                                            std::string("<Parameters>\n<Integrator>") + name +
+                                                "</Integrator></Parameters><Functions>"));
+        ASSERT_TRUE(r.ok()) << r.diagnostics.format();
+        EXPECT_EQ(r.model->parameters.integrator, "Automatic") << name;
+        ASSERT_EQ(r.diagnostics.warningCount(), 1) << r.diagnostics.format();
+        const std::string text = r.diagnostics.format();
+        EXPECT_NE(text.find("is no longer offered"), std::string::npos) << text;
+        EXPECT_NE(text.find("misses the accuracy asked"), std::string::npos) << text;
+        EXPECT_NE(text.find("this model runs Automatic (choose one of Automatic"),
+                  std::string::npos)
+            << text;
+        const int line = r.diagnostics.items().front().line;
+        EXPECT_EQ(
+            line,
+            lineOf(replaced(kBase, "<Functions>",
+                            "<Parameters>\n<Integrator>x</Integrator></Parameters><Functions>"),
+                   "<Integrator>"))
+            << text;
+    }
+    EXPECT_EQ(sinew::model::retiredIntegratorReason("RungeKuttaMerson"), "");
+    EXPECT_EQ(sinew::model::canonicalIntegratorName("Verlet"), "");
 }
 
 TEST(Diagnostics, UnknownElementsWarnOnceEachAndNeverFail) {

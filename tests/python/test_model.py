@@ -192,6 +192,8 @@ def test_wrong_shapes_and_values_are_value_errors():
         m.set_velocity("base1tx", 1.0)
     with pytest.raises(ValueError, match="unknown integrator 'Euler'"):
         m.simulate(0.1, integrator="Euler")
+    with pytest.raises(ValueError, match="'Verlet' is no longer offered: .* misses the accuracy"):
+        m.simulate(0.1, integrator="verlet")
     with pytest.raises(ValueError, match="interval"):
         m.simulate(0.1, interval=0)
     with pytest.raises(ValueError, match="samples"):

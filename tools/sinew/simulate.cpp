@@ -61,8 +61,8 @@ std::function<int()> setup(CLI::App& app) {
                         "steps: smooth models), Radau5 (implicit, 5th order: models the muscles "
                         "make stiff, long chains), RungeKuttaMerson, RungeKutta3, "
                         "RungeKuttaFeldberg, RungeKuttaFehlberg78 (8th order: fewest steps at "
-                        "tight accuracies), CPodes (implicit), Verlet or SemiExplicitEuler2 "
-                        "(default: Parameters/Integrator, else Automatic)")
+                        "tight accuracies) or CPodes (implicit) (default: Parameters/Integrator, "
+                        "else Automatic)")
             ->check(CLI::IsMember(model::integratorNames(), CLI::ignore_case));
     auto* maxSteps = cmd->add_option("--max-steps", o->maxSteps,
                                      "give up when one output interval needs more integrator "

@@ -128,6 +128,10 @@ std::string equilibrationTypeList();
 const std::vector<std::string>& integratorNames();
 // The integratorNames() entry that name spells, ignoring case; "" when it is none of them.
 std::string canonicalIntegratorName(const std::string& name);
+// For an integrator Sinew offered once and no longer does (Verlet, SemiExplicitEuler2, any
+// case): "'Verlet' is no longer offered: " and why (it cannot reach the accuracy asked).
+// "" for every other name.
+std::string retiredIntegratorReason(const std::string& name);
 
 struct Parameters {
     EquilibrationType equilibrationType = EquilibrationType::MinimumActivation;
