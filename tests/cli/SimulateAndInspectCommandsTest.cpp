@@ -70,6 +70,17 @@ TEST(SimulateCli, IntegratorNamesIgnoreCase) {
     const CliResult bad = sinewCli("simulate " + shipped("three_link_pendulum_muscles.nmcb") +
                                    " --integrator Euler");
     EXPECT_EQ(bad.exitCode, 2) << bad.out << bad.err;
+    // A retired integrator: the reason, and what to choose instead.
+    const CliResult retired = sinewCli("simulate " + shipped("three_link_pendulum_muscles.nmcb") +
+                                       " --integrator semiexpliciteuler2");
+    EXPECT_EQ(retired.exitCode, 2) << retired.out << retired.err;
+    EXPECT_NE(
+        retired.err.find("'SemiExplicitEuler2' is no longer offered: Simbody's semi-explicit"),
+        std::string::npos)
+        << retired.err;
+    EXPECT_NE(retired.err.find("; choose one of Automatic, DormandPrince54, Radau5"),
+              std::string::npos)
+        << retired.err;
 }
 
 TEST(SimulateCli, ProgressOnStderrWhenAsked) {

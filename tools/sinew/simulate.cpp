@@ -63,6 +63,17 @@ std::function<int()> setup(CLI::App& app) {
                         "RungeKuttaFeldberg, RungeKuttaFehlberg78 (8th order: fewest steps at "
                         "tight accuracies) or CPodes (implicit) (default: Parameters/Integrator, "
                         "else Automatic)")
+            // A retired name is refused with the reason, before the list of names.
+            ->check(CLI::Validator(
+                [](std::string& name) {
+                    const std::string why = model::retiredIntegratorReason(name);
+                    if (why.empty()) return why;
+                    std::string names;
+                    for (const auto& n : model::integratorNames())
+                        names += (names.empty() ? "" : ", ") + n;
+                    return why + "; choose one of " + names;
+                },
+                ""))
             ->check(CLI::IsMember(model::integratorNames(), CLI::ignore_case));
     auto* maxSteps = cmd->add_option("--max-steps", o->maxSteps,
                                      "give up when one output interval needs more integrator "
