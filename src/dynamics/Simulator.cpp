@@ -184,12 +184,10 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         static_cast<int>(std::max<long>(1, std::min<long>(kStepLimit, set.maxStepsPerInterval))),
         kMinimumStep);
     if (!integ) {
-        std::string known;
-        for (const auto& n : model::integratorNames()) known += (known.empty() ? "" : ", ") + n;
         const std::string retired = model::retiredIntegratorReason(set.integrator);
         return finish(RunStatus::Failed,
                       (retired.empty() ? "unknown integrator '" + set.integrator + "'" : retired) +
-                          " (" + known + ")");
+                          " (" + model::integratorList() + ")");
     }
 
     // Empty, or why the sample could not be taken or handed on (an exception of Simbody's

@@ -657,8 +657,8 @@ private:
             const std::string retired = retiredIntegratorReason(trimmed(io::textOf(e)));
             if (!retired.empty())
                 warning(e, where(e) + ": " + retired + "; this model runs " +
-                               integratorNames().front() + " (choose one of " +
-                               listChoices(specOf(e).choices) + ")");
+                               integratorNames().front() + " (choose one of " + integratorList() +
+                               ")");
             else if (auto t = choice(e)) p.integrator = std::string(*t);
         }
         // A run records duration / interval + 1 samples: refuse what no memory holds.

@@ -87,6 +87,8 @@ std::string equilibrationTypeList() {
     return listChoices(element("Parameters", "EquilibrationType").choices);
 }
 
+std::string integratorList() { return listChoices(element("Parameters", "Integrator").choices); }
+
 std::string canonicalIntegratorName(const std::string& name) {
     for (const auto& n : integratorNames())
         if (io::equalsIgnoreCase(n, name)) return n;

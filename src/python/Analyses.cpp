@@ -164,12 +164,10 @@ py::dict simulate(ModelObject& m, const SimulateArgs& args) {
     if (args.integrator) {
         s.integrator = model::canonicalIntegratorName(*args.integrator);
         if (s.integrator.empty()) {
-            std::string known;
-            for (const auto& n : model::integratorNames()) known += (known.empty() ? "" : ", ") + n;
             const std::string retired = model::retiredIntegratorReason(*args.integrator);
             throw std::invalid_argument(
                 (retired.empty() ? "unknown integrator '" + *args.integrator + "'" : retired) +
-                "; the integrators are " + known);
+                "; the integrators are " + model::integratorList());
         }
     }
     const double samples = std::ceil(s.duration / s.outputInterval - 1e-9) + 1;

@@ -67,11 +67,7 @@ std::function<int()> setup(CLI::App& app) {
             ->check(CLI::Validator(
                 [](std::string& name) {
                     const std::string why = model::retiredIntegratorReason(name);
-                    if (why.empty()) return why;
-                    std::string names;
-                    for (const auto& n : model::integratorNames())
-                        names += (names.empty() ? "" : ", ") + n;
-                    return why + "; choose one of " + names;
+                    return why.empty() ? why : why + "; choose one of " + model::integratorList();
                 },
                 ""))
             ->check(CLI::IsMember(model::integratorNames(), CLI::ignore_case));

@@ -128,6 +128,8 @@ std::string equilibrationTypeList();
 const std::vector<std::string>& integratorNames();
 // The integratorNames() entry that name spells, ignoring case; "" when it is none of them.
 std::string canonicalIntegratorName(const std::string& name);
+// "Automatic, DormandPrince54, ... or CPodes", for messages.
+std::string integratorList();
 // For an integrator Sinew offered once and no longer does (Verlet, SemiExplicitEuler2, any
 // case): "'Verlet' is no longer offered: " and why (it cannot reach the accuracy asked).
 // "" for every other name.
