@@ -183,12 +183,7 @@ SimulationResult Simulator::run(Simulation& sim, const std::atomic<bool>* stop,
         canonical, sim.system(), set.accuracy,
         static_cast<int>(std::max<long>(1, std::min<long>(kStepLimit, set.maxStepsPerInterval))),
         kMinimumStep);
-    if (!integ) {
-        const std::string retired = model::retiredIntegratorReason(set.integrator);
-        return finish(RunStatus::Failed,
-                      (retired.empty() ? "unknown integrator '" + set.integrator + "'" : retired) +
-                          " (" + model::integratorList() + ")");
-    }
+    if (!integ) return finish(RunStatus::Failed, model::integratorNameError(set.integrator));
 
     // Empty, or why the sample could not be taken or handed on (an exception of Simbody's
     // or of onSample ends the run as Failed instead of escaping).

@@ -119,4 +119,10 @@ std::string retiredIntegratorReason(const std::string& name) {
     return {};
 }
 
+std::string integratorNameError(const std::string& name) {
+    const std::string retired = retiredIntegratorReason(name);
+    return (retired.empty() ? "unknown integrator '" + name + "'" : retired) + "; choose one of " +
+           integratorList();
+}
+
 }  // namespace sinew::model

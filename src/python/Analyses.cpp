@@ -163,12 +163,8 @@ py::dict simulate(ModelObject& m, const SimulateArgs& args) {
                                     std::to_string(s.maxStepsPerInterval));
     if (args.integrator) {
         s.integrator = model::canonicalIntegratorName(*args.integrator);
-        if (s.integrator.empty()) {
-            const std::string retired = model::retiredIntegratorReason(*args.integrator);
-            throw std::invalid_argument(
-                (retired.empty() ? "unknown integrator '" + *args.integrator + "'" : retired) +
-                "; the integrators are " + model::integratorList());
-        }
+        if (s.integrator.empty())
+            throw std::invalid_argument(model::integratorNameError(*args.integrator));
     }
     const double samples = std::ceil(s.duration / s.outputInterval - 1e-9) + 1;
     if (samples > model::kMaxSamples)

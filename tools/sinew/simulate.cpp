@@ -66,8 +66,9 @@ std::function<int()> setup(CLI::App& app) {
             // A retired name is refused with the reason, before the list of names.
             ->check(CLI::Validator(
                 [](std::string& name) {
-                    const std::string why = model::retiredIntegratorReason(name);
-                    return why.empty() ? why : why + "; choose one of " + model::integratorList();
+                    return model::retiredIntegratorReason(name).empty()
+                               ? std::string()
+                               : model::integratorNameError(name);
                 },
                 ""))
             ->check(CLI::IsMember(model::integratorNames(), CLI::ignore_case));

@@ -134,6 +134,9 @@ std::string integratorList();
 // case): "'Verlet' is no longer offered: " and why (it cannot reach the accuracy asked).
 // "" for every other name.
 std::string retiredIntegratorReason(const std::string& name);
+// Why name names no integrator, for a refusal: the retired one's reason, else "unknown
+// integrator 'NAME'", then "; choose one of " and integratorList().
+std::string integratorNameError(const std::string& name);
 
 struct Parameters {
     EquilibrationType equilibrationType = EquilibrationType::MinimumActivation;
